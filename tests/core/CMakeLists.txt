@@ -1,0 +1,2 @@
+wos_add_test(test_core SOURCES test_angles.cpp test_yaml_reader.cpp test_swing_trajectory.cpp
+             DEPS wos::core)
