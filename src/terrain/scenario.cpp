@@ -1,0 +1,240 @@
+#include "wos/terrain/scenario.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "wos/core/yaml_reader.hpp"
+
+namespace wos {
+namespace {
+
+std::string fmtNum(double v) { return fmt::format("{:g}", v); }
+
+std::string fmtPose(const FootPose& p) {
+  return fmt::format("[{:g}, {:g}, {:g}]", p.xy.x(), p.xy.y(), p.yaw);
+}
+
+// Separating-axis test for two oriented rectangles (positive-area overlap).
+bool rectsOverlap(const OrientedRect& a, const OrientedRect& b) {
+  const auto ca = a.corners(), cb = b.corners();
+  for (const OrientedRect* r : {&a, &b}) {
+    for (double ang : {r->yaw, r->yaw + 0.5 * 3.14159265358979323846}) {
+      const Vec2 axis(std::cos(ang), std::sin(ang));
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& p : ca) amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
+      for (const auto& p : cb) bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
+      if (amax <= bmin + 1e-9 || bmax <= amin + 1e-9) return false;
+    }
+  }
+  return true;
+}
+
+FootPose readFootPose(YamlMap& m, const std::string& key) {
+  const auto v = m.numbers(key, 3);
+  return {Vec2(v[0], v[1]), v[2]};
+}
+
+// Describes why a footprint is not on one patch, for error messages.
+std::string footprintProblem(const ElevationMap& map, const OrientedRect& fp) {
+  bool hole = false, unknown = false;
+  std::set<float> heights;
+  map.forEachCellIn(fp, [&](const CellIndex& c) {
+    const float z = map.at(c);
+    if (!map.contains(c)) unknown = true;
+    else if (ElevationMap::isHole(z)) hole = true;
+    else if (ElevationMap::isUnknown(z)) unknown = true;
+    else heights.insert(z);
+    return true;
+  });
+  if (unknown) return "the foot's footprint leaves the map";
+  if (hole) return "the foot's footprint covers a hole (no ground)";
+  std::string hs;
+  for (float z : heights) hs += (hs.empty() ? "" : ", ") + fmtNum(z);
+  return "the foot is not fully on one patch: its footprint covers heights " + hs + " m";
+}
+
+}  // namespace
+
+std::optional<double> footprintHeight(const ElevationMap& map, const OrientedRect& fp,
+                                      double tolerance) {
+  float first = ElevationMap::kUnknown;
+  bool ok = true;
+  map.forEachCellIn(fp, [&](const CellIndex& c) {
+    const float z = map.at(c);
+    if (!ElevationMap::isGround(z)) return ok = false;
+    if (std::isnan(first)) first = z;
+    else if (std::abs(z - first) > tolerance) return ok = false;
+    return true;
+  });
+  if (!ok || std::isnan(first)) return std::nullopt;
+  return static_cast<double>(first);
+}
+
+ElevationMap buildElevationMap(const Scenario& s) {
+  ElevationMap map(s.bounds, s.resolution,
+                   s.ground ? static_cast<float>(*s.ground) : ElevationMap::kHole);
+  for (const Patch& p : s.patches) {
+    const float top = static_cast<float>(p.height);
+    map.forEachCellIn(p.section(), [&](const CellIndex& c) {
+      if (map.contains(c)) {
+        const float z = map.at(c);
+        if (!ElevationMap::isGround(z) || z < top) map.set(c, top);
+      }
+      return true;
+    });
+  }
+  return map;
+}
+
+Stance initialStance(const Scenario& s, const ElevationMap& map) {
+  const auto make = [&](Foot foot, const FootPose& p) {
+    const auto z = footprintHeight(map, footprintOf(p.xy, p.yaw, s.foot));
+    return Footstep{foot, Vec3(p.xy.x(), p.xy.y(), z.value_or(std::nan(""))), p.yaw};
+  };
+  const Footstep left = make(Foot::Left, s.startLeft), right = make(Foot::Right, s.startRight);
+  return s.startSwing == Foot::Left ? Stance{left, right} : Stance{right, left};
+}
+
+Scenario parseScenario(const std::string& text, const std::string& source) {
+  const YAML::Node root = parseYaml(text, source);
+  if (!root || root.IsNull()) throw InputError(source, "", "the scenario file is empty");
+  YamlMap m(root, source, "");
+  Scenario s;
+  s.source = source;
+  s.name = m.string("name");
+  if (s.name.empty()) m.fail("name", "must not be empty");
+  s.description = m.string("description", "");
+  s.resolution = m.number("resolution", 0.02);
+  if (s.resolution < kMinResolution || s.resolution > kMaxResolution)
+    m.fail("resolution",
+           fmt::format("must lie in [{:g}, {:g}] m", kMinResolution, kMaxResolution),
+           fmtNum(s.resolution));
+  {
+    YamlMap b = m.map("bounds");
+    const auto x = b.numbers("x", 2), y = b.numbers("y", 2);
+    if (!(x[0] < x[1])) b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
+    if (!(y[0] < y[1])) b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
+    b.finish();
+    s.bounds = {Vec2(x[0], y[0]), Vec2(x[1], y[1])};
+    const double cells = (x[1] - x[0]) * (y[1] - y[0]) / (s.resolution * s.resolution);
+    if (cells > 4.0e7)
+      m.fail("bounds", "the map would have more than 40 million cells at this resolution",
+             fmtNum(cells));
+  }
+  s.ground = m.optionalNumber("ground");
+  m.sequence(
+      "patches",
+      [&](const YAML::Node& n, const std::string& path) {
+        YamlMap p(n, source, path);
+        Patch patch;
+        patch.center = p.vec2("center");
+        patch.size = p.vec2("size");
+        if (!(patch.size.x() > 0) || !(patch.size.y() > 0))
+          p.fail("size", "both sides must be positive",
+                 fmt::format("[{:g}, {:g}]", patch.size.x(), patch.size.y()));
+        patch.yaw = p.number("yaw", 0.0);
+        patch.height = p.number("height");
+        patch.name = p.string("name", "");
+        p.finish();
+        s.patches.push_back(patch);
+      },
+      /*allowEmpty=*/s.ground.has_value());
+  if (m.has("robot")) {
+    YamlMap r = m.map("robot");
+    s.foot.length = r.number("foot_length", s.foot.length);
+    s.foot.width = r.number("foot_width", s.foot.width);
+    if (!(s.foot.length > 0) || s.foot.length > 1.0)
+      r.fail("foot_length", "must lie in (0, 1] m", fmtNum(s.foot.length));
+    if (!(s.foot.width > 0) || s.foot.width > 1.0)
+      r.fail("foot_width", "must lie in (0, 1] m", fmtNum(s.foot.width));
+    r.finish();
+  }
+  {
+    YamlMap g = m.map("goal");
+    s.goal.center = g.vec2("center");
+    s.goal.radius = g.number("radius", 0.5);
+    if (!(s.goal.radius > 0)) g.fail("radius", "must be positive", fmtNum(s.goal.radius));
+    if (!s.bounds.contains(s.goal.center))
+      g.fail("center", "the goal lies outside the map bounds",
+             fmt::format("[{:g}, {:g}]", s.goal.center.x(), s.goal.center.y()));
+    g.finish();
+  }
+  YamlMap st = m.map("start");
+  s.startLeft = readFootPose(st, "left");
+  s.startRight = readFootPose(st, "right");
+  const std::string swing = st.string("swing", "right");
+  if (swing == "left") s.startSwing = Foot::Left;
+  else if (swing == "right") s.startSwing = Foot::Right;
+  else st.fail("swing", "expected 'left' or 'right'", "'" + swing + "'");
+  st.finish();
+  m.finish();
+
+  // Geometric validation of the start stance against the map.
+  const ElevationMap map = buildElevationMap(s);
+  for (const auto& [key, pose] : {std::pair{"left", s.startLeft}, std::pair{"right", s.startRight}}) {
+    const OrientedRect fp = footprintOf(pose.xy, pose.yaw, s.foot);
+    if (!footprintHeight(map, fp)) st.fail(key, footprintProblem(map, fp), fmtPose(pose));
+  }
+  if (rectsOverlap(footprintOf(s.startLeft.xy, s.startLeft.yaw, s.foot),
+                   footprintOf(s.startRight.xy, s.startRight.yaw, s.foot)))
+    st.fail("right", "the two start feet overlap", fmtPose(s.startRight));
+  return s;
+}
+
+Scenario loadScenario(const std::string& path) { return parseScenario(readTextFile(path), path); }
+
+std::string toYaml(const Scenario& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  const auto seq = [&](std::initializer_list<double> v) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) e << x;
+    e << YAML::EndSeq;
+  };
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  if (!s.description.empty()) e << YAML::Key << "description" << YAML::Value << s.description;
+  e << YAML::Key << "resolution" << YAML::Value << s.resolution;
+  e << YAML::Key << "bounds" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "x" << YAML::Value;
+  seq({s.bounds.min.x(), s.bounds.max.x()});
+  e << YAML::Key << "y" << YAML::Value;
+  seq({s.bounds.min.y(), s.bounds.max.y()});
+  e << YAML::EndMap;
+  if (s.ground) e << YAML::Key << "ground" << YAML::Value << *s.ground;
+  e << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+    << "foot_length" << YAML::Value << s.foot.length << YAML::Key << "foot_width" << YAML::Value
+    << s.foot.width << YAML::EndMap;
+  e << YAML::Key << "patches" << YAML::Value << YAML::BeginSeq;
+  for (const Patch& p : s.patches) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "center" << YAML::Value;
+    seq({p.center.x(), p.center.y()});
+    e << YAML::Key << "size" << YAML::Value;
+    seq({p.size.x(), p.size.y()});
+    e << YAML::Key << "yaw" << YAML::Value << p.yaw;
+    e << YAML::Key << "height" << YAML::Value << p.height;
+    if (!p.name.empty()) e << YAML::Key << "name" << YAML::Value << p.name;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "start" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "left" << YAML::Value;
+  seq({s.startLeft.xy.x(), s.startLeft.xy.y(), s.startLeft.yaw});
+  e << YAML::Key << "right" << YAML::Value;
+  seq({s.startRight.xy.x(), s.startRight.xy.y(), s.startRight.yaw});
+  e << YAML::Key << "swing" << YAML::Value << (s.startSwing == Foot::Left ? "left" : "right");
+  e << YAML::EndMap;
+  e << YAML::Key << "goal" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "center" << YAML::Value;
+  seq({s.goal.center.x(), s.goal.center.y()});
+  e << YAML::Key << "radius" << YAML::Value << s.goal.radius << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace wos
