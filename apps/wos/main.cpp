@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   using namespace wos::cli;
   CLI::App app{
       "wos - humanoid motion generation in a world of stairs.\n"
-      "Plans footsteps over horizontal patches at different heights (RRT*-like planner, weighted A*\n"
+      "Plans footsteps over horizontal patches at different heights (RRT*-like planner, weighted "
+      "A*\n"
       "baseline), generates a 3D gait (IS-MPC) and walks an HRP-4-like humanoid in MuJoCo.\n\n"
       "Typical session:\n"
       "  wos show data/scenarios/rod.yaml -o rod.png        # look at a scenario\n"

@@ -11,7 +11,9 @@ double FootstepPlan::startTime(std::size_t j) const {
   return t;
 }
 
-double FootstepPlan::duration() const { return startTime(steps.size() + 1); }
+double FootstepPlan::duration() const {
+  return startTime(steps.size() + 1);
+}
 
 std::string FootstepPlan::validate() const {
   if (footsteps.size() < 2) return "a plan needs at least the initial stance (2 footsteps)";

@@ -21,7 +21,8 @@ SwingSample SwingTrajectory::atPhase(double tau) const {
   const double u = 1.0 - tau;
   const double b = 64.0 * tau * tau * tau * u * u * u;
   const double db = 64.0 * (3 * tau * tau * u * u * u - 3 * tau * tau * tau * u * u);
-  const double ddb = 64.0 * (6 * tau * u * u * u - 18 * tau * tau * u * u + 6 * tau * tau * tau * u);
+  const double ddb =
+      64.0 * (6 * tau * u * u * u - 18 * tau * tau * u * u + 6 * tau * tau * tau * u);
 
   SwingSample out;
   out.position = from.position + q.s * delta;

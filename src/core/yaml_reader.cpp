@@ -34,7 +34,8 @@ std::string readTextFile(const std::string& path) {
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (!node_.IsMap())
-    throw InputError(file_, path_.empty() ? "<root>" : path_, "expected a mapping", describe(node_));
+    throw InputError(file_, path_.empty() ? "<root>" : path_, "expected a mapping",
+                     describe(node_));
 }
 
 std::string YamlMap::fieldPath(const std::string& key) const {
@@ -80,7 +81,9 @@ double toNumber(const YAML::Node& n, const YamlMap& m, const std::string& key) {
 }
 }  // namespace
 
-double YamlMap::number(const std::string& key) { return toNumber(require(key), *this, key); }
+double YamlMap::number(const std::string& key) {
+  return toNumber(require(key), *this, key);
+}
 
 double YamlMap::number(const std::string& key, double fallback) {
   return has(key) ? number(key) : fallback;
@@ -94,7 +97,8 @@ std::optional<double> YamlMap::optionalNumber(const std::string& key) {
 long YamlMap::integer(const std::string& key) {
   const YAML::Node& n = require(key);
   const double v = toNumber(n, *this, key);
-  if (v < 0 || std::floor(v) != v || v > 1e15) fail(key, "expected a non-negative integer", describe(n));
+  if (v < 0 || std::floor(v) != v || v > 1e15)
+    fail(key, "expected a non-negative integer", describe(n));
   return static_cast<long>(v);
 }
 
@@ -125,7 +129,8 @@ std::string YamlMap::string(const std::string& key, const std::string& fallback)
 
 std::vector<double> YamlMap::numberList(const std::string& key) {
   const YAML::Node n = require(key);
-  if (!n.IsSequence() || n.size() == 0) fail(key, "expected a non-empty list of numbers", describe(n));
+  if (!n.IsSequence() || n.size() == 0)
+    fail(key, "expected a non-empty list of numbers", describe(n));
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i)
     out.push_back(toNumber(n[i], *this, key + "[" + std::to_string(i) + "]"));

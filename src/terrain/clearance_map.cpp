@@ -86,7 +86,7 @@ Eigen::MatrixXf computeClearance(const ElevationMap& map, double threshold, int 
   if (heights.empty()) return clearance;
   std::sort(heights.begin(), heights.end());
   std::vector<float> levels;  // representative height of each level
-  std::vector<float> upper;  // upper edge of each level's height interval
+  std::vector<float> upper;   // upper edge of each level's height interval
   for (float z : heights)
     if (levels.empty() || z - upper.back() > 1e-4f) {
       levels.push_back(z);
@@ -108,7 +108,8 @@ Eigen::MatrixXf computeClearance(const ElevationMap& map, double threshold, int 
     }
   }
   const auto levelOf = [&](float z) {
-    return static_cast<std::size_t>(std::lower_bound(upper.begin(), upper.end(), z) - upper.begin());
+    return static_cast<std::size_t>(std::lower_bound(upper.begin(), upper.end(), z) -
+                                    upper.begin());
   };
 
   // Padded grid: a ring of "differing" cells stands for the unknown outside of the map.

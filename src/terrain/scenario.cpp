@@ -12,7 +12,9 @@
 namespace wos {
 namespace {
 
-std::string fmtNum(double v) { return fmt::format("{:g}", v); }
+std::string fmtNum(double v) {
+  return fmt::format("{:g}", v);
+}
 
 std::string fmtPose(const FootPose& p) {
   return fmt::format("[{:g}, {:g}, {:g}]", p.xy.x(), p.xy.y(), p.yaw);
@@ -25,8 +27,10 @@ bool rectsOverlap(const OrientedRect& a, const OrientedRect& b) {
     for (double ang : {r->yaw, r->yaw + 0.5 * 3.14159265358979323846}) {
       const Vec2 axis(std::cos(ang), std::sin(ang));
       double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& p : ca) amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
-      for (const auto& p : cb) bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
+      for (const auto& p : ca)
+        amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
+      for (const auto& p : cb)
+        bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
       if (amax <= bmin + 1e-9 || bmax <= amin + 1e-9) return false;
     }
   }
@@ -44,10 +48,14 @@ std::string footprintProblem(const ElevationMap& map, const OrientedRect& fp) {
   std::set<float> heights;
   map.forEachCellIn(fp, [&](const CellIndex& c) {
     const float z = map.at(c);
-    if (!map.contains(c)) unknown = true;
-    else if (ElevationMap::isHole(z)) hole = true;
-    else if (ElevationMap::isUnknown(z)) unknown = true;
-    else heights.insert(z);
+    if (!map.contains(c))
+      unknown = true;
+    else if (ElevationMap::isHole(z))
+      hole = true;
+    else if (ElevationMap::isUnknown(z))
+      unknown = true;
+    else
+      heights.insert(z);
     return true;
   });
   if (unknown) return "the foot's footprint leaves the map";
@@ -66,8 +74,10 @@ std::optional<double> footprintHeight(const ElevationMap& map, const OrientedRec
   map.forEachCellIn(fp, [&](const CellIndex& c) {
     const float z = map.at(c);
     if (!ElevationMap::isGround(z)) return ok = false;
-    if (std::isnan(first)) first = z;
-    else if (std::abs(z - first) > tolerance) return ok = false;
+    if (std::isnan(first))
+      first = z;
+    else if (std::abs(z - first) > tolerance)
+      return ok = false;
     return true;
   });
   if (!ok || std::isnan(first)) return std::nullopt;
@@ -110,14 +120,15 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   s.description = m.string("description", "");
   s.resolution = m.number("resolution", 0.02);
   if (s.resolution < kMinResolution || s.resolution > kMaxResolution)
-    m.fail("resolution",
-           fmt::format("must lie in [{:g}, {:g}] m", kMinResolution, kMaxResolution),
+    m.fail("resolution", fmt::format("must lie in [{:g}, {:g}] m", kMinResolution, kMaxResolution),
            fmtNum(s.resolution));
   {
     YamlMap b = m.map("bounds");
     const auto x = b.numbers("x", 2), y = b.numbers("y", 2);
-    if (!(x[0] < x[1])) b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
-    if (!(y[0] < y[1])) b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
+    if (!(x[0] < x[1]))
+      b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
+    if (!(y[0] < y[1]))
+      b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
     b.finish();
     s.bounds = {Vec2(x[0], y[0]), Vec2(x[1], y[1])};
     const double cells = (x[1] - x[0]) * (y[1] - y[0]) / (s.resolution * s.resolution);
@@ -167,15 +178,19 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   s.startLeft = readFootPose(st, "left");
   s.startRight = readFootPose(st, "right");
   const std::string swing = st.string("swing", "right");
-  if (swing == "left") s.startSwing = Foot::Left;
-  else if (swing == "right") s.startSwing = Foot::Right;
-  else st.fail("swing", "expected 'left' or 'right'", "'" + swing + "'");
+  if (swing == "left")
+    s.startSwing = Foot::Left;
+  else if (swing == "right")
+    s.startSwing = Foot::Right;
+  else
+    st.fail("swing", "expected 'left' or 'right'", "'" + swing + "'");
   st.finish();
   m.finish();
 
   // Geometric validation of the start stance against the map.
   const ElevationMap map = buildElevationMap(s);
-  for (const auto& [key, pose] : {std::pair{"left", s.startLeft}, std::pair{"right", s.startRight}}) {
+  for (const auto& [key, pose] :
+       {std::pair{"left", s.startLeft}, std::pair{"right", s.startRight}}) {
     const OrientedRect fp = footprintOf(pose.xy, pose.yaw, s.foot);
     if (!footprintHeight(map, fp)) st.fail(key, footprintProblem(map, fp), fmtPose(pose));
   }
@@ -185,7 +200,9 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   return s;
 }
 
-Scenario loadScenario(const std::string& path) { return parseScenario(readTextFile(path), path); }
+Scenario loadScenario(const std::string& path) {
+  return parseScenario(readTextFile(path), path);
+}
 
 std::string toYaml(const Scenario& s) {
   YAML::Emitter e;

@@ -39,7 +39,8 @@ TEST(SwingTrajectory, DerivativesMatchFiniteDifferences) {
 
 TEST(FootstepPlan, ValidateAndTiming) {
   FootstepPlan p;
-  p.footsteps = {{Foot::Left, Vec3(0, 0.1, 0), 0}, {Foot::Right, Vec3(0, -0.1, 0), 0},
+  p.footsteps = {{Foot::Left, Vec3(0, 0.1, 0), 0},
+                 {Foot::Right, Vec3(0, -0.1, 0), 0},
                  {Foot::Left, Vec3(0.2, 0.1, 0), 0}};
   SwingTrajectory s;
   s.from = p.footsteps[0];

@@ -56,7 +56,8 @@ TEST(ClearanceMap, MatchesBruteForceOnRandomMaps) {
     const Eigen::MatrixXf want = bruteForce(m, threshold);
     for (int ix = 0; ix < nx; ++ix)
       for (int iy = 0; iy < ny; ++iy)
-        EXPECT_NEAR(got(ix, iy), want(ix, iy), 1e-5) << "trial " << trial << " cell " << ix << "," << iy;
+        EXPECT_NEAR(got(ix, iy), want(ix, iy), 1e-5)
+            << "trial " << trial << " cell " << ix << "," << iy;
   }
 }
 
@@ -72,7 +73,8 @@ TEST(ClearanceMap, StepWithinThresholdIsNotAnObstacle) {
   m.set({60, 60}, 1.0f);
   addClearanceLayer(m, 0.16);
   EXPECT_NEAR(m.layer(kClearanceLayer)(60, 63), 0.06f, 1e-5);
-  EXPECT_NEAR(m.layer(kClearanceLayer)(60, 60), 0.02f, 1e-5);  // the wall top: its neighbours differ
+  EXPECT_NEAR(m.layer(kClearanceLayer)(60, 60), 0.02f,
+              1e-5);  // the wall top: its neighbours differ
 }
 
 TEST(ClearanceMap, ManyLevelsAreBinned) {

@@ -119,7 +119,9 @@ TEST(ElevationMap, FootprintMatchesExactOverlapUnderRotation) {
   for (int k = 0; k < 150; ++k) {
     OrientedRect r{Vec2(pos(rng), pos(rng)), yaw(rng), len(rng), len(rng)};
     if (k % 10 == 0) r.yaw = 0.0;  // exercise axis-aligned edges too
-    if (k % 10 == 1) r.center = Vec2(0.02 * std::round(r.center.x() / 0.02), 0.02 * std::round(r.center.y() / 0.02));
+    if (k % 10 == 1)
+      r.center =
+          Vec2(0.02 * std::round(r.center.x() / 0.02), 0.02 * std::round(r.center.y() / 0.02));
     EXPECT_EQ(visited(m, r), bruteForce(m, r)) << "case " << k << " yaw " << r.yaw;
   }
 }
@@ -150,9 +152,8 @@ TEST(ElevationMap, DiscMatchesBruteForce) {
 TEST(ElevationMap, EarlyStop) {
   ElevationMap m(Bounds{Vec2(0, 0), Vec2(1, 1)}, 0.02, 0.0f);
   int n = 0;
-  const bool complete = m.forEachCellIn({Vec2(0.5, 0.5), 0.3, 0.2, 0.1}, [&](const CellIndex&) {
-    return ++n < 5;
-  });
+  const bool complete =
+      m.forEachCellIn({Vec2(0.5, 0.5), 0.3, 0.2, 0.1}, [&](const CellIndex&) { return ++n < 5; });
   EXPECT_FALSE(complete);
   EXPECT_EQ(n, 5);
 }

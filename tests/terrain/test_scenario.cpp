@@ -63,7 +63,9 @@ TEST(Scenario, ParsesAndBuildsTheMap) {
 
 TEST(Scenario, HighestPatchWinsAndNoGroundIsAHole) {
   std::string y = replace(kBase, "ground: 0.0\n", "");
-  y = replace(y, "patches:\n", "patches:\n  - {center: [0, 0], size: [1.0, 1.0], height: 0.0}\n  - {center: [1.0, 0.0], size: [0.2, 0.2], height: 0.02}\n");
+  y = replace(y, "patches:\n",
+              "patches:\n  - {center: [0, 0], size: [1.0, 1.0], height: 0.0}\n  - {center: [1.0, "
+              "0.0], size: [0.2, 0.2], height: 0.02}\n");
   const Scenario s = parseScenario(y, "s.yaml");
   const ElevationMap m = buildElevationMap(s);
   EXPECT_TRUE(ElevationMap::isHole(m.elevation(Vec2(-0.8, 0.8))));
@@ -138,11 +140,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "s.yaml: patches[1].size: both sides must be positive (got [-0.2, 0.2])"},
         BadCase{"height: 1.2}", "height: .inf}",
                 "s.yaml: patches[1].height: infinity is not allowed (got '.inf')"},
-        BadCase{"height: 1.2}", "height: 1.2, colour: red}", "s.yaml: patches[1].colour: unknown field"},
+        BadCase{"height: 1.2}", "height: 1.2, colour: red}",
+                "s.yaml: patches[1].colour: unknown field"},
         BadCase{", height: 1.2}", "}", "s.yaml: patches[1].height: missing required field"},
         BadCase{"yaw: 0.0, height: 0.08", "yaw: zero, height: 0.08",
                 "s.yaml: patches[0].yaw: expected a number (got 'zero')"},
-        BadCase{"ground: 0.0", "ground: [0]", "s.yaml: ground: expected a number (got <sequence of 1>)"},
+        BadCase{"ground: 0.0", "ground: [0]",
+                "s.yaml: ground: expected a number (got <sequence of 1>)"},
         BadCase{"swing: right", "swing: both",
                 "s.yaml: start.swing: expected 'left' or 'right' (got 'both')"},
         BadCase{"left: [0.0, 0.1, 0.0]", "left: [0.0, 0.1]",
@@ -163,13 +167,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bounds: {x: [-1, 3], y: [-1, 1]}", "bounds: {x: [-1, 3000], y: [-1, 3000]}",
                 "s.yaml: bounds: the map would have more than 40 million cells at this resolution "
                 "(got 2.2515e+10)"},
-        BadCase{"name: test\n", "name: [test\n", "s.yaml: YAML syntax error at line 2, column 12: end of sequence flow not found"}));
+        BadCase{"name: test\n", "name: [test\n",
+                "s.yaml: YAML syntax error at line 2, column 12: end of sequence flow not found"}));
 
 TEST(Scenario, StartOverAHoleIsRejected) {
   std::string y = replace(kBase, "ground: 0.0\n", "");
-  y = replace(y, "patches:\n", "patches:\n  - {center: [0.0, 0.26], size: [1.0, 0.48], height: 0.0}\n");
-  EXPECT_EQ(errorOf(y),
-            "s.yaml: start.right: the foot's footprint covers a hole (no ground) (got [0, -0.1, 0])");
+  y = replace(y, "patches:\n",
+              "patches:\n  - {center: [0.0, 0.26], size: [1.0, 0.48], height: 0.0}\n");
+  EXPECT_EQ(
+      errorOf(y),
+      "s.yaml: start.right: the foot's footprint covers a hole (no ground) (got [0, -0.1, 0])");
 }
 
 TEST(Scenario, EmptyFileIsRejected) {

@@ -13,7 +13,7 @@ namespace wos {
 
 /// A timed footstep plan, the interface between footstep planning and gait generation.
 struct FootstepPlan {
-  std::vector<Footstep> footsteps;  ///< f^1..f^n (index 0 is f^1)
+  std::vector<Footstep> footsteps;     ///< f^1..f^n (index 0 is f^1)
   std::vector<SwingTrajectory> steps;  ///< phi^1..phi^(n-2) (index 0 is phi^1)
 
   /// Number of steps n - 2 (0 for an empty or single-stance plan).

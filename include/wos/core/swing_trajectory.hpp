@@ -8,9 +8,9 @@
 ///   p_xy(tau) = p_xy^a + s(tau) (p_xy^b - p_xy^a)
 ///   z(tau)    = z^a + s(tau) (z^b - z^a) + h * 64 tau^3 (1 - tau)^3
 ///   theta(tau)= anglin(theta^a, theta^b, s(tau))
-/// so position, velocity and acceleration are continuous, zero velocity and acceleration at lift-off
-/// and touch-down, and the bump reaches h above the straight segment at mid-swing. During the
-/// following double-support phase (T_ds) the foot rests at f^b.
+/// so position, velocity and acceleration are continuous, zero velocity and acceleration at
+/// lift-off and touch-down, and the bump reaches h above the straight segment at mid-swing. During
+/// the following double-support phase (T_ds) the foot rests at f^b.
 
 #include "wos/core/types.hpp"
 
@@ -18,17 +18,17 @@ namespace wos {
 
 /// Pose of the swing foot at one instant, with its time derivatives.
 struct SwingSample {
-  Vec3 position = Vec3::Zero();  ///< representative point [m]
-  double theta = 0.0;  ///< yaw [rad]
-  Vec3 velocity = Vec3::Zero();  ///< [m/s]
-  double thetaRate = 0.0;  ///< [rad/s]
+  Vec3 position = Vec3::Zero();      ///< representative point [m]
+  double theta = 0.0;                ///< yaw [rad]
+  Vec3 velocity = Vec3::Zero();      ///< [m/s]
+  double thetaRate = 0.0;            ///< [rad/s]
   Vec3 acceleration = Vec3::Zero();  ///< [m/s^2]
 };
 
 /// One step phi^j of a plan: the swing foot goes from f^j to f^(j+2) while the other foot supports.
 struct SwingTrajectory {
-  Footstep from;  ///< f^j, where the swing foot lifts off
-  Footstep to;  ///< f^(j+2), where it lands
+  Footstep from;            ///< f^j, where the swing foot lifts off
+  Footstep to;              ///< f^(j+2), where it lands
   double apexHeight = 0.0;  ///< h: bump height above the straight segment at mid-swing [m]
   double singleSupportDuration = 0.6;  ///< T_ss [s]
   double doubleSupportDuration = 0.4;  ///< T_ds [s]

@@ -17,7 +17,8 @@
 namespace wos {
 
 /// A read-only view of one YAML mapping that records which keys were read; finish() rejects the
-/// rest. Use one per mapping: `YamlMap m(node, file, "patches[2]"); m.number("height"); m.finish();`
+/// rest. Use one per mapping: `YamlMap m(node, file, "patches[2]"); m.number("height");
+/// m.finish();`
 class YamlMap {
  public:
   /// Wraps `node`, which must be a mapping (else InputError naming `path`).

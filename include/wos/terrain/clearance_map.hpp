@@ -23,8 +23,9 @@ Eigen::MatrixXf computeClearance(const ElevationMap& map, double threshold, int 
 /// Computes the clearance and stores it as the map's "clearance" layer; returns that layer.
 const Eigen::MatrixXf& addClearanceLayer(ElevationMap& map, double threshold);
 
-/// Exact squared Euclidean distance transform [cells^2] of a binary grid: for each cell, the squared
-/// distance to the nearest cell where `feature` is true (+inf if there is none).
-Eigen::MatrixXf squaredDistanceTransform(const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& feature);
+/// Exact squared Euclidean distance transform [cells^2] of a binary grid: for each cell, the
+/// squared distance to the nearest cell where `feature` is true (+inf if there is none).
+Eigen::MatrixXf squaredDistanceTransform(
+    const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& feature);
 
 }  // namespace wos

@@ -47,9 +47,9 @@ struct Bounds {
 /// A rotated rectangle of the plane: a footprint, or a patch seen from above.
 struct OrientedRect {
   Vec2 center = Vec2::Zero();  ///< centre [m]
-  double yaw = 0.0;  ///< orientation of the length axis [rad]
-  double length = 0.0;  ///< extent along the yaw direction [m]
-  double width = 0.0;  ///< extent across it [m]
+  double yaw = 0.0;            ///< orientation of the length axis [rad]
+  double length = 0.0;         ///< extent along the yaw direction [m]
+  double width = 0.0;          ///< extent across it [m]
   /// The four corners, counter-clockwise.
   std::array<Vec2, 4> corners() const;
   /// True if p lies inside or on the border.
@@ -83,7 +83,9 @@ class ElevationMap {
   /// The covered rectangle [m].
   Bounds bounds() const;
   /// True if the index lies inside the map.
-  bool contains(const CellIndex& c) const { return c.ix >= 0 && c.iy >= 0 && c.ix < nx_ && c.iy < ny_; }
+  bool contains(const CellIndex& c) const {
+    return c.ix >= 0 && c.iy >= 0 && c.ix < nx_ && c.iy < ny_;
+  }
   /// The cell containing p (which may lie outside the map).
   CellIndex index(const Vec2& p) const {
     return {static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_)),
@@ -180,7 +182,8 @@ template <class F>
 bool ElevationMap::forEachCellInDisc(const Vec2& c, double radius, F&& f) const {
   constexpr double eps = 1e-9;
   const int ix0 = static_cast<int>(std::floor((c.x() - radius + eps - origin_.x()) / resolution_));
-  const int ix1 = static_cast<int>(std::ceil((c.x() + radius - eps - origin_.x()) / resolution_)) - 1;
+  const int ix1 =
+      static_cast<int>(std::ceil((c.x() + radius - eps - origin_.x()) / resolution_)) - 1;
   for (int ix = ix0; ix <= ix1; ++ix) {
     const double x0 = origin_.x() + ix * resolution_, x1 = x0 + resolution_;
     const double xc = std::clamp(c.x(), x0, x1);

@@ -16,10 +16,10 @@ namespace wos {
 /// A horizontal patch: a prism of rectangular section whose top is at `height` [m].
 struct Patch {
   Vec2 center = Vec2::Zero();  ///< centre of the section [m]
-  Vec2 size = Vec2::Zero();  ///< extent along its own x and y axes [m]
-  double yaw = 0.0;  ///< orientation of the section [rad]
-  double height = 0.0;  ///< z of the top face [m]
-  std::string name;  ///< optional label ("wall", "step 3", ...)
+  Vec2 size = Vec2::Zero();    ///< extent along its own x and y axes [m]
+  double yaw = 0.0;            ///< orientation of the section [rad]
+  double height = 0.0;         ///< z of the top face [m]
+  std::string name;            ///< optional label ("wall", "step 3", ...)
 
   /// The section seen from above.
   OrientedRect section() const { return {center, yaw, size.x(), size.y()}; }
@@ -28,7 +28,7 @@ struct Patch {
 /// The goal region G: a disc of the plane (paper Sec. 3.2.4: radius 0.5 m).
 struct GoalRegion {
   Vec2 center = Vec2::Zero();  ///< [m]
-  double radius = 0.5;  ///< [m]
+  double radius = 0.5;         ///< [m]
   /// True if the planar point lies in G.
   bool contains(const Vec2& p) const { return (p - center).norm() <= radius; }
 };
@@ -36,23 +36,23 @@ struct GoalRegion {
 /// A planar pose of a foot in the scenario file: x, y [m] and yaw [rad]; z comes from the map.
 struct FootPose {
   Vec2 xy = Vec2::Zero();  ///< [m]
-  double yaw = 0.0;  ///< [rad]
+  double yaw = 0.0;        ///< [rad]
 };
 
 /// Everything a scenario file holds.
 struct Scenario {
-  std::string name;  ///< scenario name
-  std::string description;  ///< free text
-  std::string source;  ///< file it was read from ("" if built in code)
-  double resolution = 0.02;  ///< map cell size [m]
-  Bounds bounds;  ///< map extent [m]
-  std::vector<Patch> patches;  ///< the patches
-  std::optional<double> ground;  ///< height of the ground outside the patches; none: a hole [m]
-  FootPose startLeft;  ///< initial left foot
-  FootPose startRight;  ///< initial right foot
+  std::string name;               ///< scenario name
+  std::string description;        ///< free text
+  std::string source;             ///< file it was read from ("" if built in code)
+  double resolution = 0.02;       ///< map cell size [m]
+  Bounds bounds;                  ///< map extent [m]
+  std::vector<Patch> patches;     ///< the patches
+  std::optional<double> ground;   ///< height of the ground outside the patches; none: a hole [m]
+  FootPose startLeft;             ///< initial left foot
+  FootPose startRight;            ///< initial right foot
   Foot startSwing = Foot::Right;  ///< which foot moves first (f_swg^ini)
-  GoalRegion goal;  ///< goal region G
-  FootGeometry foot;  ///< the robot's sole (robot.foot_length / robot.foot_width)
+  GoalRegion goal;                ///< goal region G
+  FootGeometry foot;              ///< the robot's sole (robot.foot_length / robot.foot_width)
 };
 
 /// Allowed range of the map resolution [m].
@@ -73,8 +73,8 @@ ElevationMap buildElevationMap(const Scenario& s);
 Stance initialStance(const Scenario& s, const ElevationMap& map);
 
 /// Height of a footstep's footprint if every overlapped cell has one and the same ground height
-/// (within `tolerance` [m]); nullopt if a cell is a hole, unknown, or at another height. This is the
-/// geometric core of requirement R1 for a fully known map.
+/// (within `tolerance` [m]); nullopt if a cell is a hole, unknown, or at another height. This is
+/// the geometric core of requirement R1 for a fully known map.
 std::optional<double> footprintHeight(const ElevationMap& map, const OrientedRect& footprint,
                                       double tolerance = 1e-4);
 

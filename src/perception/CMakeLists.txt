@@ -1,0 +1,3 @@
+wos_add_module(perception
+  SOURCES depth_camera.cpp elevation_mapper.cpp heightfield_raycast.cpp
+  DEPS wos::terrain)
