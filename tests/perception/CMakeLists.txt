@@ -1,1 +1,1 @@
-wos_add_test(test_perception SOURCES test_mapping.cpp DEPS wos::perception)
+wos_add_test(test_perception SOURCES test_mapping.cpp test_gaze_localization.cpp DEPS wos::perception)
