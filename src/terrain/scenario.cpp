@@ -37,6 +37,20 @@ bool rectsOverlap(const OrientedRect& a, const OrientedRect& b) {
   return true;
 }
 
+Patch readPatch(YamlMap& p) {
+  Patch patch;
+  patch.center = p.vec2("center");
+  patch.size = p.vec2("size");
+  if (!(patch.size.x() > 0) || !(patch.size.y() > 0))
+    p.fail("size", "both sides must be positive",
+           fmt::format("[{:g}, {:g}]", patch.size.x(), patch.size.y()));
+  patch.yaw = p.number("yaw", 0.0);
+  patch.height = p.number("height");
+  patch.name = p.string("name", "");
+  p.finish();
+  return patch;
+}
+
 FootPose readFootPose(YamlMap& m, const std::string& key) {
   const auto v = m.numbers(key, 3);
   return {Vec2(v[0], v[1]), v[2]};
@@ -84,10 +98,36 @@ std::optional<double> footprintHeight(const ElevationMap& map, const OrientedRec
   return static_cast<double>(first);
 }
 
-ElevationMap buildElevationMap(const Scenario& s) {
+Patch MovingObstacle::at(double t) const {
+  Patch p = patch;
+  if (path.empty()) return p;
+  if (t <= path.front().t) {
+    p.center = path.front().center;
+  } else if (t >= path.back().t) {
+    p.center = path.back().center;
+  } else {
+    for (std::size_t i = 1; i < path.size(); ++i)
+      if (t < path[i].t) {
+        const double a = (t - path[i - 1].t) / (path[i].t - path[i - 1].t);
+        p.center = (1.0 - a) * path[i - 1].center + a * path[i].center;
+        break;
+      }
+  }
+  return p;
+}
+
+std::vector<Patch> Scenario::patchesAt(double t) const {
+  std::vector<Patch> all = patches;
+  for (const MovingObstacle& m : movingObstacles)
+    if (m.activeAt(t)) all.push_back(m.at(t));
+  return all;
+}
+
+namespace {
+ElevationMap rasterize(const Scenario& s, const std::vector<Patch>& patches) {
   ElevationMap map(s.bounds, s.resolution,
                    s.ground ? static_cast<float>(*s.ground) : ElevationMap::kHole);
-  for (const Patch& p : s.patches) {
+  for (const Patch& p : patches) {
     const float top = static_cast<float>(p.height);
     map.forEachCellIn(p.section(), [&](const CellIndex& c) {
       if (map.contains(c)) {
@@ -98,6 +138,15 @@ ElevationMap buildElevationMap(const Scenario& s) {
     });
   }
   return map;
+}
+}  // namespace
+
+ElevationMap buildElevationMap(const Scenario& s) {
+  return rasterize(s, s.patches);
+}
+
+ElevationMap buildElevationMap(const Scenario& s, double t) {
+  return rasterize(s, s.patchesAt(t));
 }
 
 Stance initialStance(const Scenario& s, const ElevationMap& map) {
@@ -141,19 +190,35 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
       "patches",
       [&](const YAML::Node& n, const std::string& path) {
         YamlMap p(n, source, path);
-        Patch patch;
-        patch.center = p.vec2("center");
-        patch.size = p.vec2("size");
-        if (!(patch.size.x() > 0) || !(patch.size.y() > 0))
-          p.fail("size", "both sides must be positive",
-                 fmt::format("[{:g}, {:g}]", patch.size.x(), patch.size.y()));
-        patch.yaw = p.number("yaw", 0.0);
-        patch.height = p.number("height");
-        patch.name = p.string("name", "");
-        p.finish();
-        s.patches.push_back(patch);
+        s.patches.push_back(readPatch(p));
       },
       /*allowEmpty=*/s.ground.has_value());
+  if (m.has("moving_obstacles")) {
+    m.sequence("moving_obstacles", [&](const YAML::Node& n, const std::string& path) {
+      YamlMap o(n, source, path);
+      MovingObstacle mo;
+      YamlMap p = o.map("patch");
+      mo.patch = readPatch(p);
+      mo.appearAt = o.number("appear_at", 0.0);
+      if (o.has("disappear_at")) {
+        mo.disappearAt = o.number("disappear_at");
+        if (!(mo.disappearAt > mo.appearAt))
+          o.fail("disappear_at", "must be later than appear_at", fmtNum(mo.disappearAt));
+      }
+      if (o.has("path")) {
+        o.sequence("path", [&](const YAML::Node& wn, const std::string& wpath) {
+          YamlMap w(wn, source, wpath);
+          Waypoint wp{w.number("t"), w.vec2("center")};
+          if (!mo.path.empty() && !(wp.t > mo.path.back().t))
+            w.fail("t", "waypoint times must increase", fmtNum(wp.t));
+          w.finish();
+          mo.path.push_back(wp);
+        });
+      }
+      o.finish();
+      s.movingObstacles.push_back(mo);
+    });
+  }
   if (m.has("robot")) {
     YamlMap r = m.map("robot");
     s.foot.length = r.number("foot_length", s.foot.length);
@@ -187,8 +252,8 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   st.finish();
   m.finish();
 
-  // Geometric validation of the start stance against the map.
-  const ElevationMap map = buildElevationMap(s);
+  // Geometric validation of the start stance against the map (as it is at t = 0).
+  const ElevationMap map = buildElevationMap(s, 0.0);
   for (const auto& [key, pose] :
        {std::pair{"left", s.startLeft}, std::pair{"right", s.startRight}}) {
     const OrientedRect fp = footprintOf(pose.xy, pose.yaw, s.foot);
@@ -226,8 +291,7 @@ std::string toYaml(const Scenario& s) {
   e << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
     << "foot_length" << YAML::Value << s.foot.length << YAML::Key << "foot_width" << YAML::Value
     << s.foot.width << YAML::EndMap;
-  e << YAML::Key << "patches" << YAML::Value << YAML::BeginSeq;
-  for (const Patch& p : s.patches) {
+  const auto emitPatch = [&](const Patch& p) {
     e << YAML::Flow << YAML::BeginMap;
     e << YAML::Key << "center" << YAML::Value;
     seq({p.center.x(), p.center.y()});
@@ -237,8 +301,32 @@ std::string toYaml(const Scenario& s) {
     e << YAML::Key << "height" << YAML::Value << p.height;
     if (!p.name.empty()) e << YAML::Key << "name" << YAML::Value << p.name;
     e << YAML::EndMap;
-  }
+  };
+  e << YAML::Key << "patches" << YAML::Value << YAML::BeginSeq;
+  for (const Patch& p : s.patches) emitPatch(p);
   e << YAML::EndSeq;
+  if (!s.movingObstacles.empty()) {
+    e << YAML::Key << "moving_obstacles" << YAML::Value << YAML::BeginSeq;
+    for (const MovingObstacle& mo : s.movingObstacles) {
+      e << YAML::BeginMap << YAML::Key << "patch" << YAML::Value;
+      emitPatch(mo.patch);
+      e << YAML::Key << "appear_at" << YAML::Value << mo.appearAt;
+      if (std::isfinite(mo.disappearAt))
+        e << YAML::Key << "disappear_at" << YAML::Value << mo.disappearAt;
+      if (!mo.path.empty()) {
+        e << YAML::Key << "path" << YAML::Value << YAML::BeginSeq;
+        for (const Waypoint& w : mo.path) {
+          e << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << w.t;
+          e << YAML::Key << "center" << YAML::Value;
+          seq({w.center.x(), w.center.y()});
+          e << YAML::EndMap;
+        }
+        e << YAML::EndSeq;
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::Key << "start" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "left" << YAML::Value;
   seq({s.startLeft.xy.x(), s.startLeft.xy.y(), s.startLeft.yaw});

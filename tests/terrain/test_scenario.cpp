@@ -182,3 +182,45 @@ TEST(Scenario, StartOverAHoleIsRejected) {
 TEST(Scenario, EmptyFileIsRejected) {
   EXPECT_EQ(errorOf(""), "s.yaml: the scenario file is empty");
 }
+
+TEST(Scenario, MovingObstacles) {
+  const std::string y = replace(kBase, "start:", R"(moving_obstacles:
+  - patch: {center: [1.5, 0.5], size: [0.3, 0.3], height: 1.0, name: crate}
+    appear_at: 2.0
+    disappear_at: 30.0
+    path:
+      - {t: 4.0, center: [1.5, 0.5]}
+      - {t: 8.0, center: [1.5, -0.5]}
+start:)");
+  const Scenario s = parseScenario(y, "s.yaml");
+  ASSERT_EQ(s.movingObstacles.size(), 1u);
+  EXPECT_TRUE(s.isDynamic());
+  const MovingObstacle& m = s.movingObstacles[0];
+  EXPECT_FALSE(m.activeAt(1.0));
+  EXPECT_TRUE(m.activeAt(2.0));
+  EXPECT_FALSE(m.activeAt(30.0));
+  EXPECT_TRUE(m.at(6.0).center.isApprox(Vec2(1.5, 0.0)));
+  EXPECT_TRUE(m.at(100.0).center.isApprox(Vec2(1.5, -0.5)));
+  EXPECT_EQ(s.patchesAt(1.0).size(), 2u);
+  EXPECT_EQ(s.patchesAt(3.0).size(), 3u);
+  EXPECT_FLOAT_EQ(buildElevationMap(s, 1.0).elevation(Vec2(1.5, 0.5)), 0.0f);
+  EXPECT_FLOAT_EQ(buildElevationMap(s, 3.0).elevation(Vec2(1.5, 0.5)), 1.0f);
+  EXPECT_FLOAT_EQ(buildElevationMap(s, 8.0).elevation(Vec2(1.5, -0.5)), 1.0f);
+  EXPECT_FLOAT_EQ(buildElevationMap(s, 8.0).elevation(Vec2(1.5, 0.5)), 0.0f);
+  // Round trip keeps the script.
+  const Scenario b = parseScenario(toYaml(s), "rt.yaml");
+  ASSERT_EQ(b.movingObstacles.size(), 1u);
+  EXPECT_EQ(b.movingObstacles[0].path.size(), 2u);
+  EXPECT_EQ(b.movingObstacles[0].disappearAt, 30.0);
+  EXPECT_EQ(b.movingObstacles[0].patch.name, "crate");
+  EXPECT_EQ(toYaml(b), toYaml(s));
+
+  EXPECT_EQ(errorOf(replace(y, "disappear_at: 30.0", "disappear_at: 1.0")),
+            "s.yaml: moving_obstacles[0].disappear_at: must be later than appear_at (got 1)");
+  EXPECT_EQ(errorOf(replace(y, "{t: 8.0,", "{t: 3.0,")),
+            "s.yaml: moving_obstacles[0].path[1].t: waypoint times must increase (got 3)");
+  EXPECT_EQ(errorOf(replace(y, "appear_at: 2.0", "appear_at: 2.0\n    speed: 1")),
+            "s.yaml: moving_obstacles[0].speed: unknown field");
+  EXPECT_EQ(errorOf(replace(y, "size: [0.3, 0.3]", "size: [0.3, .nan]")),
+            "s.yaml: moving_obstacles[0].patch.size[1]: NaN is not allowed (got '.nan')");
+}

@@ -4,6 +4,7 @@
 /// the top is solid), an optional ground, the initial stance and the goal region. The file format
 /// (YAML) is documented in docs/scenario-format.md.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,27 @@ struct GoalRegion {
   bool contains(const Vec2& p) const { return (p - center).norm() <= radius; }
 };
 
+/// A timed waypoint of a moving obstacle's centre.
+struct Waypoint {
+  double t = 0.0;              ///< time [s]
+  Vec2 center = Vec2::Zero();  ///< patch centre at time t [m]
+};
+
+/// A patch that appears, moves and disappears while the robot walks (the paper's dynamic Maze,
+/// Sec. 4.5): present for appearAt <= t < disappearAt; its centre follows the waypoints piecewise
+/// linearly (before the first waypoint it rests at the first, after the last at the last).
+struct MovingObstacle {
+  Patch patch;            ///< the patch (its centre is the rest position if there are no waypoints)
+  double appearAt = 0.0;  ///< [s]
+  double disappearAt = std::numeric_limits<double>::infinity();  ///< [s]
+  std::vector<Waypoint> path;                                    ///< strictly increasing times
+
+  /// True if the obstacle exists at time t [s].
+  bool activeAt(double t) const { return t >= appearAt && t < disappearAt; }
+  /// The patch as it is at time t [s] (centre interpolated along the path).
+  Patch at(double t) const;
+};
+
 /// A planar pose of a foot in the scenario file: x, y [m] and yaw [rad]; z comes from the map.
 struct FootPose {
   Vec2 xy = Vec2::Zero();  ///< [m]
@@ -53,6 +75,12 @@ struct Scenario {
   Foot startSwing = Foot::Right;  ///< which foot moves first (f_swg^ini)
   GoalRegion goal;                ///< goal region G
   FootGeometry foot;              ///< the robot's sole (robot.foot_length / robot.foot_width)
+  std::vector<MovingObstacle> movingObstacles;  ///< scripted dynamic obstacles (may be empty)
+
+  /// True if the world changes over time.
+  bool isDynamic() const { return !movingObstacles.empty(); }
+  /// The static patches plus the moving obstacles present at time t [s].
+  std::vector<Patch> patchesAt(double t) const;
 };
 
 /// Allowed range of the map resolution [m].
@@ -68,6 +96,8 @@ std::string toYaml(const Scenario& s);
 /// Rasterises the patches into an elevation map: each cell gets the highest top among the patches
 /// overlapping it with positive area (conservative at patch borders), else the ground, else kHole.
 ElevationMap buildElevationMap(const Scenario& s);
+/// The elevation map of the world as it is at time t [s] (moving obstacles included).
+ElevationMap buildElevationMap(const Scenario& s, double t);
 
 /// The initial stance with heights read from the map (f_swg^ini, f_sup^ini).
 Stance initialStance(const Scenario& s, const ElevationMap& map);
