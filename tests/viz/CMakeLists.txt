@@ -1,0 +1,3 @@
+wos_add_test(test_viz
+  SOURCES test_colormap.cpp test_map_painter.cpp test_scenarios.cpp
+  DEPS wos::viz)
