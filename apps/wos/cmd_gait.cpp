@@ -1,0 +1,193 @@
+// `wos gait PLAN.json -o gait.json`: 3D IS-MPC gait generation over a whole footstep plan.
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "command.hpp"
+#include "wos/core/error.hpp"
+#include "wos/gait/gait_generator.hpp"
+
+namespace wos::cli {
+namespace {
+
+struct GaitRequest {
+  std::string planPath;
+  std::string outputPath;
+  gait::GaitParams params;
+  double boxSize = 0.05;
+};
+
+nlohmann::json vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// The footsteps and steps of plan.json (the planner's format, docs/planner.md): footsteps
+// [{foot, x, y, z, theta, t}], steps [{apex_height, single_support, double_support | duration}].
+FootstepPlan readPlan(const nlohmann::json& doc, const std::string& source) {
+  FootstepPlan plan;
+  try {
+    for (const auto& f : doc.at("footsteps")) {
+      const std::string foot = f.at("foot").get<std::string>();
+      if (foot != "L" && foot != "R")
+        throw InputError(source, "footsteps.foot", "must be \"L\" or \"R\"", foot);
+      plan.footsteps.push_back(
+          {foot == "L" ? Foot::Left : Foot::Right,
+           Vec3(f.at("x").get<double>(), f.at("y").get<double>(), f.at("z").get<double>()),
+           f.at("theta").get<double>()});
+    }
+    const auto& steps = doc.at("steps");
+    if (steps.size() + 2 != plan.footsteps.size())
+      throw InputError(source, "steps", "expected one step per footstep after the first two",
+                       std::to_string(steps.size()));
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      SwingTrajectory t;
+      t.from = plan.footsteps[k];
+      t.to = plan.footsteps[k + 2];
+      t.apexHeight = steps[k].at("apex_height").get<double>();
+      t.singleSupportDuration = steps[k].value("single_support", t.singleSupportDuration);
+      t.doubleSupportDuration = steps[k].value(
+          "double_support", steps[k].value("duration", t.duration()) - t.singleSupportDuration);
+      plan.steps.push_back(t);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, "footsteps/steps", std::string("malformed plan: ") + e.what());
+  }
+  return plan;
+}
+
+int runGait(const GaitRequest& req) {
+  std::ifstream in(req.planPath);
+  if (!in) throw InputError(req.planPath, "", "cannot open the plan file");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(req.planPath, "", std::string("not valid JSON: ") + e.what());
+  }
+  const FootstepPlan plan = readPlan(doc, req.planPath);
+  gait::GaitParams params = req.params;
+  params.boxSize = Vec3::Constant(req.boxSize);
+  if (doc.contains("footprint") && doc["footprint"].is_object()) {
+    params.footprint.length = doc["footprint"].value("length", params.footprint.length);
+    params.footprint.width = doc["footprint"].value("width", params.footprint.width);
+  }
+  if (const std::string err = params.validate(); !err.empty())
+    throw InputError(req.planPath, "parameters", err);
+  if (const std::string err = plan.validate(); !err.empty())
+    throw InputError(req.planPath, "footsteps", err);
+
+  gait::GaitGenerator gen(plan, params);
+  nlohmann::json t = nlohmann::json::array(), com = t, comVel = t, comAcc = t, zmp = t, zmpVel = t,
+                 boxCenter = t, boxYaw = t, swing = t, iters = t, active = t, solveTime = t,
+                 status = t;
+  int failures = 0;
+  while (!gen.finished()) {
+    const gait::GaitSample& s = gen.step();
+    t.push_back(s.t);
+    com.push_back(vec(s.com));
+    comVel.push_back(vec(s.comVel));
+    comAcc.push_back(vec(s.comAcc));
+    zmp.push_back(vec(s.zmp));
+    zmpVel.push_back(vec(s.zmpVel));
+    boxCenter.push_back(vec(s.box.center));
+    boxYaw.push_back(s.box.yaw);
+    swing.push_back({{"foot", std::string(toString(s.swingFoot))},
+                     {"position", vec(s.swing.position)},
+                     {"theta", s.swing.theta},
+                     {"velocity", vec(s.swing.velocity)},
+                     {"theta_rate", s.swing.thetaRate},
+                     {"single_support", s.singleSupport}});
+    iters.push_back(s.qpIterations);
+    active.push_back(s.qpActive);
+    solveTime.push_back(s.qpSolveTime);
+    status.push_back(qp::toString(s.qpStatus));
+    failures += s.qpStatus != qp::QpStatus::Optimal;
+  }
+  const gait::ZmpVelocityBound b = gait::proposition2Bound(params);
+  nlohmann::json out;
+  out["plan"] = req.planPath;
+  out["params"] = {
+      {"eta", params.eta},
+      {"delta", params.delta},
+      {"C", params.horizon},
+      {"beta", params.beta},
+      {"box_size", vec(params.boxSize)},
+      {"v_max", gen.zmpVelocityLimit()},
+      {"v_max_prop2", {{"x", b.vx}, {"y", b.vy}}},
+      {"footprint", {{"length", params.footprint.length}, {"width", params.footprint.width}}},
+      {"first_step_time", gen.firstStepTime()},
+      {"rest_time", gen.restTime()}};
+  out["t"] = t;
+  out["com"] = com;
+  out["com_vel"] = comVel;
+  out["com_acc"] = comAcc;
+  out["zmp"] = zmp;
+  out["zmp_vel"] = zmpVel;
+  out["box_center"] = boxCenter;
+  out["box_yaw"] = boxYaw;
+  out["swing_foot"] = swing;
+  out["qp"] = {{"status", status},
+               {"iterations", iters},
+               {"active", active},
+               {"solve_time_s", solveTime},
+               {"failures", failures}};
+  std::ofstream os(req.outputPath);
+  if (!os) throw InputError(req.outputPath, "", "cannot write the output file");
+  os << out.dump() << '\n';
+  spdlog::info("{}: {} samples over {:.2f} s, v_max {:.3f} m/s, {} QP failures -> {}", req.planPath,
+               t.size(), gen.time(), gen.zmpVelocityLimit(), failures, req.outputPath);
+  return failures == 0 ? static_cast<int>(kOk) : static_cast<int>(kNoSolution);
+}
+
+std::function<int()> setupGait(CLI::App& app) {
+  auto req = std::make_shared<GaitRequest>();
+  app.footer(
+      "\n3D IS-MPC gait generation (paper Sec. 3.3) over a whole footstep plan: every 10 ms a QP\n"
+      "with the stability constraint, the ZMP velocity bound v_max of Proposition 2 and the\n"
+      "moving box is solved; the robot starts at rest over the initial stance and ends at rest\n"
+      "over the final one. gait.json holds params (eta, delta, C, box size, v_max, footprint)\n"
+      "and equal-length arrays t, com, com_vel, com_acc, zmp, zmp_vel, box_center, box_yaw\n"
+      "(vectors [x, y, z]), swing_foot, and the QP statistics per step. docs/gait.md explains.\n"
+      "Exit code 0, or 2 if some QP was not solved.\n\n"
+      "Examples:\n"
+      "  wos plan data/scenarios/rod.yaml -o plan.json && wos gait plan.json -o gait.json\n"
+      "  wos gait plan.json --box 0.04 --beta 500 -o gait.json");
+  app.add_option("plan", req->planPath, "Footstep plan (plan.json of `wos plan`)")->required();
+  app.add_option("-o,--output", req->outputPath, "Output gait.json")->required();
+  app.add_option("--eta", req->params.eta, "eta of the model [1/s]")
+      ->check(finite())
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--beta", req->params.beta, "Weight of the ZMP-to-box-centre cost")
+      ->check(finite())
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--box", req->boxSize, "Moving-box size d~ along x, y and z [m]")
+      ->check(finite())
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--horizon", req->params.horizon, "Control horizon C [steps]")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--settle", req->params.settleDuration, "Time at rest after the plan [s]")
+      ->check(finite())
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  return [req]() {
+    try {
+      return runGait(*req);
+    } catch (const InputError& e) {
+      spdlog::error("{}", e.what());
+      return static_cast<int>(kBadInput);
+    }
+  };
+}
+
+const Register reg{
+    {"gait", "Generate the IS-MPC gait (CoM, ZMP, swing foot) for a footstep plan", setupGait, 40}};
+
+}  // namespace
+}  // namespace wos::cli

@@ -1,0 +1,254 @@
+#include "wos/gait/gait_generator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "wos/core/angles.hpp"
+
+namespace wos::gait {
+
+namespace {
+
+constexpr double kTimeEps = 1e-9;  // [s]
+
+qp::QpDims dimsFor(const GaitParams& p) {
+  const int c = p.horizon;
+  return {3 * c, 1, 3, GaitGenerator::kRowsPerStage * c, 2};
+}
+
+qp::QpSettings settingsFor(const GaitParams& p) {
+  qp::QpSettings s;
+  s.maxIterations = p.maxSolverIterations;
+  return s;
+}
+
+const GaitParams& checked(const GaitParams& p) {
+  const std::string err = p.validate();
+  if (!err.empty()) throw std::invalid_argument("GaitParams: " + err);
+  return p;
+}
+
+void checkPlan(const FootstepPlan& plan) {
+  const std::string err = plan.validate();
+  if (!err.empty()) throw std::invalid_argument("FootstepPlan: " + err);
+}
+
+SwingSample restAt(const Footstep& f) {
+  SwingSample s;
+  s.position = f.position;
+  s.theta = f.theta;
+  return s;
+}
+
+}  // namespace
+
+GaitGenerator::GaitGenerator(const FootstepPlan& plan, const GaitParams& params)
+    : params_(checked(params)),
+      vmax_(wos::gait::zmpVelocityLimit(params_)),
+      stability_(params_.eta, params_.delta, params_.horizon),
+      box_(2 * static_cast<std::size_t>(params_.planCapacity) + 8),
+      qp_(dimsFor(params_)),
+      solver_(dimsFor(params_), settingsFor(params_)),
+      sol_(dimsFor(params_)),
+      shifted_(static_cast<std::size_t>(kRowsPerStage * params_.horizon), qp::RowState::Inactive),
+      previous_(Eigen::VectorXd::Zero(3 * params_.horizon)) {
+  checkPlan(plan);
+  steps_.reserve(static_cast<std::size_t>(params_.planCapacity));
+  const int c = params_.horizon;
+  const double d2 = 1.0 / (params_.delta * params_.delta);
+
+  // Hessian: per axis, (1/delta^2) sum (z_i - z_{i-1})^2 + beta sum z_i^2, i.e. tridiagonal.
+  for (int a = 0; a < 3; ++a)
+    for (int i = 1; i <= c; ++i) {
+      qp_.setHessian(column(a, i), column(a, i), (i < c ? 2.0 : 1.0) * d2 + params_.beta);
+      if (i > 1) qp_.setHessian(column(a, i), column(a, i - 1), -d2);
+    }
+  // Stability rows (Eq. 14): one dense row per axis, supported on that axis' columns.
+  for (int a = 0; a < 3; ++a) {
+    for (int i = 1; i <= c; ++i) qp_.eqMatrix()(a, column(a, i)) = stability_.weights()(i);
+    qp_.setEqSupport(a, column(a, 1), column(a, c) + 1);
+  }
+  // ZMP velocity rows (Eq. 16) for i >= 2: |z_i - z_{i-1}| <= delta v_max (constant).
+  const double dv = params_.delta * vmax_;
+  for (int i = 2; i <= c; ++i)
+    for (int a = 0; a < 3; ++a)
+      qp_.setRow(kRowsPerStage * (i - 1) + a, column(a, i), 1.0, column(a, i - 1), -1.0, -dv, dv);
+
+  // Static equilibrium over the initial stance; the box rests there, then slides to f^2.
+  initialStance_ = {plan.footsteps[0], plan.footsteps[1]};
+  const BoxPose mid = boxPoseBetween(plan.footsteps[0], plan.footsteps[1]);
+  box_.reset(mid, 0.0);
+  box_.holdUntil(params_.initialHold);
+  firstStepTime_ = params_.initialHold;
+  if (plan.stepCount() > 0) {
+    firstStepTime_ += params_.initialShift;
+    box_.slideTo(boxPoseOf(plan.footsteps[1]), firstStepTime_);
+    appendPlan(plan, firstStepTime_);
+  }
+  state_.zmp = mid.center;
+  state_.com = mid.center + restOffset(params_.eta);
+  state_.comVel.setZero();
+}
+
+void GaitGenerator::appendPlan(const FootstepPlan& plan, double start) {
+  const std::size_t n = plan.stepCount();
+  if (n == 0) {
+    box_.slideTo(boxPoseBetween(plan.footsteps[0], plan.footsteps[1]),
+                 start + params_.initialShift);
+    return;
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const SwingTrajectory& phi = plan.steps[j];
+    const double ts = start + plan.startTime(j + 1);
+    const Footstep& support = plan.footsteps[j + 1];
+    steps_.push_back({phi, support, ts});
+    // Eqs. (17)-(18): at the support foot during single support, sliding to the next support
+    // foot during double support; after the last step, to the middle of the final stance.
+    box_.slideTo(boxPoseOf(support), ts);
+    box_.holdUntil(ts + phi.singleSupportDuration);
+    const bool last = j + 1 == n;
+    const BoxPose target =
+        last ? boxPoseBetween(support, plan.footsteps[j + 2]) : boxPoseOf(plan.footsteps[j + 2]);
+    double ds = phi.doubleSupportDuration;
+    if (last && ds <= 0.0) ds = params_.initialShift;
+    box_.slideTo(target, ts + phi.singleSupportDuration + ds);
+  }
+}
+
+void GaitGenerator::replacePlan(const FootstepPlan& plan, double startTime) {
+  checkPlan(plan);
+  if (startTime < time() - kTimeEps)
+    throw std::invalid_argument("GaitGenerator::replacePlan: start time in the past");
+  // Keep the steps that begin before startTime; forget those long finished.
+  auto firstReplaced = std::find_if(steps_.begin(), steps_.end(), [&](const TimedStep& s) {
+    return s.start >= startTime - kTimeEps;
+  });
+  steps_.erase(firstReplaced, steps_.end());
+  const double horizonOfPast = time() - 1.0;
+  std::size_t stale = 0;
+  while (stale + 1 < steps_.size() &&
+         steps_[stale].start + steps_[stale].swing.duration() < horizonOfPast)
+    ++stale;
+  steps_.erase(steps_.begin(), steps_.begin() + static_cast<long>(stale));
+  box_.truncate(startTime);
+  box_.forgetBefore(horizonOfPast);
+  appendPlan(plan, startTime);
+}
+
+const TimedStep* GaitGenerator::stepAt(double t) const {
+  const auto it = std::upper_bound(steps_.begin(), steps_.end(), t + kTimeEps,
+                                   [](double v, const TimedStep& s) { return v < s.start; });
+  if (it == steps_.begin()) return nullptr;
+  return &*(it - 1);
+}
+
+ContactSet GaitGenerator::contactsAt(double t) const {
+  ContactSet c;
+  const TimedStep* s = stepAt(t);
+  if (!s) {
+    c.feet = {initialStance_.support, initialStance_.swing};
+    c.count = 2;
+    return c;
+  }
+  c.feet[0] = s->support;
+  c.feet[1] = s->swing.to;
+  c.count = t - s->start < s->swing.singleSupportDuration - kTimeEps ? 1 : 2;
+  return c;
+}
+
+SwingSample GaitGenerator::swingAt(double t, Foot* foot, bool* singleSupport) const {
+  const TimedStep* s = stepAt(t);
+  if (!s) {
+    if (foot) *foot = initialStance_.swing.foot;
+    if (singleSupport) *singleSupport = false;
+    return restAt(initialStance_.swing);
+  }
+  if (foot) *foot = s->swing.from.foot;
+  const double local = t - s->start;
+  if (singleSupport) *singleSupport = local < s->swing.singleSupportDuration - kTimeEps;
+  return s->swing.at(std::max(0.0, local));
+}
+
+void GaitGenerator::buildQp() {
+  const int c = params_.horizon;
+  const double dt = params_.delta, tk = time();
+  const Vec3& z0 = state_.zmp;
+  const Vec3 half = 0.5 * params_.boxSize;
+  const double dv = dt * vmax_;
+  Eigen::VectorXd& g = qp_.gradient();
+  for (int i = 1; i <= c; ++i) {
+    const BoxPose m = box_.at(tk + i * dt);
+    const double cs = std::cos(m.yaw), sn = std::sin(m.yaw);
+    const int r = kRowsPerStage * (i - 1);
+    for (int a = 0; a < 3; ++a) g(column(a, i)) = -params_.beta * m.center(a);
+    // Eq. (19): -d~/2 <= R^T (p_z - p_mc) <= d~/2, R the yaw rotation of the box.
+    const double along = cs * m.center.x() + sn * m.center.y();
+    const double across = -sn * m.center.x() + cs * m.center.y();
+    qp_.setRow(r + 3, column(0, i), cs, column(1, i), sn, along - half.x(), along + half.x());
+    qp_.setRow(r + 4, column(0, i), -sn, column(1, i), cs, across - half.y(), across + half.y());
+    qp_.setRow(r + 5, column(2, i), 1.0, m.center.z() - half.z(), m.center.z() + half.z());
+  }
+  const double d2 = 1.0 / (dt * dt);
+  for (int a = 0; a < 3; ++a) {
+    g(column(a, 1)) -= d2 * z0(a);
+    // Eq. (16) for the first input: |z_1 - z_0| <= delta v_max.
+    qp_.setRow(a, column(a, 1), 1.0, z0(a) - dv, z0(a) + dv);
+  }
+  // Eqs. (14)-(15): the stability constraint with the anticipative tail from the plan.
+  const Vec3 pu = divergentComponent(state_, params_.eta);
+  const Vec3 tail = box_.tailIntegral(tk + c * dt, tk, params_.eta);
+  const Vec3 rest = restOffset(params_.eta);
+  for (int a = 0; a < 3; ++a) qp_.eqRhs()(a) = stability_.rhs(pu(a), tail(a), z0(a), rest(a));
+}
+
+const GaitSample& GaitGenerator::step() {
+  const int c = params_.horizon;
+  const double dt = params_.delta, tk = time();
+  buildQp();
+  // Warm start: the previous active set shifted by one stage (the last stage starts inactive).
+  const bool warm = k_ > 0;
+  if (warm) {
+    const std::size_t shift = kRowsPerStage, rows = shifted_.size();
+    for (std::size_t r = 0; r + shift < rows; ++r) shifted_[r] = sol_.active[r + shift];
+    for (std::size_t r = rows - shift; r < rows; ++r) shifted_[r] = qp::RowState::Inactive;
+    std::copy(shifted_.begin(), shifted_.end(), sol_.active.begin());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const qp::QpStatus status = solver_.solve(qp_, sol_, warm);
+  const auto t1 = std::chrono::steady_clock::now();
+
+  Vec3 u = Vec3::Zero();
+  if (status == qp::QpStatus::Optimal) {
+    for (int a = 0; a < 3; ++a) u(a) = (sol_.x(column(a, 1)) - state_.zmp(a)) / dt;
+    previous_ = sol_.x;
+    sincePrevious_ = 0;
+    havePrevious_ = true;
+  } else if (havePrevious_ && sincePrevious_ + 2 <= c) {
+    // Fallback: follow the last optimal prediction (it satisfied every constraint then).
+    ++sincePrevious_;
+    for (int a = 0; a < 3; ++a)
+      u(a) = std::clamp((previous_(column(a, sincePrevious_ + 1)) - state_.zmp(a)) / dt, -vmax_,
+                        vmax_);
+  }
+
+  sample_.t = tk;
+  sample_.com = state_.com;
+  sample_.comVel = state_.comVel;
+  sample_.comAcc = comAcceleration(state_, params_.eta);
+  sample_.zmp = state_.zmp;
+  sample_.zmpVel = u;
+  sample_.box = box_.at(tk);
+  sample_.swing = swingAt(tk, &sample_.swingFoot, &sample_.singleSupport);
+  sample_.qpStatus = status;
+  sample_.qpIterations = sol_.iterations;
+  sample_.qpActive = sol_.activeCount;
+  sample_.qpSolveTime = std::chrono::duration<double>(t1 - t0).count();
+
+  state_ = integrate(state_, u, params_.eta, dt);
+  ++k_;
+  return sample_;
+}
+
+}  // namespace wos::gait

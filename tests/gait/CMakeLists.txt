@@ -1,0 +1,3 @@
+wos_add_test(test_gait SOURCES test_prediction_model.cpp test_gait_generator.cpp DEPS wos::gait)
+wos_add_test(test_gait_qp SOURCES test_gait_qp.cpp DEPS wos::gait wos_test_alglib)
+wos_add_test(test_gait_alloc SOURCES test_gait_alloc.cpp DEPS wos::gait wos_test_alloc)
