@@ -1,0 +1,241 @@
+// `wos bench plan`: planning campaigns in the layout of the paper's Tables 1-4. One JSON line per
+// run (campaigns can be sharded across machines and merged), Markdown tables, progress on stderr.
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "command.hpp"
+#include "wos/core/error.hpp"
+#include "wos/planning/benchmark.hpp"
+#include "wos/planning/plan_io.hpp"
+#include "wos/planning/planner_factory.hpp"
+#include "wos/terrain/scenario.hpp"
+
+namespace {
+
+using namespace wos;
+using namespace wos::planning;
+
+struct BenchOptions {
+  std::vector<std::string> scenarios{"rod", "ditch", "corridor", "maze", "spacious"};
+  std::vector<std::string> criteria{"steps"};
+  std::vector<double> budgets{1.0};
+  int runs = 20;
+  int jobs = 1;
+  std::string output = "results.jsonl", table, shard = "0/1", planner = "rrt", params;
+  std::vector<std::string> sets, from;
+  double weight = 5.0;
+  std::uint64_t seed = 1, iterations = 0;
+};
+
+struct Job {
+  std::size_t scenario, criterion, budget;
+  int run;
+};
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+std::vector<BenchmarkRecord> readRecords(const std::vector<std::string>& files) {
+  std::vector<BenchmarkRecord> out;
+  for (const std::string& f : files) {
+    std::ifstream in(f);
+    if (!in) throw InputError(f, "--from", "cannot read the file");
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      if (line.empty()) continue;
+      try {
+        out.push_back(BenchmarkRecord::fromJson(nlohmann::json::parse(line)));
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(f, "line " + std::to_string(n), std::string("bad record: ") + e.what());
+      }
+    }
+  }
+  return out;
+}
+
+void writeTable(const std::string& path, const std::vector<BenchmarkRecord>& recs) {
+  std::ofstream t(path);
+  if (!t) throw InputError(path, "--table", "cannot write the file");
+  t << markdownTables(recs);
+}
+
+int runBench(const BenchOptions& o, const CLI::App& app) {
+  if (!o.from.empty()) {  // aggregate only
+    const auto recs = readRecords(o.from);
+    if (o.table.empty())
+      std::cout << markdownTables(recs);
+    else
+      writeTable(o.table, recs);
+    return cli::kOk;
+  }
+  int shardI = 0, shardN = 1;
+  if (std::sscanf(o.shard.c_str(), "%d/%d", &shardI, &shardN) != 2 || shardN < 1 || shardI < 0 ||
+      shardI >= shardN)
+    throw InputError("--shard", "shard", "expected i/n with 0 <= i < n", o.shard);
+  // Scenarios and one feasibility checker per (scenario, criterion), shared by the threads.
+  std::vector<std::string> names;
+  std::vector<PlanningProblem> problems;
+  for (const std::string& s : o.scenarios) {
+    const Scenario sc = loadScenario(resolveScenario(s));
+    names.push_back(sc.name);
+    problems.push_back(PlanningProblem::fromScenario(sc));
+  }
+  std::vector<std::string> sets = o.sets;
+  if (app.count("--weight")) sets.push_back(fmt::format("astar_weight={}", o.weight));
+  std::vector<PlannerParameters> params;
+  for (const std::string& c : o.criteria)
+    params.push_back(makeParameters(parseCriterion(c), o.params, sets));
+  std::map<std::pair<std::size_t, std::size_t>, std::shared_ptr<const FeasibilityChecker>> checkers;
+  for (std::size_t s = 0; s < problems.size(); ++s)
+    for (std::size_t c = 0; c < params.size(); ++c)
+      checkers[{s, c}] =
+          std::make_shared<FeasibilityChecker>(problems[s].map, params[c], problems[s].foot);
+
+  std::vector<Job> jobs;
+  std::size_t index = 0;
+  for (std::size_t c = 0; c < o.criteria.size(); ++c)
+    for (std::size_t s = 0; s < problems.size(); ++s)
+      for (std::size_t b = 0; b < o.budgets.size(); ++b)
+        for (int r = 0; r < o.runs; ++r, ++index)
+          if (static_cast<int>(index % static_cast<std::size_t>(shardN)) == shardI)
+            jobs.push_back({s, c, b, r});
+
+  std::ofstream out(o.output);
+  if (!out) throw InputError(o.output, "-o", "cannot write the output file");
+  std::vector<BenchmarkRecord> records(jobs.size());
+  std::vector<bool> doneJob(jobs.size(), false);
+  std::atomic<std::size_t> next{0}, done{0}, ok{0};
+  std::mutex io;
+  std::string failure;
+  const auto worker = [&]() {
+    while (true) {
+      const std::size_t k = next++;
+      if (k >= jobs.size()) return;
+      const Job& jb = jobs[k];
+      try {
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(jb.run);
+        auto planner = makePlanner(o.planner, params[jb.criterion], seed);
+        planner->setup(problems[jb.scenario], checkers.at({jb.scenario, jb.criterion}));
+        PlannerTerminationCondition ptc = timeBudget(o.budgets[jb.budget]);
+        if (o.iterations > 0) ptc = ptc || iterationBudget(o.iterations);
+        planner->solve(ptc);
+        const PlannerStatistics st = planner->statistics();
+        BenchmarkRecord r;
+        r.scenario = names[jb.scenario];
+        r.planner = planner->name();
+        r.criterion = o.criteria[jb.criterion];
+        r.budgetSeconds = o.budgets[jb.budget];
+        r.weight = o.planner == "astar" ? params[jb.criterion].astarWeight : 0.0;
+        r.seed = seed;
+        r.success = planner->bestPlan().has_value();
+        r.cost = r.success ? st.bestCost : 0.0;
+        r.iterations = st.iterations;
+        r.treeSize = st.treeSize;
+        r.planningSeconds = st.planningSeconds;
+        r.bytesPerVertex = st.memory.bytesPerVertex();
+        nlohmann::json line = r.toJson();
+        line["process_peak_rss_mb"] = peakRssMb();
+        std::lock_guard<std::mutex> lock(io);
+        out << line.dump() << "\n";
+        out.flush();
+        records[k] = r;
+        doneJob[k] = true;
+        ok += r.success;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(io);
+        if (failure.empty()) failure = e.what();
+      }
+      ++done;
+    }
+  };
+  const int nThreads = std::max(1, std::min<int>(o.jobs, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < nThreads; ++i) pool.emplace_back(worker);
+  while (done.load() < jobs.size()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const std::size_t d = done.load();
+    const int width = 30;
+    const int fill = jobs.empty() ? width : static_cast<int>(width * d / jobs.size());
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << fmt::format("\r[{}{}] {}/{} runs, {} successes, {:.0f} s", std::string(fill, '='),
+                             std::string(width - fill, ' '), d, jobs.size(), ok.load(), el)
+              << std::flush;
+  }
+  for (auto& t : pool) t.join();
+  std::cerr << "\n";
+  if (!failure.empty()) throw std::runtime_error("a benchmark run failed: " + failure);
+  std::vector<BenchmarkRecord> finished;
+  for (std::size_t k = 0; k < jobs.size(); ++k)
+    if (doneJob[k]) finished.push_back(records[k]);
+  if (!o.table.empty()) writeTable(o.table, finished);
+  std::cerr << fmt::format("{} runs, {} successes -> {}{}; peak RSS {:.0f} MB\n", jobs.size(),
+                           ok.load(), o.output, o.table.empty() ? "" : ", " + o.table, peakRssMb());
+  return cli::kOk;
+}
+
+std::function<int()> setup(CLI::App& app) {
+  app.description("Benchmarks (the paper's tables). `wos bench plan --help` for the planner's.");
+  app.require_subcommand(1);
+  CLI::App* plan = app.add_subcommand("plan", "Planning campaigns: Tables 1-4 of the paper");
+  plan->description(
+      "Runs the planner RUNS times (seeds SEED, SEED+1, ...) on every scenario x criterion x\n"
+      "budget, writes one JSON line per run to -o and Markdown tables (paper layout) to --table.\n"
+      "Split a campaign with --shard i/n on n machines, merge with --from a.jsonl b.jsonl.\n"
+      "Example: wos bench plan --criteria steps,height --budgets 1,5 --runs 20 --jobs 2 \\\n"
+      "           -o results.jsonl --table results.md");
+  auto o = std::make_shared<BenchOptions>();
+  plan->add_option("--scenarios", o->scenarios, "Scenario names or files")
+      ->delimiter(',')
+      ->capture_default_str();
+  plan->add_option("--criteria", o->criteria, "steps, height, clearance")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"steps", "height", "clearance"}))
+      ->capture_default_str();
+  plan->add_option("--budgets", o->budgets, "Time budgets [s]")
+      ->delimiter(',')
+      ->check(cli::finite() & CLI::PositiveNumber)
+      ->capture_default_str();
+  plan->add_option("--runs", o->runs, "Runs per cell")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  plan->add_option("--jobs", o->jobs, "Parallel threads")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  plan->add_option("-o,--output", o->output, "JSON lines output")->capture_default_str();
+  plan->add_option("--table", o->table, "Markdown tables output");
+  plan->add_option("--shard", o->shard, "Run only jobs i, i+n, i+2n, ... (i/n)")
+      ->capture_default_str();
+  plan->add_option("--planner", o->planner, "rrt or astar")
+      ->check(CLI::IsMember({"rrt", "astar"}))
+      ->capture_default_str();
+  plan->add_option("--weight", o->weight, "A* weight w")
+      ->check(cli::finite() & CLI::Range(1.0, 1e6));
+  plan->add_option("--seed", o->seed, "First seed")->capture_default_str();
+  plan->add_option("--iterations", o->iterations, "Also stop each run after N iterations");
+  plan->add_option("--params", o->params, "Planner parameters YAML")->check(CLI::ExistingFile);
+  plan->add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable)");
+  plan->add_option("--from", o->from, "Only aggregate these JSON-lines files into tables")
+      ->check(CLI::ExistingFile);
+  return [o, plan]() { return runBench(*o, *plan); };
+}
+
+const wos::cli::Register reg{
+    {"bench", "Benchmark campaigns (`wos bench plan`: Tables 1-4)", setup, 80}};
+
+}  // namespace

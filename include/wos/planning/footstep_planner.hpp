@@ -1,0 +1,146 @@
+#pragma once
+/// @file footstep_planner.hpp
+/// The off-line footstep planner of Sec. 3.2 (Algorithm 1, Procedures 1-4): an RRT*-like
+/// expansion of a tree of stances with the primitive catalogue U, ChooseParent and ReWire, and
+/// RetrieveBestPlan (Eq. 8). Problem, planner and termination are split as in OMPL:
+///   FootstepPlanner p(params); p.setup(problem); p.solve(timeBudget(5.0)); p.bestPlan();
+/// The same seed and iteration budget give the same tree and plan.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "wos/core/footstep_plan.hpp"
+#include "wos/planning/feasibility.hpp"
+#include "wos/planning/footstep_tree.hpp"
+#include "wos/planning/planner_parameters.hpp"
+#include "wos/planning/planning_problem.hpp"
+#include "wos/planning/termination.hpp"
+
+namespace wos::planning {
+
+/// Outcome of setup() or solve().
+enum class PlannerStatus {
+  ExactSolution,  ///< a plan reaching G exists
+  Timeout,        ///< stopped by the termination condition with no plan reaching G
+  Exhausted,      ///< (A*) every reachable state was expanded: G is unreachable
+  MemoryLimit,    ///< (A*) the node cap was reached with no plan
+  InvalidStart,   ///< the initial stance violates R1 or its feet are the same foot
+  InvalidGoal,    ///< the goal region lies off the map or has no positive radius
+  NotSetUp,       ///< solve() before a successful setup()
+};
+/// "exact_solution", "timeout", ...
+std::string toString(PlannerStatus s);
+
+/// Counters of one planner run.
+struct PlannerStatistics {
+  std::uint64_t iterations = 0;     ///< iterations of ExpandTree (A*: expansions)
+  std::size_t treeSize = 0;         ///< vertices in T (A*: nodes generated)
+  double planningSeconds = 0.0;     ///< wall time of solve() calls [s]
+  double precomputeSeconds = 0.0;   ///< wall time of the map precomputation [s]
+  std::uint64_t rejectedR1 = 0;     ///< candidates rejected by R1
+  std::uint64_t rejectedR2 = 0;     ///< candidates rejected by R2
+  std::uint64_t rejectedSwing = 0;  ///< candidates rejected by R3 (swing trajectory)
+  std::uint64_t rejectedBody = 0;   ///< candidates rejected by R3 (body volume B)
+  std::uint64_t added = 0;          ///< vertices added
+  std::uint64_t betterParents = 0;  ///< ChooseParent picked a vertex other than v^near
+  std::uint64_t rewires = 0;        ///< ReWire reconnections
+  std::uint64_t removed = 0;        ///< vertices removed by ReWire (infeasible children's subtrees)
+  std::size_t goalVertices = 0;     ///< |V_goal|
+  double bestCost = 0.0;            ///< c(v*) (inf without a plan)
+  TreeMemory memory;                ///< memory of T
+};
+
+/// The interface shared by the RRT* planner and the weighted A* baseline.
+class PlannerBase {
+ public:
+  virtual ~PlannerBase() = default;
+  /// Takes the problem; precomputes the map data unless `checker` (for the same map and
+  /// parameters) is given. Returns InvalidStart / InvalidGoal or ExactSolution / Timeout.
+  virtual PlannerStatus setup(const PlanningProblem& problem,
+                              std::shared_ptr<const FeasibilityChecker> checker = nullptr) = 0;
+  /// Plans until `ptc` says stop (or, for A*, the search ends).
+  virtual PlannerStatus solve(const PlannerTerminationCondition& ptc) = 0;
+  /// The best plan found so far (RetrieveBestPlan), if any.
+  virtual std::optional<FootstepPlan> bestPlan() const = 0;
+  /// Counters.
+  virtual PlannerStatistics statistics() const = 0;
+  /// "rrt" or "astar".
+  virtual std::string name() const = 0;
+  /// The message of the last status, for humans.
+  const std::string& message() const { return message_; }
+
+ protected:
+  /// Checks the start stance (R1 of both feet, alternation) and the goal; sets message_.
+  PlannerStatus checkProblem(const PlanningProblem& problem, const FeasibilityChecker& checker);
+  std::string message_;  ///< explanation of the last status
+};
+
+/// Algorithm 1: the RRT*-like footstep planner.
+class FootstepPlanner : public PlannerBase {
+ public:
+  /// Called after every iteration (tests validate the tree there).
+  using IterationCallback = std::function<void(const FootstepPlanner&)>;
+
+  /// A planner with the given parameters (validated) and RNG seed.
+  explicit FootstepPlanner(PlannerParameters params = {}, std::uint64_t seed = 1);
+
+  PlannerStatus setup(const PlanningProblem& problem,
+                      std::shared_ptr<const FeasibilityChecker> checker = nullptr) override;
+  /// ExpandTree (Procedure 1) until `ptc`; may be called again to continue (anytime).
+  PlannerStatus solve(const PlannerTerminationCondition& ptc) override;
+  std::optional<FootstepPlan> bestPlan() const override;
+  PlannerStatistics statistics() const override;
+  std::string name() const override { return "rrt"; }
+
+  /// One iteration of Procedure 1 (selection, candidate, ChooseParent, AddVertex, ReWire).
+  /// Returns the new vertex or kNoVertex if the expansion attempt was aborted.
+  VertexId iterate();
+  /// v* of Eq. (8): the vertex of V_goal with minimum cost; kNoVertex if V_goal is empty.
+  VertexId bestGoalVertex() const;
+  /// The plan along the branch from the root to v (S_f and S_phi).
+  FootstepPlan planTo(VertexId v) const;
+  /// The tree T.
+  const FootstepTree& tree() const { return tree_; }
+  /// The feasibility checks in use.
+  const FeasibilityChecker& checker() const { return *checker_; }
+  /// The parameters in use.
+  const PlannerParameters& parameters() const { return params_; }
+  /// Re-seeds the random number generator.
+  void setSeed(std::uint64_t seed) { rng_.seed(seed); }
+  /// Installs a callback run after every iteration.
+  void setIterationCallback(IterationCallback cb) { callback_ = std::move(cb); }
+  /// Checks the tree's invariants (FootstepTree::validate) and that every stored edge cost
+  /// equals l(parent, v); with `deep`, also that every edge's apex equals what Procedure 2 gives
+  /// now and every stance passes R2 and B. "" if sound.
+  std::string validate(bool deep = false) const;
+
+ private:
+  Vec2 samplePoint();
+  double uniform01() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
+  PlannerParameters params_;
+  std::mt19937_64 rng_;
+  PlanningProblem problem_;
+  std::shared_ptr<const FeasibilityChecker> checker_;
+  FootstepTree tree_;
+  mutable std::vector<VertexId> goalVertices_;  // V_goal (may hold dead ids until pruned)
+  mutable VertexId bestCache_ = kNoVertex;
+  mutable bool bestDirty_ = true;
+  PlannerStatistics stats_;
+  IterationCallback callback_;
+  bool ready_ = false;
+  // Scratch.
+  std::vector<VertexId> neighbours_;
+  struct Candidate {
+    double cost, edge;
+    VertexId v;
+  };
+  std::vector<Candidate> candidates_;
+};
+
+}  // namespace wos::planning

@@ -1,0 +1,110 @@
+#pragma once
+/// @file planner_parameters.hpp
+/// Every parameter of the off-line footstep planner (Sec. 3.2) and of the weighted A* baseline
+/// (Sec. 5) in one struct, with the paper's values (Sec. 3.2.4) as defaults. Loadable from YAML
+/// (docs/planner.md lists the keys) and overridable key by key (`wos plan --set key=value`).
+
+#include <string>
+#include <vector>
+
+#include "wos/planning/primitive_catalogue.hpp"
+
+namespace wos::planning {
+
+/// The optimality criteria of Sec. 3.2.2.
+enum class Criterion {
+  Steps,      ///< c_1: number of steps, edge cost l_1 = 1 (Eq. 5)
+  Height,     ///< c_2: cumulative height variation of the swing foot, l_2 (Eq. 6)
+  Clearance,  ///< c_3: cumulative inverse clearance of the landings, l_3 (Eq. 7)
+};
+
+/// "steps", "height" or "clearance".
+std::string toString(Criterion c);
+/// Parses "steps", "height" or "clearance"; throws InputError otherwise.
+Criterion parseCriterion(const std::string& s);
+
+/// Weights of the edge cost l = w1 l_1 + w2 l_2 + w3 l_3 (Sec. 3.2.2, "weighted combination").
+struct EdgeCostWeights {
+  double steps = 1.0;      ///< w1 on l_1 = 1 (Eq. 5) [1/step]
+  double height = 0.0;     ///< w2 on l_2 = |z_sup^b - z_swg^a| (Eq. 6) [1/m]
+  double clearance = 0.0;  ///< w3 on l_3 = 1 / sigma(f_sup^b) (Eq. 7) [m]
+  /// The weights that select one criterion alone.
+  static EdgeCostWeights of(Criterion c);
+};
+
+/// All planner parameters; SI units. Defaults: the paper's values (Sec. 3.2.4) unless noted.
+struct PlannerParameters {
+  PrimitiveCatalogue catalogue;  ///< U (Sec. 3.2.4)
+
+  // Selection and neighbours (Sec. 3.2.2-3.2.3).
+  double kMu = 1.0;     ///< k_mu of the vertex-to-point metric mu [m/rad]
+  double kGamma = 0.0;  ///< k_gamma of the footstep metric gamma (Eq. 4) [m/rad]
+  /// r_neigh [m]; not given in the paper. Default: the radius enclosing the whole R2-admissible
+  /// region (sqrt(dx+^2 + (ell+dy+)^2 + dz^2) = 0.431 m, rounded up), so every vertex that can be
+  /// a parent or a child of a new vertex is considered (no larger value can change the result).
+  double rNeigh = 0.44;
+  double goalBias = 0.0;  ///< probability of sampling p_rand in G (not in the paper: 0)
+
+  // Swing trajectory engine (Procedure 2).
+  double hMin = 0.02;  ///< h_min: first apex height tried [m]
+  double hMax = 0.24;  ///< h_max: last apex height tried [m]
+  double dh = 0.02;    ///< Delta h: apex height increment [m]
+  /// Largest travel of any point of the sole between two collision samples [cells] (not in the
+  /// paper; 1 cell: the check is then conservative, see docs/planner.md).
+  double swingSampleSpacing = 1.0;
+
+  // R2 kinematic admissibility (Eqs. 1-3).
+  double dxMinus = 0.08;  ///< Delta_x^- [m]
+  double dxPlus = 0.24;   ///< Delta_x^+ [m]
+  double dyMinus = 0.07;  ///< Delta_y^- [m]
+  double dyPlus = 0.07;   ///< Delta_y^+ [m]
+  double dzMinus = 0.16;  ///< Delta_z^- [m]
+  double dzPlus = 0.16;   ///< Delta_z^+ [m]
+  /// Delta_theta^- [rad]. The paper lists 0.3, which contradicts its own catalogue's 0.4 rad
+  /// primitives ("all elements of U ... satisfy (1)-(3)"); 0.4 is the smallest consistent value.
+  double dthetaMinus = 0.4;
+  double dthetaPlus = 0.4;  ///< Delta_theta^+ [rad] (paper: 0.3, see dthetaMinus)
+  double ell = 0.25;        ///< ell: nominal lateral distance between the feet (Eq. 1) [m]
+
+  // R3 body volume B.
+  double zB = 0.3;  ///< z_b: height of B's base above the stance midpoint [m]
+  double hB = 1.2;  ///< h_b: height of B (irrelevant in a world of stairs, kept for the record) [m]
+  double rB = 0.25;  ///< r_b: radius of B [m]
+
+  // R1.
+  double footprintMargin = 0.0;   ///< enlargement of the sole on every side for R1 and R3 [m]
+  double heightTolerance = 1e-4;  ///< two cells are "at the same height" within this [m]
+
+  // Cost.
+  EdgeCostWeights weights;     ///< edge cost weights (default: steps)
+  double minClearance = 0.01;  ///< sigma is clamped to at least this in l_3 [m]
+
+  // Timing written into the plan (Sec. 3.3 defaults).
+  double singleSupportDuration = 0.6;  ///< T_ss [s]
+  double doubleSupportDuration = 0.4;  ///< T_ds [s]
+
+  // Weighted A* (Sec. 5).
+  double astarWeight = 5.0;        ///< w of the heuristic (Table 4: 5)
+  double astarPositionBin = 0.02;  ///< state discretisation for duplicate detection [m]
+  double astarYawBin = 0.05;       ///< state discretisation for duplicate detection [rad]
+  double astarMaxNodes = 2e7;  ///< memory cap: the search stops after generating this many nodes
+
+  /// Sets the criterion's weights.
+  void setCriterion(Criterion c) { weights = EdgeCostWeights::of(c); }
+  /// Checks ranges; throws InputError naming `source` and the key.
+  void validate(const std::string& source = "parameters") const;
+  /// Sets one parameter by its YAML key from text ("k_mu", "0.5"); throws InputError.
+  void set(const std::string& key, const std::string& value, const std::string& source = "--set");
+  /// Every scalar key with its current value, in a fixed order (for JSON output and docs).
+  std::vector<std::pair<std::string, double>> scalars() const;
+};
+
+/// Reads parameters from YAML text: a mapping of the keys of PlannerParameters::scalars() plus
+/// `catalogue: {forward: [...], lateral: [...], yaw: [...]}`; an unknown key is an error. Keys
+/// absent keep the values of `base`.
+PlannerParameters parsePlannerParameters(const std::string& yamlText, const std::string& source,
+                                         PlannerParameters base = {});
+/// Reads parameters from a YAML file (see parsePlannerParameters).
+PlannerParameters loadPlannerParameters(const std::string& path, PlannerParameters base = {});
+
+}  // namespace wos::planning

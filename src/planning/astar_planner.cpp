@@ -1,0 +1,218 @@
+#include "wos/planning/astar_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "wos/core/angles.hpp"
+
+namespace wos::planning {
+namespace {
+
+// Heap order: smallest f first; ties broken by smallest h, then first pushed.
+bool worse(const auto& a, const auto& b) {
+  if (a.f != b.f) return a.f > b.f;
+  if (a.h != b.h) return a.h > b.h;
+  return a.order > b.order;
+}
+
+}  // namespace
+
+std::size_t AStarFootstepPlanner::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (std::int32_t q : k.q) {
+    h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(q)) + 0x9E3779B97F4A7C15ull +
+         (h << 6) + (h >> 2);
+    h *= 0xBF58476D1CE4E5B9ull;
+  }
+  return static_cast<std::size_t>(h ^ (h >> 31));
+}
+
+AStarFootstepPlanner::AStarFootstepPlanner(PlannerParameters params) : params_(std::move(params)) {
+  params_.validate();
+}
+
+AStarFootstepPlanner::Key AStarFootstepPlanner::keyOf(const Footstep& swing,
+                                                      const Footstep& support) const {
+  const auto qp = [&](double v) {
+    return static_cast<std::int32_t>(std::floor(v / params_.astarPositionBin));
+  };
+  const auto qa = [&](double a) {
+    return static_cast<std::int32_t>(std::floor((wrapAngle(a) + kPi) / params_.astarYawBin));
+  };
+  return {{qp(swing.position.x()), qp(swing.position.y()), qa(swing.theta),
+           qp(support.position.x()), qp(support.position.y()), qa(support.theta)}};
+}
+
+double AStarFootstepPlanner::heuristic(const Footstep& support) const {
+  const double d =
+      std::max(0.0, (support.xy() - problem_.goal.center).norm() - problem_.goal.radius);
+  return d / params_.catalogue.longestPrimitive() * stepCostLowerBound_;
+}
+
+void AStarFootstepPlanner::push(std::int32_t n) {
+  const Node& x = nodes_[static_cast<std::size_t>(n)];
+  const double h = heuristic(x.support);
+  open_.push_back({x.g + params_.astarWeight * h, h, pushes_++, n});
+  std::push_heap(open_.begin(), open_.end(),
+                 [](const auto& a, const auto& b) { return worse(a, b); });
+}
+
+PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
+                                          std::shared_ptr<const FeasibilityChecker> checker) {
+  ready_ = false;
+  problem_ = problem;
+  checker_ = checker ? std::move(checker)
+                     : std::make_shared<FeasibilityChecker>(problem.map, params_, problem.foot);
+  stats_ = {};
+  stats_.precomputeSeconds = checker_->precomputeSeconds();
+  nodes_.clear();
+  index_.clear();
+  open_.clear();
+  goal_ = -1;
+  const PlannerStatus st = checkProblem(problem, *checker_);
+  if (st != PlannerStatus::Timeout) return st;
+  // The cheapest possible step: l_1 always, l_3 at least 1 / (largest clearance) (Eq. 7).
+  double maxClearance = params_.minClearance;
+  const ElevationMap& m = *problem.map;
+  for (int iy = 0; iy < m.cellsY(); ++iy)
+    for (int ix = 0; ix < m.cellsX(); ++ix)
+      maxClearance = std::max(maxClearance, checker_->clearance(m.center({ix, iy})));
+  stepCostLowerBound_ = params_.weights.steps + params_.weights.clearance / maxClearance;
+  rootSwing_ = problem.start.swing;
+  nodes_.push_back({problem.start.support, 0.0, 0.0f, -1, false});
+  index_.emplace(keyOf(problem.start.swing, problem.start.support), 0);
+  push(0);
+  ready_ = true;
+  return PlannerStatus::Timeout;
+}
+
+PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc) {
+  if (!ready_) return PlannerStatus::NotSetUp;
+  const auto t0 = std::chrono::steady_clock::now();
+  const FeasibilityChecker& ck = *checker_;
+  PlannerProgress progress;
+  progress.bestCostFn = [this]() {
+    return goal_ >= 0 ? nodes_[static_cast<std::size_t>(goal_)].g
+                      : std::numeric_limits<double>::infinity();
+  };
+  const std::uint64_t start = stats_.iterations;
+  const auto cmp = [](const auto& a, const auto& b) { return worse(a, b); };
+  PlannerStatus status = PlannerStatus::Timeout;
+  while (goal_ < 0) {
+    progress.iterations = stats_.iterations - start;
+    progress.elapsedSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (ptc(progress)) break;
+    if (open_.empty()) {
+      status = PlannerStatus::Exhausted;
+      break;
+    }
+    if (static_cast<double>(nodes_.size()) >= params_.astarMaxNodes) {
+      status = PlannerStatus::MemoryLimit;
+      break;
+    }
+    std::pop_heap(open_.begin(), open_.end(), cmp);
+    const OpenEntry e = open_.back();
+    open_.pop_back();
+    Node& cur = nodes_[static_cast<std::size_t>(e.node)];
+    if (cur.closed || e.f > cur.g + params_.astarWeight * e.h + 1e-12) continue;  // stale entry
+    cur.closed = true;
+    ++stats_.iterations;
+    if (problem_.goal.contains(cur.support.xy())) {
+      goal_ = e.node;
+      break;
+    }
+    const Footstep sup = cur.support;
+    const Footstep swg = swingOf(e.node);
+    const double g = cur.g;
+    for (const Primitive& u : params_.catalogue.forSupport(sup.foot)) {
+      Footstep cand = PrimitiveCatalogue::apply(sup, u);
+      const auto z = ck.footstepHeight(cand.xy(), cand.theta);
+      if (!z) {
+        ++stats_.rejectedR1;
+        continue;
+      }
+      cand.position.z() = *z;
+      if (!ck.kinematicallyAdmissible(cand, sup)) {
+        ++stats_.rejectedR2;
+        continue;
+      }
+      const double g2 = g + ck.edgeCost(swg, cand);
+      const Key key = keyOf(sup, cand);
+      const auto it = index_.find(key);
+      if (it != index_.end()) {
+        const Node& old = nodes_[static_cast<std::size_t>(it->second)];
+        if (old.closed || old.g <= g2) continue;  // no re-expansion (weighted A*)
+      }
+      const auto h = ck.swingApex(swg, cand);
+      if (!h) {
+        ++stats_.rejectedSwing;
+        continue;
+      }
+      if (!ck.bodyCollisionFree(sup, cand)) {
+        ++stats_.rejectedBody;
+        continue;
+      }
+      if (it != index_.end()) {
+        Node& old = nodes_[static_cast<std::size_t>(it->second)];
+        old.support = cand;
+        old.g = g2;
+        old.apex = static_cast<float>(*h);
+        old.parent = e.node;
+        push(it->second);
+      } else {
+        const auto id = static_cast<std::int32_t>(nodes_.size());
+        nodes_.push_back({cand, g2, static_cast<float>(*h), e.node, false});
+        index_.emplace(key, id);
+        push(id);
+        ++stats_.added;
+      }
+    }
+  }
+  stats_.planningSeconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (goal_ >= 0) {
+    message_.clear();
+    return PlannerStatus::ExactSolution;
+  }
+  if (status == PlannerStatus::Exhausted)
+    message_ = "the goal region is unreachable: every reachable stance was expanded";
+  else if (status == PlannerStatus::MemoryLimit)
+    message_ = "node cap astar_max_nodes reached without a plan";
+  else
+    message_ = "no footstep reached the goal region within the budget";
+  return status;
+}
+
+std::optional<FootstepPlan> AStarFootstepPlanner::bestPlan() const {
+  if (goal_ < 0) return std::nullopt;
+  std::vector<std::int32_t> branch;
+  for (std::int32_t n = goal_; n >= 0; n = nodes_[static_cast<std::size_t>(n)].parent)
+    branch.push_back(n);
+  std::reverse(branch.begin(), branch.end());
+  FootstepPlan plan;
+  plan.footsteps.push_back(rootSwing_);
+  for (std::int32_t n : branch)
+    plan.footsteps.push_back(nodes_[static_cast<std::size_t>(n)].support);
+  for (std::size_t i = 1; i < branch.size(); ++i) {
+    const Node& x = nodes_[static_cast<std::size_t>(branch[i])];
+    plan.steps.push_back(checker_->trajectory(swingOf(branch[i - 1]), x.support, x.apex));
+  }
+  return plan;
+}
+
+PlannerStatistics AStarFootstepPlanner::statistics() const {
+  PlannerStatistics s = stats_;
+  s.treeSize = nodes_.size();
+  s.goalVertices = goal_ >= 0 ? 1 : 0;
+  s.bestCost = goal_ >= 0 ? nodes_[static_cast<std::size_t>(goal_)].g
+                          : std::numeric_limits<double>::infinity();
+  s.memory.vertexBytes = nodes_.capacity() * sizeof(Node) + open_.capacity() * sizeof(OpenEntry) +
+                         index_.size() * (sizeof(Key) + sizeof(std::int32_t) + 2 * sizeof(void*));
+  s.memory.aliveVertices = nodes_.size();
+  return s;
+}
+
+}  // namespace wos::planning

@@ -1,0 +1,208 @@
+#include "wos/planning/feasibility.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "wos/core/angles.hpp"
+#include "wos/terrain/clearance_map.hpp"
+
+namespace wos::planning {
+namespace {
+
+constexpr float kInfF = std::numeric_limits<float>::infinity();
+constexpr double kSqrt2 = 1.4142135623730951;
+// Slack on "strictly above the ground" comparisons of the swing check [m].
+constexpr double kSwingEps = 1e-6;
+// Slack on the R2 limits (primitives sit exactly on them) [m or rad].
+constexpr double kLimitEps = 1e-9;
+
+// Square max-filter of half-width k cells; unknown (NaN) cells and the outside count as +inf.
+std::vector<float> squareMax(const std::vector<float>& z, int nx, int ny, int k) {
+  std::vector<float> tmp(z.size()), out(z.size());
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      float m = (ix - k < 0 || ix + k >= nx) ? kInfF : -kInfF;
+      for (int j = std::max(0, ix - k); j <= std::min(nx - 1, ix + k) && m < kInfF; ++j) {
+        const float v = z[j + nx * iy];
+        m = std::isnan(v) ? kInfF : std::max(m, v);
+      }
+      tmp[ix + nx * iy] = m;
+    }
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      float m = (iy - k < 0 || iy + k >= ny) ? kInfF : -kInfF;
+      for (int j = std::max(0, iy - k); j <= std::min(ny - 1, iy + k) && m < kInfF; ++j)
+        m = std::max(m, tmp[ix + nx * j]);
+      out[ix + nx * iy] = m;
+    }
+  return out;
+}
+
+std::vector<float> flatten(const Eigen::MatrixXf& m) {
+  return std::vector<float>(m.data(), m.data() + m.size());  // column-major: ix + nx * iy
+}
+
+}  // namespace
+
+FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
+                                       const PlannerParameters& params, const FootGeometry& foot)
+    : map_(std::move(map)), params_(params), foot_(foot) {
+  const auto t0 = std::chrono::steady_clock::now();
+  res_ = map_->resolution();
+  origin_ = map_->origin();
+  nx_ = map_->cellsX();
+  ny_ = map_->cellsY();
+  z_ = flatten(map_->elevationLayer());
+  flatDistance_ = flatten(computeClearance(*map_, params_.heightTolerance));
+  clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
+  footLength_ = foot_.length + 2 * params_.footprintMargin;
+  footWidth_ = foot_.width + 2 * params_.footprintMargin;
+  footCircumradius_ = 0.5 * std::hypot(footLength_, footWidth_);
+  // A swing sample's rectangle grows by at most res/2 per side, its circumradius by res/sqrt(2).
+  footHalf_ = static_cast<int>(std::ceil((footCircumradius_ + res_) / res_)) + 1;
+  bodyHalf_ = static_cast<int>(std::ceil(params_.rB / res_)) + 1;
+  maxFoot_ = squareMax(z_, nx_, ny_, footHalf_);
+  maxBody_ = squareMax(z_, nx_, ny_, bodyHalf_);
+  precomputeSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+OrientedRect FeasibilityChecker::footprint(const Vec2& xy, double yaw, double extra) const {
+  return {xy, yaw, footLength_ + 2 * extra, footWidth_ + 2 * extra};
+}
+
+std::optional<double> FeasibilityChecker::footstepHeight(const Vec2& xy, double yaw) const {
+  const CellIndex c0 = map_->index(xy);
+  const float z0 = cellZ(c0.ix, c0.iy);
+  if (!ElevationMap::isGround(z0)) return std::nullopt;
+  const double flat = gridAt(flatDistance_, c0.ix, c0.iy, 0.0f);
+  // Every overlapped cell's centre lies within R + res/sqrt2 of xy, hence within R + res sqrt2 of
+  // c0's centre: if the nearest differing cell is farther, all overlapped cells are at z0.
+  if (flat > footCircumradius_ + res_ * kSqrt2 + 1e-4) return z0;
+  // A differing cell whose centre lies inside the inscribed disc overlaps the footprint.
+  if (flat + res_ / kSqrt2 < 0.5 * footWidth_ - 1e-4) return std::nullopt;
+  const double tol = params_.heightTolerance;
+  const bool ok = map_->forEachCellIn(footprint(xy, yaw), [&](const CellIndex& c) {
+    const float z = cellZ(c.ix, c.iy);
+    return ElevationMap::isGround(z) && std::abs(z - z0) <= tol;
+  });
+  if (!ok) return std::nullopt;
+  return z0;
+}
+
+bool FeasibilityChecker::kinematicallyAdmissible(const Footstep& next,
+                                                 const Footstep& previous) const {
+  const PlannerParameters& p = params_;
+  if (next.foot == previous.foot) return false;  // identities alternate
+  const double c = std::cos(previous.theta), s = std::sin(previous.theta);
+  const Vec2 d = next.xy() - previous.xy();
+  const double lx = c * d.x() + s * d.y();
+  // Eq. (1): R^T (p^j - p^(j-1)) +- (0, ell); + when f^j is the right foot (it lies to the right).
+  const double ly = -s * d.x() + c * d.y() + (next.foot == Foot::Right ? p.ell : -p.ell);
+  if (lx < -p.dxMinus - kLimitEps || lx > p.dxPlus + kLimitEps) return false;
+  if (ly < -p.dyMinus - kLimitEps || ly > p.dyPlus + kLimitEps) return false;
+  const double dz = next.position.z() - previous.position.z();  // Eq. (2)
+  if (dz < -p.dzMinus - kLimitEps || dz > p.dzPlus + kLimitEps) return false;
+  const double dth = angleDiff(next.theta, previous.theta);  // Eq. (3)
+  return dth >= -p.dthetaMinus - kLimitEps && dth <= p.dthetaPlus + kLimitEps;
+}
+
+double FeasibilityChecker::maxHeightIn(const OrientedRect& r, double stopAbove) const {
+  double best = -std::numeric_limits<double>::infinity();
+  map_->forEachCellIn(r, [&](const CellIndex& c) {
+    const float z = cellZ(c.ix, c.iy);
+    if (std::isnan(z)) {
+      best = std::numeric_limits<double>::infinity();
+      return false;
+    }
+    best = std::max(best, static_cast<double>(z));
+    return best <= stopAbove;
+  });
+  return best;
+}
+
+std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
+                                                    const Footstep& to) const {
+  const PlannerParameters& p = params_;
+  const Vec2 a = from.xy();
+  const Vec2 dxy = to.xy() - a;
+  const double dth = angleDiff(to.theta, from.theta);
+  const double za = from.position.z(), dz = to.position.z() - za;
+  // Largest distance travelled by any point of the (enlarged) sole over the whole swing.
+  const double travel = dxy.norm() + footCircumradius_ * std::abs(dth);
+  // Intervals of equal tau; ds/dtau <= 15/8, so no point travels more than `spacing` per interval.
+  const int n =
+      std::max(2, static_cast<int>(std::ceil(1.875 * travel / (p.swingSampleSpacing * res_))));
+  const int kMax = static_cast<int>(std::floor((p.hMax - p.hMin) / p.dh + 1e-9));
+  if (kMax < 0) return std::nullopt;
+  const double hTop = p.hMin + kMax * p.dh;
+  double hReq = p.hMin;  // the trajectory must use an apex of at least this
+  double s0 = 0.0, b0 = 0.0, base0 = za;
+  for (int k = 0; k < n; ++k) {
+    const double tau = static_cast<double>(k + 1) / n, u = 1.0 - tau;
+    const double s1 = quinticScaling(tau).s;
+    const double b1 = 64.0 * tau * tau * tau * u * u * u;  // bump of SwingTrajectory
+    const double base1 = za + s1 * dz;
+    // z(tau) = base + h b is unimodal in tau, so its minimum over the interval is at an end.
+    const double zTop = std::min(base0 + hTop * b0, base1 + hTop * b1);
+    const double zCur = std::min(base0 + hReq * b0, base1 + hReq * b1);
+    const double sm = 0.5 * (s0 + s1);
+    const Vec2 c = a + sm * dxy;
+    const CellIndex ci = map_->index(c);
+    if (gridAt(maxFoot_, ci.ix, ci.iy, kInfF) > zCur + kSwingEps) {
+      // The rectangle at mid-interval grown by half the interval's travel holds the swept sole.
+      const double grow = 0.5 * travel * (s1 - s0);
+      const double h = maxHeightIn(footprint(c, from.theta + sm * dth, grow), zTop + kSwingEps);
+      if (h > zTop + kSwingEps) return std::nullopt;
+      if (h > zCur + kSwingEps) {
+        if (b0 > 0) hReq = std::max(hReq, (h - kSwingEps - base0) / b0);
+        if (b1 > 0) hReq = std::max(hReq, (h - kSwingEps - base1) / b1);
+      }
+    }
+    s0 = s1;
+    b0 = b1;
+    base0 = base1;
+  }
+  const int i = hReq <= p.hMin ? 0 : static_cast<int>(std::ceil((hReq - p.hMin) / p.dh - 1e-9));
+  if (i > kMax) return std::nullopt;
+  return p.hMin + i * p.dh;
+}
+
+bool FeasibilityChecker::bodyCollisionFree(const Footstep& a, const Footstep& b) const {
+  const Vec2 m = 0.5 * (a.xy() + b.xy());
+  const double top = 0.5 * (a.position.z() + b.position.z()) + params_.zB;
+  const CellIndex c0 = map_->index(m);
+  if (gridAt(maxBody_, c0.ix, c0.iy, kInfF) < top) return true;
+  return map_->forEachCellInDisc(m, params_.rB, [&](const CellIndex& c) {
+    return cellZ(c.ix, c.iy) < top;  // NaN (unknown) fails
+  });
+}
+
+SwingTrajectory FeasibilityChecker::trajectory(const Footstep& from, const Footstep& to,
+                                               double h) const {
+  SwingTrajectory t;
+  t.from = from;
+  t.to = to;
+  t.apexHeight = h;
+  t.singleSupportDuration = params_.singleSupportDuration;
+  t.doubleSupportDuration = params_.doubleSupportDuration;
+  return t;
+}
+
+double FeasibilityChecker::clearance(const Vec2& p) const {
+  const CellIndex c = map_->index(p);
+  return gridAt(clearance_, c.ix, c.iy, 0.0f);
+}
+
+double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& landing) const {
+  const EdgeCostWeights& w = params_.weights;
+  double l = w.steps;  // Eq. (5)
+  if (w.height != 0)
+    l += w.height * std::abs(landing.position.z() - swingFrom.position.z());  // Eq. (6)
+  if (w.clearance != 0)
+    l += w.clearance / std::max(clearance(landing.xy()), params_.minClearance);  // Eq. (7)
+  return l;
+}
+
+}  // namespace wos::planning

@@ -1,0 +1,193 @@
+#include "wos/planning/planner_parameters.hpp"
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "wos/core/error.hpp"
+#include "wos/core/yaml_reader.hpp"
+
+namespace wos::planning {
+namespace {
+
+// The table of scalar keys: name and member accessor.
+struct Key {
+  const char* name;
+  std::function<double&(PlannerParameters&)> ref;
+};
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = {
+      {"k_mu", [](PlannerParameters& p) -> double& { return p.kMu; }},
+      {"k_gamma", [](PlannerParameters& p) -> double& { return p.kGamma; }},
+      {"r_neigh", [](PlannerParameters& p) -> double& { return p.rNeigh; }},
+      {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }},
+      {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
+      {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
+      {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
+      {"swing_sample_spacing",
+       [](PlannerParameters& p) -> double& { return p.swingSampleSpacing; }},
+      {"dx_minus", [](PlannerParameters& p) -> double& { return p.dxMinus; }},
+      {"dx_plus", [](PlannerParameters& p) -> double& { return p.dxPlus; }},
+      {"dy_minus", [](PlannerParameters& p) -> double& { return p.dyMinus; }},
+      {"dy_plus", [](PlannerParameters& p) -> double& { return p.dyPlus; }},
+      {"dz_minus", [](PlannerParameters& p) -> double& { return p.dzMinus; }},
+      {"dz_plus", [](PlannerParameters& p) -> double& { return p.dzPlus; }},
+      {"dtheta_minus", [](PlannerParameters& p) -> double& { return p.dthetaMinus; }},
+      {"dtheta_plus", [](PlannerParameters& p) -> double& { return p.dthetaPlus; }},
+      {"ell", [](PlannerParameters& p) -> double& { return p.ell; }},
+      {"z_b", [](PlannerParameters& p) -> double& { return p.zB; }},
+      {"h_b", [](PlannerParameters& p) -> double& { return p.hB; }},
+      {"r_b", [](PlannerParameters& p) -> double& { return p.rB; }},
+      {"footprint_margin", [](PlannerParameters& p) -> double& { return p.footprintMargin; }},
+      {"height_tolerance", [](PlannerParameters& p) -> double& { return p.heightTolerance; }},
+      {"weight_steps", [](PlannerParameters& p) -> double& { return p.weights.steps; }},
+      {"weight_height", [](PlannerParameters& p) -> double& { return p.weights.height; }},
+      {"weight_clearance", [](PlannerParameters& p) -> double& { return p.weights.clearance; }},
+      {"min_clearance", [](PlannerParameters& p) -> double& { return p.minClearance; }},
+      {"t_ss", [](PlannerParameters& p) -> double& { return p.singleSupportDuration; }},
+      {"t_ds", [](PlannerParameters& p) -> double& { return p.doubleSupportDuration; }},
+      {"astar_weight", [](PlannerParameters& p) -> double& { return p.astarWeight; }},
+      {"astar_position_bin", [](PlannerParameters& p) -> double& { return p.astarPositionBin; }},
+      {"astar_yaw_bin", [](PlannerParameters& p) -> double& { return p.astarYawBin; }},
+      {"astar_max_nodes", [](PlannerParameters& p) -> double& { return p.astarMaxNodes; }},
+  };
+  return k;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string toString(Criterion c) {
+  switch (c) {
+    case Criterion::Steps:
+      return "steps";
+    case Criterion::Height:
+      return "height";
+    case Criterion::Clearance:
+      return "clearance";
+  }
+  return "steps";
+}
+
+Criterion parseCriterion(const std::string& s) {
+  if (s == "steps") return Criterion::Steps;
+  if (s == "height") return Criterion::Height;
+  if (s == "clearance") return Criterion::Clearance;
+  throw InputError("", "criterion", "must be steps, height or clearance", s);
+}
+
+EdgeCostWeights EdgeCostWeights::of(Criterion c) {
+  switch (c) {
+    case Criterion::Steps:
+      return {1.0, 0.0, 0.0};
+    case Criterion::Height:
+      return {0.0, 1.0, 0.0};
+    case Criterion::Clearance:
+      return {0.0, 0.0, 1.0};
+  }
+  return {};
+}
+
+void PlannerParameters::validate(const std::string& source) const {
+  const auto need = [&](bool ok, const char* key, const char* problem, double v) {
+    if (!ok) throw InputError(source, key, problem, num(v));
+  };
+  const auto positive = [&](double v, const char* key) { need(v > 0, key, "must be > 0", v); };
+  const auto nonNegative = [&](double v, const char* key) { need(v >= 0, key, "must be >= 0", v); };
+  for (const auto& [name, value] : scalars())
+    if (!std::isfinite(value)) throw InputError(source, name, "must be finite", num(value));
+  positive(kMu, "k_mu");
+  nonNegative(kGamma, "k_gamma");
+  positive(rNeigh, "r_neigh");
+  need(goalBias >= 0 && goalBias <= 1, "goal_bias", "must lie in [0, 1]", goalBias);
+  nonNegative(hMin, "h_min");
+  need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
+  positive(dh, "dh");
+  need(swingSampleSpacing > 0 && swingSampleSpacing <= 1, "swing_sample_spacing",
+       "must lie in (0, 1] cells", swingSampleSpacing);
+  for (auto [v, k] : {std::pair{dxMinus, "dx_minus"},
+                      {dxPlus, "dx_plus"},
+                      {dyMinus, "dy_minus"},
+                      {dyPlus, "dy_plus"},
+                      {dzMinus, "dz_minus"},
+                      {dzPlus, "dz_plus"},
+                      {dthetaMinus, "dtheta_minus"},
+                      {dthetaPlus, "dtheta_plus"}})
+    nonNegative(v, k);
+  nonNegative(ell, "ell");
+  nonNegative(zB, "z_b");
+  positive(hB, "h_b");
+  positive(rB, "r_b");
+  nonNegative(footprintMargin, "footprint_margin");
+  positive(heightTolerance, "height_tolerance");
+  nonNegative(weights.steps, "weight_steps");
+  nonNegative(weights.height, "weight_height");
+  nonNegative(weights.clearance, "weight_clearance");
+  need(weights.steps + weights.height + weights.clearance > 0, "weight_steps",
+       "at least one cost weight must be > 0", weights.steps);
+  positive(minClearance, "min_clearance");
+  positive(singleSupportDuration, "t_ss");
+  nonNegative(doubleSupportDuration, "t_ds");
+  need(astarWeight >= 1, "astar_weight", "must be >= 1", astarWeight);
+  positive(astarPositionBin, "astar_position_bin");
+  positive(astarYawBin, "astar_yaw_bin");
+  need(astarMaxNodes >= 1, "astar_max_nodes", "must be >= 1", astarMaxNodes);
+  if (catalogue.forSupport(Foot::Right).empty())
+    throw InputError(source, "catalogue", "must hold at least one primitive");
+}
+
+void PlannerParameters::set(const std::string& key, const std::string& value,
+                            const std::string& source) {
+  for (const Key& k : keys()) {
+    if (key != k.name) continue;
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      throw InputError(source, key, "not a number", value);
+    }
+    if (used != value.size()) throw InputError(source, key, "not a number", value);
+    if (!std::isfinite(v)) throw InputError(source, key, "must be finite", value);
+    k.ref(*this) = v;
+    return;
+  }
+  throw InputError(source, key, "unknown planner parameter (see docs/planner.md)");
+}
+
+std::vector<std::pair<std::string, double>> PlannerParameters::scalars() const {
+  std::vector<std::pair<std::string, double>> out;
+  PlannerParameters copy = *this;
+  for (const Key& k : keys()) out.emplace_back(k.name, k.ref(copy));
+  return out;
+}
+
+PlannerParameters parsePlannerParameters(const std::string& yamlText, const std::string& source,
+                                         PlannerParameters base) {
+  const YAML::Node root = parseYaml(yamlText, source);
+  YamlMap m(root, source, "");
+  for (const Key& k : keys())
+    if (m.has(k.name)) k.ref(base) = m.number(k.name);
+  if (m.has("catalogue")) {
+    YamlMap c = m.map("catalogue");
+    base.catalogue =
+        PrimitiveCatalogue(c.numberList("forward"), c.numberList("lateral"), c.numberList("yaw"));
+    c.finish();
+  }
+  m.finish();
+  base.validate(source);
+  return base;
+}
+
+PlannerParameters loadPlannerParameters(const std::string& path, PlannerParameters base) {
+  return parsePlannerParameters(readTextFile(path), path, std::move(base));
+}
+
+}  // namespace wos::planning

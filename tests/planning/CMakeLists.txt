@@ -1,0 +1,10 @@
+wos_add_test(test_planning SOURCES test_planning.cpp plan_checker.cpp DEPS wos::planning)
+
+# Statistical runs on the scenario files: long, label "slow" (skipped by the sanitizer pass).
+add_executable(test_planning_slow test_planning_slow.cpp plan_checker.cpp)
+target_link_libraries(test_planning_slow PRIVATE wos::planning GTest::gtest GTest::gtest_main
+                                                 wos_warnings)
+target_compile_definitions(test_planning_slow PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME test_planning_slow COMMAND test_planning_slow)
+set_tests_properties(test_planning_slow PROPERTIES LABELS slow ENVIRONMENT
+                     "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data" TIMEOUT 900)

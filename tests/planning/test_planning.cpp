@@ -1,0 +1,520 @@
+// Unit and integration tests of the planning module (fast; the statistical runs are in
+// test_planning_slow.cpp, label "slow").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "plan_checker.hpp"
+#include "test_helpers.hpp"
+#include "wos/core/angles.hpp"
+#include "wos/core/error.hpp"
+#include "wos/planning/astar_planner.hpp"
+#include "wos/planning/feasibility.hpp"
+#include "wos/planning/footstep_planner.hpp"
+#include "wos/planning/plan_io.hpp"
+
+using namespace wos;
+using namespace wos::planning;
+
+namespace {
+
+PlanningProblem problemOf(const Scenario& s) {
+  return PlanningProblem::fromScenario(s);
+}
+
+// A map with random boxes of random heights (some walls, some holes) for checker comparisons.
+Scenario randomBoxes(unsigned seed) {
+  Scenario s = ptest::flatScenario(3.0, 3.0, 2.5);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 25; ++i) {
+    const double hts[] = {0.04, 0.08, 0.16, 0.3, 1.0};
+    Patch p{Vec2(0.2 + 2.6 * u(rng), 0.2 + 2.6 * u(rng)),
+            Vec2(0.05 + 0.5 * u(rng), 0.05 + 0.5 * u(rng)), u(rng) * kPi, hts[i % 5], ""};
+    s.patches.push_back(p);
+  }
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- catalogue and parameters
+
+TEST(PrimitiveCatalogue, PaperDefaultIsMirroredAndSatisfiesR2) {
+  const PrimitiveCatalogue u;
+  ASSERT_EQ(u.forSupport(Foot::Right).size(), 20u);
+  ASSERT_EQ(u.forSupport(Foot::Left).size(), 20u);
+  const PlannerParameters p;
+  const FeasibilityChecker ck(
+      std::make_shared<ElevationMap>(buildElevationMap(ptest::flatScenario(3, 3, 2))), p,
+      FootGeometry{});
+  for (Foot sup : {Foot::Left, Foot::Right}) {
+    const Footstep s{sup, Vec3(1.5, 1.5, 0), 0.7};
+    for (std::size_t i = 0; i < u.forSupport(sup).size(); ++i) {
+      const Primitive& a = u.forSupport(sup)[i];
+      const Primitive& b = u.forSupport(other(sup))[i];
+      EXPECT_EQ(a.forward, b.forward);
+      EXPECT_EQ(a.lateral, -b.lateral);
+      EXPECT_EQ(a.yaw, -b.yaw);
+      const Footstep f = PrimitiveCatalogue::apply(s, a);
+      EXPECT_EQ(f.foot, other(sup));
+      EXPECT_TRUE(ck.kinematicallyAdmissible(f, s)) << "primitive " << i;  // Sec. 3.2.3
+    }
+  }
+  // Right support: the left foot lands to the left (+y in the support frame).
+  const Footstep f = PrimitiveCatalogue::apply({Foot::Right, Vec3(0, 0, 0), 0}, {0.1, 0.2, 0.4});
+  EXPECT_NEAR(f.position.x(), 0.1, 1e-12);
+  EXPECT_NEAR(f.position.y(), 0.2, 1e-12);
+  EXPECT_NEAR(f.theta, 0.4, 1e-12);
+  EXPECT_NEAR(u.longestPrimitive(), std::hypot(0.2, 0.3), 1e-12);
+}
+
+TEST(PlannerParameters, YamlSetAndErrors) {
+  const PlannerParameters p = parsePlannerParameters(
+      "k_mu: 0.5\nr_neigh: 0.3\ncatalogue: {forward: [0, 0.1], lateral: [0.25], yaw: [0]}\n",
+      "p.yaml");
+  EXPECT_EQ(p.kMu, 0.5);
+  EXPECT_EQ(p.rNeigh, 0.3);
+  EXPECT_EQ(p.catalogue.forSupport(Foot::Left).size(), 2u);
+  EXPECT_EQ(p.hMax, 0.24);  // untouched default
+  EXPECT_THROW(parsePlannerParameters("k_muu: 1\n", "p.yaml"), InputError);
+  EXPECT_THROW(parsePlannerParameters("h_max: 0.01\n", "p.yaml"), InputError);  // < h_min
+  EXPECT_THROW(parsePlannerParameters("dh: .nan\n", "p.yaml"), InputError);
+  PlannerParameters q;
+  q.set("z_b", "0.35");
+  EXPECT_EQ(q.zB, 0.35);
+  EXPECT_THROW(q.set("z_b", "abc"), InputError);
+  EXPECT_THROW(q.set("nope", "1"), InputError);
+  try {
+    parsePlannerParameters("r_b: -1\n", "p.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("r_b"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("p.yaml"), std::string::npos);
+  }
+  EXPECT_EQ(parseCriterion("height"), Criterion::Height);
+  EXPECT_THROW(parseCriterion("fast"), InputError);
+}
+
+TEST(Termination, Composition) {
+  PlannerProgress p;
+  p.iterations = 10;
+  p.elapsedSeconds = 0.5;
+  EXPECT_TRUE(iterationBudget(10)(p));
+  EXPECT_FALSE(iterationBudget(11)(p));
+  EXPECT_FALSE(timeBudget(1.0)(p));
+  EXPECT_TRUE((timeBudget(1.0) || iterationBudget(5))(p));
+  EXPECT_FALSE((timeBudget(1.0) && iterationBudget(5))(p));
+  EXPECT_FALSE(costReached(3)(p));  // no plan yet
+  p.bestCostFn = [] { return 2.0; };
+  EXPECT_TRUE(costReached(3)(p));
+  std::atomic<bool> flag{false};
+  const auto c = cancelled(flag);
+  EXPECT_FALSE(c(p));
+  flag = true;
+  EXPECT_TRUE(c(p));
+}
+
+// ---------------------------------------------------------------- feasibility vs brute force
+
+TEST(Feasibility, R1MatchesBruteForceOnRandomMaps) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    for (double margin : {0.0, 0.015}) {
+      const Scenario s = randomBoxes(seed);
+      auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+      PlannerParameters p;
+      p.footprintMargin = margin;
+      const FeasibilityChecker ck(map, p, s.foot);
+      std::mt19937 rng(seed * 7);
+      std::uniform_real_distribution<double> u(-0.2, 3.2), a(-kPi, kPi);
+      int accepted = 0;
+      for (int i = 0; i < 3000; ++i) {
+        const Vec2 xy(u(rng), u(rng));
+        const double yaw = a(rng);
+        const auto z = ck.footstepHeight(xy, yaw);
+        const auto cells = ptest::cellsUnderRect(
+            *map, {xy, yaw, s.foot.length + 2 * margin, s.foot.width + 2 * margin});
+        bool flat = !cells.empty();
+        const float z0 = flat ? map->at(cells[0]) : ElevationMap::kUnknown;
+        for (const auto& c : cells) {
+          const float zc = map->at(c);
+          if (!std::isfinite(zc) || std::abs(zc - z0) > 1e-4) flat = false;
+        }
+        ASSERT_EQ(z.has_value(), flat)
+            << "seed " << seed << " at " << xy.transpose() << " yaw " << yaw;
+        if (z) {
+          EXPECT_NEAR(*z, z0, 1e-6);
+          ++accepted;
+        }
+      }
+      EXPECT_GT(accepted, 300);
+    }
+  }
+}
+
+TEST(Feasibility, BodyCylinderMatchesBruteForce) {
+  const Scenario s = randomBoxes(4);
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  const PlannerParameters p;
+  const FeasibilityChecker ck(map, p, s.foot);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 3.0);
+  int free = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Footstep a{Foot::Left, Vec3(u(rng), u(rng), 0.0), 0},
+        b{Foot::Right, Vec3(u(rng), u(rng), 0.0), 0};
+    const Vec2 m = 0.5 * (a.xy() + b.xy());
+    bool ok = true;
+    for (const auto& c : ptest::cellsUnderDisc(*map, m, p.rB)) ok = ok && map->at(c) < p.zB;
+    ASSERT_EQ(ck.bodyCollisionFree(a, b), ok) << m.transpose();
+    free += ok;
+  }
+  EXPECT_GT(free, 100);
+}
+
+// Procedure 2 written naively: try h = h_min, h_min + dh, ... and test the same conservative
+// interval condition with brute-force cells.
+static std::optional<double> naiveApex(const ElevationMap& map, const PlannerParameters& p,
+                                       const FootGeometry& g, const Footstep& a,
+                                       const Footstep& b) {
+  const double L = g.length + 2 * p.footprintMargin, W = g.width + 2 * p.footprintMargin;
+  const double rc = 0.5 * std::hypot(L, W);
+  const double dth = angleDiff(b.theta, a.theta);
+  const double travel = (b.xy() - a.xy()).norm() + rc * std::abs(dth);
+  const int n = std::max(2, static_cast<int>(std::ceil(1.875 * travel / map.resolution())));
+  std::vector<double> H(n);
+  for (int k = 0; k < n; ++k) {
+    const double s0 = quinticScaling(double(k) / n).s, s1 = quinticScaling(double(k + 1) / n).s;
+    const double sm = 0.5 * (s0 + s1), e = 0.5 * travel * (s1 - s0);
+    const OrientedRect r{a.xy() + sm * (b.xy() - a.xy()), a.theta + sm * dth, L + 2 * e, W + 2 * e};
+    H[k] = -INFINITY;
+    for (const auto& c : ptest::cellsUnderRect(map, r)) {
+      const float z = map.at(c);
+      H[k] = std::isnan(z) ? INFINITY : std::max(H[k], double(z));
+    }
+  }
+  for (int i = 0; p.hMin + i * p.dh <= p.hMax + 1e-9; ++i) {
+    const double h = p.hMin + i * p.dh;
+    SwingTrajectory t;
+    t.from = a;
+    t.to = b;
+    t.apexHeight = h;
+    bool ok = true;
+    for (int k = 0; k < n && ok; ++k) {
+      const double z0 = t.atPhase(double(k) / n).position.z(),
+                   z1 = t.atPhase(double(k + 1) / n).position.z();
+      ok = H[k] <= std::min(z0, z1) + 1e-6;
+    }
+    if (ok) return h;
+  }
+  return std::nullopt;
+}
+
+TEST(Feasibility, SwingEngineIsProcedure2) {
+  const Scenario s = ptest::stairsScenario();
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  PlannerParameters p;
+  const FeasibilityChecker ck(map, p, s.foot);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.5, 3.3), uy(0.3, 2.7), a(-0.5, 0.5), d(-0.3, 0.3);
+  int found = 0, raised = 0, compared = 0;
+  for (int i = 0; i < 3000 && compared < 400; ++i) {
+    const Vec2 xa(ux(rng), uy(rng));
+    const double ya = a(rng);
+    const Vec2 xb = xa + Vec2(0.1 + 0.35 * std::abs(d(rng)), d(rng));
+    const double yb = ya + d(rng);
+    const auto za = ck.footstepHeight(xa, ya), zb = ck.footstepHeight(xb, yb);
+    if (!za || !zb) continue;
+    const Footstep fa{Foot::Left, Vec3(xa.x(), xa.y(), *za), ya};
+    const Footstep fb{Foot::Left, Vec3(xb.x(), xb.y(), *zb), yb};
+    const auto h = ck.swingApex(fa, fb);
+    const auto hn = naiveApex(*map, p, s.foot, fa, fb);
+    ++compared;
+    ASSERT_EQ(h.has_value(), hn.has_value()) << xa.transpose() << " -> " << xb.transpose();
+    if (h) {
+      EXPECT_NEAR(*h, *hn, 1e-9);
+      ++found;
+      raised += *h > p.hMin + 1e-9;
+    }
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(found, 50);
+  EXPECT_GT(raised, 0);  // some swings need more than h_min (steps, rod)
+  // Over the rod (0.05 m high at x = 1.0): the apex must grow above h_min.
+  const Footstep ra{Foot::Left, Vec3(0.8, 0.6, 0), 0}, rb{Foot::Left, Vec3(1.2, 0.6, 0), 0};
+  const auto rh = ck.swingApex(ra, rb);
+  ASSERT_TRUE(rh);
+  EXPECT_GT(*rh, p.hMin);
+  EXPECT_EQ(rh, naiveApex(*map, p, s.foot, ra, rb));
+}
+
+TEST(Feasibility, UnknownCellsAndMapBorder) {
+  Scenario s = ptest::flatScenario(2, 2, 1.5);
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  map->set({50, 50}, ElevationMap::kUnknown);
+  const PlannerParameters p;
+  const FeasibilityChecker ck(map, p, s.foot);
+  EXPECT_TRUE(ck.footstepHeight(Vec2(0.5, 0.5), 0.0));
+  EXPECT_FALSE(ck.footstepHeight(map->center({50, 50}), 0.3));  // an unknown cell under the sole
+  EXPECT_FALSE(ck.footstepHeight(Vec2(0.05, 1.0), 0.0));        // sticks out of the map
+  const Footstep a{Foot::Left, Vec3(0.75, 1.0, 0), 0}, b{Foot::Left, Vec3(1.25, 1.0, 0), 0};
+  EXPECT_FALSE(ck.swingApex(a, b));  // the swing passes over the unknown cell
+  EXPECT_FALSE(ck.bodyCollisionFree(a, b));
+}
+
+// ---------------------------------------------------------------- tree
+
+TEST(FootstepTree, RandomMutationsKeepInvariants) {
+  FootstepTree t(1.0, 0.1);
+  t.reset({{Foot::Right, Vec3(0, -0.1, 0), 0}, {Foot::Left, Vec3(0, 0.1, 0), 0}});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-3, 3), a(-kPi, kPi);
+  std::vector<VertexId> alive{0};
+  for (int it = 0; it < 3000; ++it) {
+    const int op = static_cast<int>(rng() % 10);
+    const VertexId v = alive[rng() % alive.size()];
+    if (op < 6 || alive.size() < 5) {
+      const Footstep f{other(t.vertex(v).support.foot), Vec3(u(rng), u(rng), 0.01 * (rng() % 5)),
+                       a(rng)};
+      alive.push_back(t.addVertex(v, f, 1.0, 0.02));
+    } else if (op < 9) {
+      // Reparent w under a vertex of the other support foot that is not its descendant.
+      const VertexId w = alive[rng() % alive.size()];
+      if (w == 0 || t.isAncestorOrSelf(w, v) ||
+          t.vertex(v).support.foot == t.vertex(w).support.foot)
+        continue;
+      t.reparent(w, v, 0.5, 0.04);
+      t.propagateCosts(w);
+    } else if (v != 0) {
+      t.removeSubtree(v);
+      std::erase_if(alive, [&](VertexId x) { return !t.vertex(x).alive; });
+    }
+    if (it % 50 == 0) {
+      ASSERT_EQ(t.validate(1e-9, 8), "") << "after op " << it;
+    }
+  }
+  ASSERT_EQ(t.validate(1e-9, 32), "");
+  // Exact nearest under mu, and neighbours under gamma, against exhaustive search.
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 p(u(rng), u(rng));
+    const VertexId a1 = t.nearest(p), b1 = t.nearestBruteForce(p);
+    EXPECT_NEAR(t.mu(a1, p), t.mu(b1, p), 1e-12);
+    const Footstep f{Foot::Left, Vec3(u(rng), u(rng), 0), a(rng)};
+    std::vector<VertexId> n;
+    t.neighbours(f, Foot::Right, 0.8, n);
+    EXPECT_EQ(n, t.neighboursBruteForce(f, Foot::Right, 0.8));
+  }
+  // Subtree extraction keeps the subtree's shape and re-bases costs at the new root.
+  VertexId deep = 0;
+  for (VertexId v : alive)
+    if (t.vertex(v).alive && t.depth(v) > t.depth(deep)) deep = v;
+  const VertexId top = t.vertex(deep).parent;
+  std::size_t n = 0;
+  t.preorder(top, [&](VertexId) { ++n; });
+  FootstepTree e = t.extractSubtree(top);
+  EXPECT_EQ(e.size(), n);
+  EXPECT_EQ(e.validate(1e-9, 8), "");
+  EXPECT_EQ(e.stance(0).swing.position, t.stance(top).swing.position);
+  // Root relocation and unknown heights.
+  e.relocateRoot({{other(e.vertex(0).support.foot), Vec3(9, 9, 0), 0}, e.vertex(0).support});
+  EXPECT_EQ(e.validate(1e-9, 8), "");
+  if (e.size() > 1) {
+    const VertexId c = e.children(0).front();
+    if (e.vertex(c).firstChild == kNoVertex) {
+      e.setSupportHeight(c, 0.0, false);
+      EXPECT_EQ(e.validate(1e-9, 8), "");
+      EXPECT_NE(e.nearestBruteForce(e.vertex(c).support.xy()), c);
+    }
+  }
+  EXPECT_GT(t.memory().bytesPerVertex(), 50);
+}
+
+// ---------------------------------------------------------------- RRT* planner
+
+TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
+  for (Criterion crit : {Criterion::Steps, Criterion::Height, Criterion::Clearance}) {
+    const Scenario s = ptest::stairsScenario();
+    const PlanningProblem prob = problemOf(s);
+    PlannerParameters p;
+    p.setCriterion(crit);
+    FootstepPlanner planner(p, 5);
+    ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+    std::uint64_t n = 0;
+    std::string problem;
+    planner.setIterationCallback([&](const FootstepPlanner& pl) {
+      if (!problem.empty()) return;
+      ++n;
+      problem = pl.validate(n % 250 == 0);
+      if (!problem.empty()) problem = "iteration " + std::to_string(n) + ": " + problem;
+    });
+    planner.solve(iterationBudget(3000));
+    ASSERT_EQ(problem, "");
+    ASSERT_EQ(planner.validate(true), "");
+    const auto st = planner.statistics();
+    if (crit != Criterion::Height) {  // on flat ground every l_2 is 0: nothing to improve
+      EXPECT_GT(st.rewires, 0u);
+      EXPECT_GT(st.betterParents, 0u);
+    }
+    // Run on until a plan exists, then check every footstep independently.
+    planner.setIterationCallback({});
+    const auto status = planner.solve(solutionFound() || iterationBudget(200000));
+    ASSERT_EQ(status, PlannerStatus::ExactSolution) << toString(crit);
+    planner.solve(iterationBudget(5000));
+    const auto plan = planner.bestPlan();
+    ASSERT_TRUE(plan);
+    const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
+    EXPECT_TRUE(bad.empty()) << bad.front();
+    EXPECT_TRUE(s.goal.contains(plan->footsteps.back().xy()));
+    EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
+    EXPECT_EQ(plan->footsteps[0].position, prob.start.swing.position);
+    EXPECT_EQ(plan->footsteps[1].position, prob.start.support.position);
+  }
+}
+
+TEST(FootstepPlanner, SameSeedSamePlan) {
+  const PlanningProblem prob = problemOf(ptest::stairsScenario());
+  const auto run = [&](std::uint64_t seed) {
+    FootstepPlanner p({}, seed);
+    p.setup(prob);
+    p.solve(iterationBudget(6000));
+    const auto s = p.statistics();
+    std::vector<double> sig{double(s.treeSize), double(s.rewires), s.bestCost};
+    if (auto plan = p.bestPlan())
+      for (const auto& f : plan->footsteps)
+        sig.insert(sig.end(), {f.position.x(), f.position.y(), f.theta});
+    return sig;
+  };
+  EXPECT_EQ(run(42), run(42));
+  EXPECT_NE(run(42), run(43));
+}
+
+TEST(FootstepPlanner, UnreachableGoalTimesOut) {
+  // The robot stands on a 0.6 m x 0.5 m island surrounded by holes; the goal lies on another
+  // island 2 m away: no step reaches it.
+  Scenario s = ptest::flatScenario(4, 3, 3.2);
+  s.patches.clear();
+  s.patches.push_back({Vec2(0.5, 1.5), Vec2(0.6, 0.5), 0.0, 0.0, "island"});
+  s.patches.push_back({Vec2(3.2, 1.5), Vec2(1.2, 1.2), 0.0, 0.0, "goal island"});
+  const PlanningProblem prob = problemOf(s);
+  FootstepPlanner p({}, 1);
+  ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout);
+  EXPECT_EQ(p.solve(iterationBudget(3000)), PlannerStatus::Timeout);
+  EXPECT_FALSE(p.bestPlan());
+  EXPECT_FALSE(p.message().empty());
+  AStarFootstepPlanner a;
+  a.setup(prob);
+  EXPECT_EQ(a.solve(timeBudget(30)), PlannerStatus::Exhausted);
+  EXPECT_FALSE(a.bestPlan());
+}
+
+TEST(FootstepPlanner, InvalidStartAndGoal) {
+  Scenario s = ptest::flatScenario(3, 3, 2.0);
+  PlanningProblem prob = problemOf(s);
+  prob.start.swing.position.x() = 0.02;  // off the map edge: R1 fails
+  FootstepPlanner p;
+  EXPECT_EQ(p.setup(prob), PlannerStatus::InvalidStart);
+  EXPECT_EQ(p.solve(iterationBudget(10)), PlannerStatus::NotSetUp);
+  prob = problemOf(s);
+  prob.goal.center = Vec2(10, 10);
+  EXPECT_EQ(p.setup(prob), PlannerStatus::InvalidGoal);
+}
+
+// ---------------------------------------------------------------- weighted A*
+
+// Fewest steps on an open flat map by exhaustive breadth-first search over exact primitive
+// sequences (every step is feasible there, so only the geometry matters).
+static int bfsFewestSteps(const Stance& start, const GoalRegion& g, int maxDepth) {
+  const PrimitiveCatalogue u;
+  std::vector<Footstep> frontier{start.support};
+  for (int d = 1; d <= maxDepth; ++d) {
+    std::vector<Footstep> next;
+    for (const Footstep& s : frontier)
+      for (const Primitive& p : u.forSupport(s.foot)) {
+        const Footstep f = PrimitiveCatalogue::apply(s, p);
+        if (g.contains(f.xy())) return d;
+        next.push_back(f);
+      }
+    frontier.swap(next);
+  }
+  return -1;
+}
+
+TEST(AStar, FindsTheKnownOptimumOnAnOpenMap) {
+  Scenario s = ptest::flatScenario(3.0, 3.0, 1.45);
+  s.goal.radius = 0.2;
+  const PlanningProblem prob = problemOf(s);
+  const int best = bfsFewestSteps(prob.start, prob.goal, 5);
+  ASSERT_GT(best, 2);
+  PlannerParameters p;
+  p.astarWeight = 1.0;
+  p.astarPositionBin = 0.005;
+  p.astarYawBin = 0.01;
+  AStarFootstepPlanner a(p);
+  ASSERT_EQ(a.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(a.solve(timeBudget(60)), PlannerStatus::ExactSolution);
+  const auto plan = a.bestPlan();
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(static_cast<int>(plan->stepCount()), best);
+  EXPECT_EQ(a.statistics().bestCost, best);
+  EXPECT_TRUE(ptest::checkPlan(*prob.map, p, prob.foot, *plan).empty());
+  // A weight > 1 may only lengthen the plan.
+  p.astarWeight = 5.0;
+  AStarFootstepPlanner w(p);
+  w.setup(prob);
+  ASSERT_EQ(w.solve(timeBudget(60)), PlannerStatus::ExactSolution);
+  EXPECT_GE(static_cast<int>(w.bestPlan()->stepCount()), best);
+}
+
+TEST(AStar, StairsPlanPassesTheChecker) {
+  const PlanningProblem prob = problemOf(ptest::stairsScenario());
+  for (double margin : {0.0, 0.01}) {
+    PlannerParameters p;
+    p.footprintMargin = margin;
+    AStarFootstepPlanner a(p);
+    a.setup(prob);
+    ASSERT_EQ(a.solve(timeBudget(60)), PlannerStatus::ExactSolution) << margin;
+    const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *a.bestPlan());
+    EXPECT_TRUE(bad.empty()) << bad.front();
+    // The plan climbs: some footstep stands on the 0.16 m tread.
+    bool top = false;
+    const FootstepPlan plan = *a.bestPlan();
+    for (const auto& f : plan.footsteps) top = top || std::abs(f.position.z() - 0.16) < 1e-6;
+    EXPECT_TRUE(top);
+  }
+}
+
+// ---------------------------------------------------------------- JSON
+
+TEST(PlanIo, JsonHasTheDocumentedFields) {
+  const Scenario s = ptest::stairsScenario();
+  const PlanningProblem prob = problemOf(s);
+  FootstepPlanner p({}, 9);
+  p.setup(prob);
+  const auto st = p.solve(solutionFound() || iterationBudget(200000));
+  ASSERT_EQ(st, PlannerStatus::ExactSolution);
+  PlanRunInfo info;
+  info.criterion = Criterion::Steps;
+  info.seed = 9;
+  info.scenario = "stairs";
+  info.parameters = p.parameters();
+  info.foot = prob.foot;
+  const nlohmann::json j = planToJson(p, st, info, false);
+  for (const char* k :
+       {"success", "cost", "iterations", "tree_size", "planning_time_s", "criterion", "seed",
+        "footprint", "parameters", "footsteps", "steps", "status"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["success"].get<bool>());
+  const auto plan = p.bestPlan();
+  ASSERT_EQ(j["footsteps"].size(), plan->footsteps.size());
+  ASSERT_EQ(j["steps"].size(), plan->steps.size());
+  EXPECT_EQ(j["footsteps"][0]["foot"], "R");
+  EXPECT_EQ(j["footsteps"][1]["t"].get<double>(), 1.0);  // t_s^2 = T_s^1
+  EXPECT_GT(j["steps"][0]["points"].size(), 2u);
+  EXPECT_EQ(j["footprint"]["length"].get<double>(), 0.25);
+  const FootstepPlan back = planFromJson(j);
+  ASSERT_EQ(back.footsteps.size(), plan->footsteps.size());
+  EXPECT_NEAR(back.footsteps.back().position.x(), plan->footsteps.back().position.x(), 1e-12);
+  EXPECT_EQ(back.validate(), "");
+}
