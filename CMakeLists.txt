@@ -30,7 +30,8 @@ find_package(spdlog REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-find_package(mujoco QUIET)
+find_package(mujoco REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # Every module that exists is built; a module is src/<name>/CMakeLists.txt.
 set(WOS_MODULES core terrain planning qp gait control sim perception viz pipeline)

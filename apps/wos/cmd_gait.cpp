@@ -1,14 +1,21 @@
-// `wos gait PLAN.json -o gait.json`: 3D IS-MPC gait generation over a whole footstep plan.
+// `wos gait PLAN.json -o gait.json [--png gait.png] [--scenario S.yaml]`: 3D IS-MPC gait
+// generation over a whole footstep plan, and its picture.
 #include <spdlog/spdlog.h>
+
+#include <fmt/format.h>
 
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
 #include "wos/gait/gait_generator.hpp"
+#include "wos/planning/plan_io.hpp"
+#include "wos/terrain/scenario.hpp"
+#include "wos/viz/gait_figure.hpp"
 
 namespace wos::cli {
 namespace {
@@ -16,6 +23,8 @@ namespace {
 struct GaitRequest {
   std::string planPath;
   std::string outputPath;
+  std::string pngPath;       ///< picture (.png or .svg); empty: none
+  std::string scenarioPath;  ///< map under the picture's top view; empty: a blank plane
   gait::GaitParams params;
   double boxSize = 0.05;
 };
@@ -24,41 +33,17 @@ nlohmann::json vec(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-// The footsteps and steps of plan.json (the planner's format, docs/planner.md): footsteps
-// [{foot, x, y, z, theta, t}], steps [{apex_height, single_support, double_support | duration}].
-FootstepPlan readPlan(const nlohmann::json& doc, const std::string& source) {
-  FootstepPlan plan;
-  try {
-    for (const auto& f : doc.at("footsteps")) {
-      const std::string foot = f.at("foot").get<std::string>();
-      if (foot != "L" && foot != "R")
-        throw InputError(source, "footsteps.foot", "must be \"L\" or \"R\"", foot);
-      plan.footsteps.push_back(
-          {foot == "L" ? Foot::Left : Foot::Right,
-           Vec3(f.at("x").get<double>(), f.at("y").get<double>(), f.at("z").get<double>()),
-           f.at("theta").get<double>()});
-    }
-    const auto& steps = doc.at("steps");
-    if (steps.size() + 2 != plan.footsteps.size())
-      throw InputError(source, "steps", "expected one step per footstep after the first two",
-                       std::to_string(steps.size()));
-    for (std::size_t k = 0; k < steps.size(); ++k) {
-      SwingTrajectory t;
-      t.from = plan.footsteps[k];
-      t.to = plan.footsteps[k + 2];
-      t.apexHeight = steps[k].at("apex_height").get<double>();
-      t.singleSupportDuration = steps[k].value("single_support", t.singleSupportDuration);
-      t.doubleSupportDuration = steps[k].value(
-          "double_support", steps[k].value("duration", t.duration()) - t.singleSupportDuration);
-      plan.steps.push_back(t);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(source, "footsteps/steps", std::string("malformed plan: ") + e.what());
-  }
-  return plan;
-}
-
 int runGait(const GaitRequest& req) {
+  // Check the picture's arguments before the gait runs.
+  if (!req.pngPath.empty()) viz::pictureFormatOf(req.pngPath);
+  if (!req.scenarioPath.empty() && req.pngPath.empty())
+    throw InputError(req.scenarioPath, "--scenario", "only used for the picture: give --png too");
+  std::optional<Scenario> scenario;
+  std::optional<ElevationMap> map;
+  if (!req.scenarioPath.empty()) {
+    scenario = loadScenario(req.scenarioPath);
+    map = buildElevationMap(*scenario);
+  }
   std::ifstream in(req.planPath);
   if (!in) throw InputError(req.planPath, "", "cannot open the plan file");
   nlohmann::json doc;
@@ -67,7 +52,7 @@ int runGait(const GaitRequest& req) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(req.planPath, "", std::string("not valid JSON: ") + e.what());
   }
-  const FootstepPlan plan = readPlan(doc, req.planPath);
+  const FootstepPlan plan = planning::planFromJson(doc, req.planPath);
   gait::GaitParams params = req.params;
   params.boxSize = Vec3::Constant(req.boxSize);
   if (doc.contains("footprint") && doc["footprint"].is_object()) {
@@ -80,12 +65,15 @@ int runGait(const GaitRequest& req) {
     throw InputError(req.planPath, "footsteps", err);
 
   gait::GaitGenerator gen(plan, params);
+  viz::GaitRecord record;
+  const bool picture = !req.pngPath.empty();
   nlohmann::json t = nlohmann::json::array(), com = t, comVel = t, comAcc = t, zmp = t, zmpVel = t,
                  boxCenter = t, boxYaw = t, swing = t, iters = t, active = t, solveTime = t,
                  status = t;
   int failures = 0;
   while (!gen.finished()) {
     const gait::GaitSample& s = gen.step();
+    if (picture) record.samples.push_back(s);
     t.push_back(s.t);
     com.push_back(vec(s.com));
     comVel.push_back(vec(s.comVel));
@@ -139,6 +127,20 @@ int runGait(const GaitRequest& req) {
   os << out.dump() << '\n';
   spdlog::info("{}: {} samples over {:.2f} s, v_max {:.3f} m/s, {} QP failures -> {}", req.planPath,
                t.size(), gen.time(), gen.zmpVelocityLimit(), failures, req.outputPath);
+  if (picture) {
+    record.plan = plan;
+    record.params = params;
+    record.firstStepTime = gen.firstStepTime();
+    viz::GaitFigureOptions fo;
+    fo.subtitle = fmt::format("{}: {} steps, {:.1f} s; v_max {:.2f} m/s, box {:g} cm, beta {:g}{}",
+                              req.planPath, plan.stepCount(), gen.time(), gen.zmpVelocityLimit(),
+                              100.0 * req.boxSize, params.beta,
+                              failures > 0 ? fmt::format(", {} QP failures", failures) : "");
+    const viz::Figure fig =
+        viz::paintGait(record, fo, scenario ? &*scenario : nullptr, map ? &*map : nullptr);
+    fig.save(req.pngPath);
+    spdlog::info("wrote {} ({} x {} px)", req.pngPath, fig.width(), fig.height());
+  }
   return failures == 0 ? static_cast<int>(kOk) : static_cast<int>(kNoSolution);
 }
 
@@ -152,11 +154,20 @@ std::function<int()> setupGait(CLI::App& app) {
       "and equal-length arrays t, com, com_vel, com_acc, zmp, zmp_vel, box_center, box_yaw\n"
       "(vectors [x, y, z]), swing_foot, and the QP statistics per step. docs/gait.md explains.\n"
       "Exit code 0, or 2 if some QP was not solved.\n\n"
+      "--png draws the gait: panels x(t), y(t), z(t) with the CoM, the ZMP and the moving box\n"
+      "as a band (in x and y its axis-aligned extent in world axes), step starts as numbered\n"
+      "dashed lines and single support shaded; and a top view with the footsteps and the CoM\n"
+      "and ZMP paths over the map of --scenario (else over a blank plane).\n\n"
       "Examples:\n"
       "  wos plan data/scenarios/rod.yaml -o plan.json && wos gait plan.json -o gait.json\n"
-      "  wos gait plan.json --box 0.04 --beta 500 -o gait.json");
+      "  wos gait plan.json --box 0.04 --beta 500 -o gait.json\n"
+      "  wos gait plan.json -o gait.json --png gait.png --scenario data/scenarios/rod.yaml");
   app.add_option("plan", req->planPath, "Footstep plan (plan.json of `wos plan`)")->required();
   app.add_option("-o,--output", req->outputPath, "Output gait.json")->required();
+  app.add_option("--png", req->pngPath,
+                 "Also draw the gait to FILE.png (raster) or FILE.svg (vector)");
+  app.add_option("--scenario", req->scenarioPath,
+                 "Scenario (YAML) whose map lies under the picture's top view");
   app.add_option("--eta", req->params.eta, "eta of the model [1/s]")
       ->check(finite())
       ->check(CLI::PositiveNumber)

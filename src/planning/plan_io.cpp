@@ -140,8 +140,10 @@ FootstepPlan planFromJson(const nlohmann::json& j, const std::string& source) {
       t.from = plan.footsteps[k];
       t.to = plan.footsteps[k + 2];
       t.apexHeight = steps[k].at("apex_height").get<double>();
-      t.singleSupportDuration = steps[k].at("single_support").get<double>();
-      t.doubleSupportDuration = steps[k].at("double_support").get<double>();
+      // T_ss and T_ds; a hand-written plan may give only the total `duration` (T_ds = rest).
+      t.singleSupportDuration = steps[k].value("single_support", t.singleSupportDuration);
+      t.doubleSupportDuration = steps[k].value(
+          "double_support", steps[k].value("duration", t.duration()) - t.singleSupportDuration);
       plan.steps.push_back(t);
     }
   } catch (const nlohmann::json::exception& e) {

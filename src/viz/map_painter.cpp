@@ -1,11 +1,9 @@
 #include "wos/viz/map_painter.hpp"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -37,12 +35,6 @@ double niceLength(double target) {
   for (double m : {5.0, 2.0, 1.0})
     if (m * p <= target) return m * p;
   return p;
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
 }
 
 // Number formatting for ticks: as few decimals as the step needs.
@@ -573,35 +565,19 @@ void MapPainter::Impl::decorate(cairo_t* c) const {
   }
 }
 
-void MapPainter::save(const std::string& path) const {
+void MapPainter::render(cairo_t* cr) const {
   const Impl& m = *impl_;
-  const std::string lp = lower(path);
-  const auto endsWith = [&](const std::string& ext) {
-    return lp.size() >= ext.size() && lp.compare(lp.size() - ext.size(), ext.size(), ext) == 0;
-  };
-  const bool png = endsWith(".png"), svg = endsWith(".svg");
-  if (!png && !svg)
-    throw InputError(path, "", "the picture's file name must end in .png or .svg", path);
+  cairo_save(cr);
+  cairo_new_path(cr);
+  // The recording has the picture's extents, so painting it covers exactly the picture.
+  cairo_rectangle(cr, 0, 0, m.width, m.height);
+  setColour(cr, palette::kPaper);
+  cairo_fill(cr);
   cairo_surface_flush(m.rec);
-  cairo_surface_t* target = png ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, m.width, m.height)
-                                : cairo_svg_surface_create(path.c_str(), m.width, m.height);
-  cairo_t* c = cairo_create(target);
-  setColour(c, palette::kPaper);
-  cairo_paint(c);
-  cairo_set_source_surface(c, m.rec, 0, 0);
-  cairo_paint(c);
-  m.decorate(c);
-  cairo_destroy(c);
-  cairo_status_t status = CAIRO_STATUS_SUCCESS;
-  if (png) {
-    status = cairo_surface_write_to_png(target, path.c_str());
-  } else {
-    cairo_surface_finish(target);
-    status = cairo_surface_status(target);
-  }
-  cairo_surface_destroy(target);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path, "", "cannot write the picture", cairo_status_to_string(status));
+  cairo_set_source_surface(cr, m.rec, 0, 0);
+  cairo_paint(cr);
+  m.decorate(cr);
+  cairo_restore(cr);
 }
 
 MapPainter paintScenario(const Scenario& s, const ElevationMap& map,

@@ -27,6 +27,7 @@
 #include "wos/terrain/elevation_map.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/colormap.hpp"
+#include "wos/viz/drawable.hpp"
 
 namespace wos::viz {
 
@@ -88,13 +89,14 @@ struct FootStyle {
   bool heading = true;        ///< draw a tick from the centre to the toe
 };
 
-/// Paints a top view of a map region; the picture is kept as vector drawing until saved.
-class MapPainter {
+/// Paints a top view of a map region; the picture is kept as vector drawing until saved or
+/// rendered (it is a Drawable, so it can also be placed in a Figure beside a chart).
+class MapPainter : public Drawable {
  public:
   /// A painter showing `view` (world rectangle [m]) with the given layout.
   explicit MapPainter(const Bounds& view, const PainterOptions& options = {});
   /// Frees the cairo resources.
-  ~MapPainter();
+  ~MapPainter() override;
   /// Not copyable (owns cairo objects).
   MapPainter(const MapPainter&) = delete;
   /// Not copyable.
@@ -105,9 +107,9 @@ class MapPainter {
   MapPainter& operator=(MapPainter&&) noexcept;
 
   /// Picture width [px].
-  int width() const;
+  int width() const override;
   /// Picture height [px].
-  int height() const;
+  int height() const override;
   /// The scale in use [pixels per metre].
   double pixelsPerMetre() const;
   /// Pixel coordinates (x right, y down, origin at the picture's top-left) of a world point [m].
@@ -154,9 +156,9 @@ class MapPainter {
   /// The legend entries so far.
   const std::vector<LegendEntry>& legend() const;
 
-  /// Writes the picture with its decorations: ".png" (raster) or ".svg" (vector), by extension.
-  /// Throws wos::InputError for another extension or if the file cannot be written.
-  void save(const std::string& path) const;
+  /// Paints the picture with its decorations (title, colour bar, legend, scale bar) into `cr`
+  /// (see Drawable::render). save(path), inherited from Drawable, writes it as PNG or SVG.
+  void render(cairo_t* cr) const override;
 
  private:
   struct Impl;
