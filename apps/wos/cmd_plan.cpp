@@ -8,9 +8,11 @@
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
+#include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/terrain/scenario.hpp"
+#include "wos/viz/map_painter.hpp"
 
 namespace {
 
@@ -26,10 +28,60 @@ struct PlanOptions {
   std::vector<std::string> sets;
 };
 
+// The plan (and with `tree` the RRT* tree) over the scenario's map picture: the tree's edges thin
+// and light (parent's support foot to the child's), the footsteps f^1..f^n numbered and coloured
+// by foot, each swing's path dashed, and the apex h of every swing raised above h_min written at
+// mid-swing in cm.
+void drawPlanPicture(const std::string& path, const Scenario& sc, const PlanningProblem& problem,
+                     const PlannerBase& planner, const PlannerParameters& params,
+                     const std::string& criterion, bool tree) {
+  viz::MapPainter p = viz::paintScenario(sc, *problem.map);
+  const PlannerStatistics st = planner.statistics();
+  if (tree)
+    if (const auto* rrt = dynamic_cast<const FootstepPlanner*>(&planner)) {
+      const FootstepTree& t = rrt->tree();
+      const viz::Rgba edge = viz::palette::kInk.withAlpha(0.18);
+      t.preorder(t.root(), [&](VertexId v) {
+        const VertexId u = t.vertex(v).parent;
+        if (u != kNoVertex)
+          p.drawSegment(t.vertex(u).support.xy(), t.vertex(v).support.xy(), edge, 0.4);
+      });
+      p.addLegendEntry(
+          {viz::Swatch::Line, edge.withAlpha(0.5), fmt::format("tree T ({} vertices)", t.size())});
+    }
+  const auto plan = planner.bestPlan();
+  if (plan) {
+    const viz::Rgba swing = viz::palette::kInk.withAlpha(0.55);
+    for (const SwingTrajectory& s : plan->steps) {
+      std::vector<Vec2> pts;
+      for (int k = 0; k <= 12; ++k) pts.push_back(s.atPhase(k / 12.0).position.head<2>());
+      p.drawPolyline(pts, swing, 0.8, 3.0);
+    }
+    viz::FootStyle style;
+    style.fillAlpha = 0.6;
+    p.drawFootsteps(plan->footsteps, problem.foot, true, style);
+    bool raised = false;
+    for (const SwingTrajectory& s : plan->steps)
+      if (s.apexHeight > params.hMin + 1e-9) {
+        const Vec2 apex = s.atPhase(0.5).position.head<2>();
+        p.drawDot(apex, 2.5, viz::palette::kGoal);
+        p.drawText(apex + Vec2(0.07, 0.05), fmt::format("{:.0f}", 100 * s.apexHeight),
+                   viz::palette::kGoal, 13);
+        raised = true;
+      }
+    if (raised)
+      p.addLegendEntry({viz::Swatch::Fill, viz::palette::kGoal,
+                        fmt::format("apex h [cm] > {:.0f}", 100 * params.hMin)});
+    p.addLegendEntry({viz::Swatch::Line, swing, "swing path"});
+  }
+  p.setTitle(fmt::format("{}: {} plan", sc.name, planner.name() == "rrt" ? "RRT*" : "A*"));
+  p.setSubtitle(plan ? fmt::format("{} criterion, cost {:.4g}, {} footsteps, {} iterations",
+                                   criterion, st.bestCost, plan->footsteps.size(), st.iterations)
+                     : fmt::format("no plan ({} iterations)", st.iterations));
+  p.save(path);
+}
+
 int run(const PlanOptions& o, const CLI::App& app) {
-  if (!o.png.empty())
-    throw InputError("--png", "png",
-                     "PNG output needs the viz module (include/wos/viz), not in this build yet");
   const std::string path = resolveScenario(o.scenario);
   const Scenario sc = loadScenario(path);
   const Criterion crit = parseCriterion(o.criterion);
@@ -57,6 +109,7 @@ int run(const PlanOptions& o, const CLI::App& app) {
   std::ofstream out(o.output);
   if (!out) throw InputError(o.output, "-o", "cannot write the output file");
   out << j.dump(1) << "\n";
+  if (!o.png.empty()) drawPlanPicture(o.png, sc, problem, *planner, params, o.criterion, o.tree);
   const PlannerStatistics s = planner->statistics();
   if (j["success"].get<bool>()) {
     std::cout << fmt::format(
@@ -90,8 +143,10 @@ std::function<int()> setup(CLI::App& app) {
                  "Also stop after N iterations (deterministic with --seed)");
   app.add_option("--seed", o->seed, "Random seed of the RRT* planner")->capture_default_str();
   app.add_option("-o,--output", o->output, "Output plan.json")->required();
-  app.add_option("--png", o->png, "Also draw the plan over the map into this PNG");
-  app.add_flag("--tree", o->tree, "Include the tree in plan.json (and in the PNG)");
+  app.add_option("--png", o->png,
+                 "Also draw the plan over the map into this picture (PNG, or SVG by extension): "
+                 "numbered footsteps, swing paths, raised apex heights");
+  app.add_flag("--tree", o->tree, "Include the tree in plan.json and draw it in the --png picture");
   app.add_option("--planner", o->planner, "rrt (the paper's planner) or astar (Sec. 5 baseline)")
       ->check(CLI::IsMember({"rrt", "astar"}))
       ->capture_default_str();

@@ -128,22 +128,25 @@ std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
   const Vec2 a = from.xy();
   const Vec2 dxy = to.xy() - a;
   const double dth = angleDiff(to.theta, from.theta);
-  const double za = from.position.z(), dz = to.position.z() - za;
+  const double za = from.position.z();
   // Largest distance travelled by any point of the (enlarged) sole over the whole swing.
   const double travel = dxy.norm() + footCircumradius_ * std::abs(dth);
-  // Intervals of equal tau; ds/dtau <= 15/8, so no point travels more than `spacing` per interval.
-  const int n =
-      std::max(2, static_cast<int>(std::ceil(1.875 * travel / (p.swingSampleSpacing * res_))));
+  // Intervals of equal tau; d sigma / d tau <= kMaxProgressRate, so no point of the sole travels
+  // more than `spacing` cells per interval.
+  const int n = std::max(2, static_cast<int>(std::ceil(SwingTrajectory::kMaxProgressRate * travel /
+                                                       (p.swingSampleSpacing * res_))));
   const int kMax = static_cast<int>(std::floor((p.hMax - p.hMin) / p.dh + 1e-9));
   if (kMax < 0) return std::nullopt;
   const double hTop = p.hMin + kMax * p.dh;
   double hReq = p.hMin;  // the trajectory must use an apex of at least this
+  const double zb = to.position.z();
   double s0 = 0.0, b0 = 0.0, base0 = za;
   for (int k = 0; k < n; ++k) {
-    const double tau = static_cast<double>(k + 1) / n, u = 1.0 - tau;
-    const double s1 = quinticScaling(tau).s;
-    const double b1 = 64.0 * tau * tau * tau * u * u * u;  // bump of SwingTrajectory
-    const double base1 = za + s1 * dz;
+    const double tau = static_cast<double>(k + 1) / n;
+    // The shape of SwingTrajectory: progress sigma(tau), z(tau) = base(tau) + h bump(tau).
+    const double s1 = SwingTrajectory::horizontalProgress(tau);
+    const double b1 = SwingTrajectory::bump(tau);
+    const double base1 = SwingTrajectory::base(tau, za, zb);
     // z(tau) = base + h b is unimodal in tau, so its minimum over the interval is at an end.
     const double zTop = std::min(base0 + hTop * b0, base1 + hTop * b1);
     const double zCur = std::min(base0 + hReq * b0, base1 + hReq * b1);

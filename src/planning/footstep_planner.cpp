@@ -105,32 +105,59 @@ VertexId FootstepPlanner::iterate() {
   const Vec2 pRand = samplePoint();
   const VertexId near = tree_.nearest(pRand);
   if (near == kNoVertex) return kNoVertex;
-  // Generating a candidate vertex: a random primitive of the subset of id(v^near).
+  // Generating a candidate vertex: a primitive of the subset of id(v^near) -- uniformly random
+  // (the paper), or with probability primitive_greedy the one whose new stance is closest to
+  // p_rand under mu; with primitive_attempts > 1 the next ones in that order (random order
+  // without repetition, or increasing mu) until one passes R1-R3.
   const Footstep supNear = tree_.vertex(near).support;
   const Footstep swgNear = tree_.swingOf(near);
   const auto& prims = params_.catalogue.forSupport(supNear.foot);
-  const auto k = std::min(
-      prims.size() - 1, static_cast<std::size_t>(uniform01() * static_cast<double>(prims.size())));
-  Footstep cand = PrimitiveCatalogue::apply(supNear, prims[k]);
-  const auto z = ck.footstepHeight(cand.xy(), cand.theta);  // R1
-  if (!z) {
-    ++stats_.rejectedR1;
-    return kNoVertex;
+  const std::size_t attempts =
+      std::min(prims.size(), static_cast<std::size_t>(params_.primitiveAttempts));
+  const bool greedy = params_.primitiveGreedy > 0 && uniform01() < params_.primitiveGreedy;
+  order_.resize(prims.size());
+  for (std::size_t i = 0; i < prims.size(); ++i) order_[i] = i;
+  if (greedy) {
+    scores_.resize(prims.size());
+    for (std::size_t i = 0; i < prims.size(); ++i) {
+      const Footstep f = PrimitiveCatalogue::apply(supNear, prims[i]);
+      scores_[i] = FootstepTree::muOfStance(supNear, f, pRand, params_.kMu);
+    }
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
   }
-  cand.position.z() = *z;
-  if (!ck.kinematicallyAdmissible(cand, supNear)) {  // R2 (Eq. 2 is the one U cannot ensure)
-    ++stats_.rejectedR2;
-    return kNoVertex;
+  Footstep cand;
+  std::optional<double> hNear;
+  for (std::size_t j = 0; j < attempts && !hNear; ++j) {
+    if (!greedy) {  // partial Fisher-Yates: order_[j] uniform among the untried ones
+      const std::size_t left = prims.size() - j;
+      const auto k =
+          std::min(left - 1, static_cast<std::size_t>(uniform01() * static_cast<double>(left)));
+      std::swap(order_[j], order_[j + k]);
+    }
+    cand = PrimitiveCatalogue::apply(supNear, prims[order_[j]]);
+    const auto z = ck.footstepHeight(cand.xy(), cand.theta);  // R1
+    if (!z) {
+      ++stats_.rejectedR1;
+      continue;
+    }
+    cand.position.z() = *z;
+    if (!ck.kinematicallyAdmissible(cand, supNear)) {  // R2 (Eq. 2 is the one U cannot ensure)
+      ++stats_.rejectedR2;
+      continue;
+    }
+    const auto h = ck.swingApex(swgNear, cand);  // R3 (i), Procedure 2
+    if (!h) {
+      ++stats_.rejectedSwing;
+      continue;
+    }
+    if (!ck.bodyCollisionFree(supNear, cand)) {  // R3 (ii)
+      ++stats_.rejectedBody;
+      continue;
+    }
+    hNear = h;
   }
-  const auto hNear = ck.swingApex(swgNear, cand);  // R3 (i), Procedure 2
-  if (!hNear) {
-    ++stats_.rejectedSwing;
-    return kNoVertex;
-  }
-  if (!ck.bodyCollisionFree(supNear, cand)) {  // R3 (ii)
-    ++stats_.rejectedBody;
-    return kNoVertex;
-  }
+  if (!hNear) return kNoVertex;
 
   // ChooseParent (Procedure 3). The cost test comes first (it is cheap); candidates are tried in
   // order of cost, which yields exactly the procedure's v^min (ties: first in N's order).

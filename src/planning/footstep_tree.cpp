@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "wos/core/angles.hpp"
+#include "wos/planning/selection_index.hpp"
 
 namespace wos::planning {
 namespace {
@@ -31,26 +32,6 @@ struct SlotSet {
   template <class B>
   bool kdtree_get_bbox(B&) const {
     return false;
-  }
-};
-
-// mu^2 (Sec. 3.2.3). Query: [px, py]. The k-d tree's cell bound is the squared Euclidean
-// distance of the midpoint, a lower bound of mu^2, so the search is exact.
-struct MuMetric {
-  using ElementType = double;
-  using DistanceType = double;
-  const SlotSet<2>& s;
-  explicit MuMetric(const SlotSet<2>& data) : s(data) {}
-  double evalMetric(const double* a, std::uint32_t i, std::size_t) const {
-    const double dx = a[0] - s.p[i][0], dy = a[1] - s.p[i][1];
-    const double d = std::hypot(dx, dy);
-    const double psi = d > 0 ? std::abs(angleDiff(std::atan2(dy, dx), s.yaw[i])) : 0.0;
-    const double mu = d + s.k * psi;
-    return mu * mu;
-  }
-  template <class U, class V>
-  double accum_dist(const U a, const V b, std::size_t) const {
-    return (a - b) * (a - b);
   }
 };
 
@@ -112,6 +93,34 @@ struct Index {
   }
 };
 
+// The selection slots: (m_xy, sagittal yaw) of each selectable vertex, searched under mu by the
+// branch-and-bound k-d tree of SelectionIndex (exact; its node bound includes the angular term).
+struct SelectionSet {
+  SlotSet<2> slots;
+  SelectionIndex index;
+
+  explicit SelectionSet(double k) : index(k) { slots.k = k; }
+  std::int32_t add(const std::array<double, 2>& p, double yaw, VertexId owner) {
+    const auto i = static_cast<std::int32_t>(slots.p.size());
+    slots.p.push_back(p);
+    slots.yaw.push_back(yaw);
+    slots.owner.push_back(owner);
+    index.insert(i, p[0], p[1], yaw);
+    return i;
+  }
+  void remove(std::int32_t slot) {
+    slots.owner[static_cast<std::size_t>(slot)] = kNoVertex;
+    ++slots.dead;
+    index.remove(slot);
+  }
+  std::size_t live() const { return slots.p.size() - slots.dead; }
+  std::size_t bytes() const {
+    return slots.p.capacity() * sizeof(std::array<double, 2>) +
+           slots.yaw.capacity() * sizeof(double) + slots.owner.capacity() * sizeof(VertexId) +
+           index.bytes();
+  }
+};
+
 std::array<double, 2> selectionKey(const Footstep& swg, const Footstep& sup, double& yaw) {
   yaw = meanAngle(swg.theta, sup.theta);  // the robot's sagittal axis
   return {0.5 * (swg.position.x() + sup.position.x()), 0.5 * (swg.position.y() + sup.position.y())};
@@ -120,7 +129,7 @@ std::array<double, 2> selectionKey(const Footstep& swg, const Footstep& sup, dou
 }  // namespace
 
 struct FootstepTree::Indices {
-  Index<MuMetric, 2> selection;
+  SelectionSet selection;
   std::array<Index<GammaMetric, 3>, 2> neighbours;  // [Left], [Right] support foot
   Indices(double kMu, double kGamma)
       : selection(kMu), neighbours{Index<GammaMetric, 3>(kGamma), Index<GammaMetric, 3>(kGamma)} {}
@@ -320,12 +329,17 @@ std::vector<VertexId> FootstepTree::children(VertexId v) const {
 }
 
 double FootstepTree::mu(VertexId v, const Vec2& p) const {
+  return muOfStance(swingOf(v), vertex(v).support, p, kMu_);
+}
+
+double FootstepTree::muOfStance(const Footstep& swing, const Footstep& support, const Vec2& p,
+                                double kMu) {
   double yaw = 0;
-  const auto m = selectionKey(swingOf(v), vertex(v).support, yaw);
+  const auto m = selectionKey(swing, support, yaw);
   const double dx = p.x() - m[0], dy = p.y() - m[1];
   const double d = std::hypot(dx, dy);
   const double psi = d > 0 ? std::abs(angleDiff(std::atan2(dy, dx), yaw)) : 0.0;
-  return d + kMu_ * psi;
+  return d + kMu * psi;
 }
 
 double FootstepTree::gamma(const Footstep& a, const Footstep& b) const {
@@ -334,14 +348,8 @@ double FootstepTree::gamma(const Footstep& a, const Footstep& b) const {
 }
 
 VertexId FootstepTree::nearest(const Vec2& p) const {
-  std::uint32_t slot = 0;
-  double d2 = 0;
-  nanoflann::KNNResultSet<double, std::uint32_t> rs(1);
-  rs.init(&slot, &d2);
-  const double q[2] = {p.x(), p.y()};
-  idx_->selection.tree->findNeighbors(rs, q, nanoflann::SearchParams());
-  if (rs.size() == 0) return kNoVertex;
-  return idx_->selection.slots.owner[slot];
+  const std::int32_t slot = idx_->selection.index.nearest(p);
+  return slot < 0 ? kNoVertex : idx_->selection.slots.owner[static_cast<std::size_t>(slot)];
 }
 
 VertexId FootstepTree::nearestBruteForce(const Vec2& p) const {
@@ -447,7 +455,9 @@ std::string FootstepTree::validate(double costTol, int probes) const {
   if (alive != alive_)
     return "alive count " + std::to_string(alive_) + " != " + std::to_string(alive);
   if (childLinks != alive - 1) return "child links do not match the vertex count";
-  if (idx_->selection.live() != selection) return "selection index holds stale slots";
+  if (idx_->selection.live() != selection || idx_->selection.index.size() != selection)
+    return "selection index holds stale slots";
+  if (std::string e = idx_->selection.index.validate(); !e.empty()) return "selection index: " + e;
   if (idx_->neighbours[0].live() != neigh[0] || idx_->neighbours[1].live() != neigh[1])
     return "neighbour index holds stale slots";
   // Searches agree with exhaustive ones on probe points spread over the tree's extent.

@@ -22,6 +22,8 @@ const std::vector<Key>& keys() {
       {"k_gamma", [](PlannerParameters& p) -> double& { return p.kGamma; }},
       {"r_neigh", [](PlannerParameters& p) -> double& { return p.rNeigh; }},
       {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }},
+      {"primitive_greedy", [](PlannerParameters& p) -> double& { return p.primitiveGreedy; }},
+      {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; }},
       {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
       {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
       {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
@@ -107,6 +109,11 @@ void PlannerParameters::validate(const std::string& source) const {
   nonNegative(kGamma, "k_gamma");
   positive(rNeigh, "r_neigh");
   need(goalBias >= 0 && goalBias <= 1, "goal_bias", "must lie in [0, 1]", goalBias);
+  need(primitiveGreedy >= 0 && primitiveGreedy <= 1, "primitive_greedy", "must lie in [0, 1]",
+       primitiveGreedy);
+  need(primitiveAttempts >= 1 && primitiveAttempts <= 1000 &&
+           primitiveAttempts == std::floor(primitiveAttempts),
+       "primitive_attempts", "must be an integer in [1, 1000]", primitiveAttempts);
   nonNegative(hMin, "h_min");
   need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
   positive(dh, "dh");

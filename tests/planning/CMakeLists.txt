@@ -5,6 +5,6 @@ add_executable(test_planning_slow test_planning_slow.cpp plan_checker.cpp)
 target_link_libraries(test_planning_slow PRIVATE wos::planning GTest::gtest GTest::gtest_main
                                                  wos_warnings)
 target_compile_definitions(test_planning_slow PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME test_planning_slow COMMAND test_planning_slow)
-set_tests_properties(test_planning_slow PROPERTIES LABELS slow ENVIRONMENT
-                     "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data" TIMEOUT 900)
+# One CTest entry per statistical case, so that `ctest -j` runs them side by side.
+gtest_discover_tests(test_planning_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
+                     ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -134,7 +134,8 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
     const double travel = (s.to.xy() - s.from.xy()).norm() +
                           0.5 * std::hypot(foot.length + 2 * m, foot.width + 2 * m) *
                               std::abs(std::remainder(s.to.theta - s.from.theta, 2 * kPi));
-    const int n = std::max(8, static_cast<int>(std::ceil(4 * 1.875 * travel / map.resolution())));
+    const int n = std::max(8, static_cast<int>(std::ceil(4 * SwingTrajectory::kMaxProgressRate *
+                                                         travel / map.resolution())));
     bool ok = true;
     for (int k = 0; k <= n && ok; ++k) {
       const SwingSample q = s.atPhase(static_cast<double>(k) / n);

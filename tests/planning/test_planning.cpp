@@ -14,6 +14,7 @@
 #include "wos/planning/feasibility.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
+#include "wos/planning/selection_index.hpp"
 
 using namespace wos;
 using namespace wos::planning;
@@ -175,7 +176,8 @@ TEST(Feasibility, BodyCylinderMatchesBruteForce) {
 }
 
 // Procedure 2 written naively: try h = h_min, h_min + dh, ... and test the same conservative
-// interval condition with brute-force cells.
+// interval condition with brute-force cells. The poses come from SwingTrajectory::atPhase only
+// (the interval's mid pose and its half-travel from the poses at its ends).
 static std::optional<double> naiveApex(const ElevationMap& map, const PlannerParameters& p,
                                        const FootGeometry& g, const Footstep& a,
                                        const Footstep& b) {
@@ -183,12 +185,18 @@ static std::optional<double> naiveApex(const ElevationMap& map, const PlannerPar
   const double rc = 0.5 * std::hypot(L, W);
   const double dth = angleDiff(b.theta, a.theta);
   const double travel = (b.xy() - a.xy()).norm() + rc * std::abs(dth);
-  const int n = std::max(2, static_cast<int>(std::ceil(1.875 * travel / map.resolution())));
+  const int n = std::max(2, static_cast<int>(std::ceil(SwingTrajectory::kMaxProgressRate * travel /
+                                                       map.resolution())));
+  SwingTrajectory t;
+  t.from = a;
+  t.to = b;
   std::vector<double> H(n);
   for (int k = 0; k < n; ++k) {
-    const double s0 = quinticScaling(double(k) / n).s, s1 = quinticScaling(double(k + 1) / n).s;
-    const double sm = 0.5 * (s0 + s1), e = 0.5 * travel * (s1 - s0);
-    const OrientedRect r{a.xy() + sm * (b.xy() - a.xy()), a.theta + sm * dth, L + 2 * e, W + 2 * e};
+    const SwingSample q0 = t.atPhase(double(k) / n), q1 = t.atPhase(double(k + 1) / n);
+    const Vec2 p0 = q0.position.head<2>(), p1 = q1.position.head<2>();
+    const double turn = angleDiff(q1.theta, q0.theta);
+    const double e = 0.5 * ((p1 - p0).norm() + rc * std::abs(turn));
+    const OrientedRect r{0.5 * (p0 + p1), q0.theta + 0.5 * turn, L + 2 * e, W + 2 * e};
     H[k] = -INFINITY;
     for (const auto& c : ptest::cellsUnderRect(map, r)) {
       const float z = map.at(c);
@@ -196,18 +204,14 @@ static std::optional<double> naiveApex(const ElevationMap& map, const PlannerPar
     }
   }
   for (int i = 0; p.hMin + i * p.dh <= p.hMax + 1e-9; ++i) {
-    const double h = p.hMin + i * p.dh;
-    SwingTrajectory t;
-    t.from = a;
-    t.to = b;
-    t.apexHeight = h;
+    t.apexHeight = p.hMin + i * p.dh;
     bool ok = true;
     for (int k = 0; k < n && ok; ++k) {
       const double z0 = t.atPhase(double(k) / n).position.z(),
                    z1 = t.atPhase(double(k + 1) / n).position.z();
       ok = H[k] <= std::min(z0, z1) + 1e-6;
     }
-    if (ok) return h;
+    if (ok) return t.apexHeight;
   }
   return std::nullopt;
 }
@@ -265,6 +269,78 @@ TEST(Feasibility, UnknownCellsAndMapBorder) {
 }
 
 // ---------------------------------------------------------------- tree
+
+// The swing shape's property the interval test of Procedure 2 relies on: for every h >= 0,
+// z(tau) = base(tau) + h bump(tau) is non-decreasing on [0, 1/2] and non-increasing on [1/2, 1]
+// (so its minimum over an interval is at an end), and it equals SwingTrajectory::atPhase.
+TEST(Feasibility, SwingShapeIsUnimodalAndLinearInApex) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uz(-0.2, 0.2), uh(0.0, 0.3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double za = uz(rng), zb = uz(rng), h = uh(rng);
+    SwingTrajectory t;
+    t.from = {Foot::Left, Vec3(0, 0, za), 0};
+    t.to = {Foot::Left, Vec3(0.3, 0.1, zb), 0.2};
+    t.apexHeight = h;
+    double prev = za;
+    for (int k = 1; k <= 400; ++k) {
+      const double tau = k / 400.0;
+      const double z = SwingTrajectory::base(tau, za, zb) + h * SwingTrajectory::bump(tau);
+      ASSERT_NEAR(z, t.atPhase(tau).position.z(), 1e-12);
+      if (tau <= 0.5)
+        ASSERT_GE(z, prev - 1e-12) << "tau " << tau;
+      else
+        ASSERT_LE(z, prev + 1e-12) << "tau " << tau;
+      prev = z;
+    }
+    ASSERT_NEAR(prev, zb, 1e-12);
+  }
+}
+
+// ---------------------------------------------------------------- selection index
+
+TEST(SelectionIndex, ExactUnderMuWithInsertionsAndRemovals) {
+  for (const double kMu : {0.0, 0.3, 1.0, 3.0}) {
+    SelectionIndex idx(kMu);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-4, 4), a(-4, 4), unit(0, 1);
+    struct P {
+      double x, y, yaw;
+      bool live;
+    };
+    std::vector<P> pts;
+    for (int it = 0; it < 2500; ++it) {
+      if (!pts.empty() && unit(rng) < 0.25) {
+        const auto s = static_cast<std::size_t>(rng() % pts.size());
+        if (pts[s].live) idx.remove(static_cast<std::int32_t>(s)), pts[s].live = false;
+      } else {
+        // Clustered points (as a tree's vertices are), some exactly duplicated.
+        const double x = unit(rng) < 0.1 && !pts.empty() ? pts.back().x : 0.3 * u(rng) + (it % 7);
+        const double y = unit(rng) < 0.1 && !pts.empty() ? pts.back().y : 0.3 * u(rng);
+        pts.push_back({x, y, a(rng), true});
+        idx.insert(static_cast<std::int32_t>(pts.size() - 1), x, y, pts.back().yaw);
+      }
+      if (it % 97 == 0) {
+        ASSERT_EQ(idx.validate(), "") << "iteration " << it;
+      }
+      const Vec2 p(u(rng) + 3, 2 * u(rng));
+      double best = INFINITY;
+      for (const P& q : pts)
+        if (q.live) best = std::min(best, idx.mu(q.x, q.y, q.yaw, p));
+      double got = 0;
+      const std::int32_t s = idx.nearest(p, &got);
+      if (std::isinf(best)) {
+        ASSERT_EQ(s, SelectionIndex::kNoSlot);
+        continue;
+      }
+      ASSERT_GE(s, 0);
+      ASSERT_TRUE(pts[static_cast<std::size_t>(s)].live);
+      ASSERT_NEAR(got, best, 1e-12) << "k_mu " << kMu << " iteration " << it;  // yaw is wrapped
+    }
+    ASSERT_EQ(idx.validate(), "");
+    EXPECT_THROW(idx.insert(0, 0, 0, 0), std::logic_error);  // a slot is inserted once
+  }
+}
 
 TEST(FootstepTree, RandomMutationsKeepInvariants) {
   FootstepTree t(1.0, 0.1);
@@ -391,11 +467,11 @@ TEST(FootstepPlanner, SameSeedSamePlan) {
 }
 
 TEST(FootstepPlanner, UnreachableGoalTimesOut) {
-  // The robot stands on a 0.6 m x 0.5 m island surrounded by holes; the goal lies on another
+  // The robot stands on a 0.5 m x 0.42 m island surrounded by holes; the goal lies on another
   // island 2 m away: no step reaches it.
   Scenario s = ptest::flatScenario(4, 3, 3.2);
   s.patches.clear();
-  s.patches.push_back({Vec2(0.5, 1.5), Vec2(0.6, 0.5), 0.0, 0.0, "island"});
+  s.patches.push_back({Vec2(0.5, 1.5), Vec2(0.5, 0.42), 0.0, 0.0, "island"});
   s.patches.push_back({Vec2(3.2, 1.5), Vec2(1.2, 1.2), 0.0, 0.0, "goal island"});
   const PlanningProblem prob = problemOf(s);
   FootstepPlanner p({}, 1);
@@ -405,7 +481,9 @@ TEST(FootstepPlanner, UnreachableGoalTimesOut) {
   EXPECT_FALSE(p.message().empty());
   AStarFootstepPlanner a;
   a.setup(prob);
-  EXPECT_EQ(a.solve(timeBudget(30)), PlannerStatus::Exhausted);
+  // An expansion budget (not wall time): the island has 133,736 distinct stances.
+  EXPECT_EQ(a.solve(iterationBudget(2000000)), PlannerStatus::Exhausted);
+  EXPECT_GT(a.statistics().iterations, 100000u);
   EXPECT_FALSE(a.bestPlan());
 }
 

@@ -46,16 +46,44 @@ Outcome runScenario(const std::string& name, Criterion c, std::uint64_t iteratio
 
 }  // namespace
 
-TEST(Scenarios, SpaciousIsSolvedEveryTime) {
-  for (Criterion c : {Criterion::Steps, Criterion::Height, Criterion::Clearance})
-    EXPECT_EQ(runScenario("spacious", c, 60000, 5).successes, 5) << toString(c);
-}
+// Success rates with the default parameters (docs/planner.md) and iteration budgets, so the runs
+// are deterministic and the counts exact; asserted as lower bounds so that an improvement does not
+// fail the test, a regression does. The budgets are about what the planner runs in 1 s on the
+// benchmark machine (docs/benchmarks.md). The bounds come from a measured campaign over seeds
+// 1..20 (steps) and 1..10 (height, clearance): 20/20 and 10/10 everywhere except Corridor (steps
+// 15/20, height 9/10, clearance 8/10). To keep CI short the test runs the first 10 (steps) and 3
+// (height, clearance) seeds, and for Corridor asserts what those counts imply: at most 5, 1 and 2
+// failures among them.
+struct Expected {
+  const char* scenario;
+  int steps, height, clearance;  // successes out of kStepsRuns, kOtherRuns, kOtherRuns
+};
+constexpr int kStepsRuns = 10, kOtherRuns = 3;
+constexpr std::uint64_t kStepsIterations = 40000, kOtherIterations = 40000;
+constexpr Expected kExpected[] = {
+    {"rod", 10, 3, 3},  {"ditch", 10, 3, 3},    {"corridor", 5, 2, 1},
+    {"maze", 10, 3, 3}, {"spacious", 10, 3, 3},
+};
 
-TEST(Scenarios, EveryPlanOnEveryScenarioPassesTheChecker) {
-  // Success rates are reported (docs/benchmarks.md); here every plan found must be feasible.
-  for (const char* name : {"rod", "ditch", "corridor", "maze"})
-    runScenario(name, Criterion::Steps, 60000, 3);
+class SuccessRate : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(SuccessRate, Steps) {
+  const Expected& e = GetParam();
+  EXPECT_GE(runScenario(e.scenario, Criterion::Steps, kStepsIterations, kStepsRuns).successes,
+            e.steps);
 }
+TEST_P(SuccessRate, Height) {
+  const Expected& e = GetParam();
+  EXPECT_GE(runScenario(e.scenario, Criterion::Height, kOtherIterations, kOtherRuns).successes,
+            e.height);
+}
+TEST_P(SuccessRate, Clearance) {
+  const Expected& e = GetParam();
+  EXPECT_GE(runScenario(e.scenario, Criterion::Clearance, kOtherIterations, kOtherRuns).successes,
+            e.clearance);
+}
+INSTANTIATE_TEST_SUITE_P(Scenarios, SuccessRate, ::testing::ValuesIn(kExpected),
+                         [](const auto& p) { return std::string(p.param.scenario); });
 
 TEST(Scenarios, WeightedAStarPlansPassTheChecker) {
   for (const char* name : {"rod", "ditch", "corridor", "spacious"}) {

@@ -141,6 +141,8 @@ class FootstepPlanner : public PlannerBase {
     VertexId v;
   };
   std::vector<Candidate> candidates_;
+  std::vector<std::size_t> order_;  // primitives in the order they are tried
+  std::vector<double> scores_;      // mu of each primitive's stance to p_rand
 };
 
 }  // namespace wos::planning

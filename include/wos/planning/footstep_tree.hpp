@@ -5,15 +5,15 @@
 /// its parent (the root stores its own), so relocating a swing foot when a vertex gets a new parent
 /// (ChooseParent, ReWire, UpdateTree of Sec. 4.3) is implicit and cannot go stale.
 ///
-/// The tree keeps two spatial indices right under every mutation (k-d trees of nanoflann, append
-/// only: a vertex whose key changes gets a new slot and its old slot is deleted, so no indexed
-/// coordinate ever changes under the index; dead slots are compacted away periodically):
+/// The tree keeps two spatial indices right under every mutation (append only: a vertex whose
+/// key changes gets a new slot and its old slot is deleted, so no indexed coordinate ever changes
+/// under an index; dead slots are compacted away periodically):
 /// - selection: the midpoint m_xy(v) and sagittal yaw of every vertex with a known support height,
-///   searched exactly under the vertex-to-point metric mu (Sec. 3.2.3);
-/// - neighbours: the support footstep of every vertex, one index per foot, searched exactly under
-///   the footstep metric gamma (Eq. 4).
-/// Both searches are exact: the k-d tree prunes with the Euclidean distance to a cell, a lower
-/// bound of mu (and of gamma) since their angular terms are non-negative.
+///   in a SelectionIndex (a k-d tree over (x, y, yaw) whose node bound includes the angular term of
+///   mu), searched exactly under the vertex-to-point metric mu (Sec. 3.2.3);
+/// - neighbours: the support footstep of every vertex, one nanoflann k-d tree per foot, searched
+///   exactly under the footstep metric gamma (Eq. 4): the Euclidean cell distance is a lower bound
+///   of gamma since its angular term is non-negative.
 ///
 /// Designed for the on-line planner (Sec. 4.3): subtree extraction (InitializeTree), root
 /// relocation, support height updates (unknown heights: frontier vertices, excluded from the
@@ -134,6 +134,10 @@ class FootstepTree {
   std::vector<VertexId> neighboursBruteForce(const Footstep& f, Foot supportFoot, double r) const;
   /// mu(v, p) = ||m_xy(v) - p|| + k_mu |psi(v, p)| [m].
   double mu(VertexId v, const Vec2& p) const;
+  /// mu of the stance (swing, support) to p with angular weight kMu: the same formula as mu(v, p)
+  /// for a stance that is not (yet) a vertex [m].
+  static double muOfStance(const Footstep& swing, const Footstep& support, const Vec2& p,
+                           double kMu);
   /// gamma(f, f') = ||p_f - p_f'|| + k_gamma |theta_f - theta_f'| (Eq. 4) [m].
   double gamma(const Footstep& a, const Footstep& b) const;
 

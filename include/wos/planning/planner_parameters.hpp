@@ -44,6 +44,13 @@ struct PlannerParameters {
   /// a parent or a child of a new vertex is considered (no larger value can change the result).
   double rNeigh = 0.44;
   double goalBias = 0.0;  ///< probability of sampling p_rand in G (not in the paper: 0)
+  /// Probability that candidate generation takes the primitive of U whose new stance is closest
+  /// to p_rand under mu (RRT's "extend towards the sample") instead of a uniformly random one
+  /// (the paper: 0).
+  double primitiveGreedy = 0.0;
+  /// Primitives tried per iteration until one passes R1-R3: in order of mu to p_rand (greedy) or
+  /// in random order without repetition (the paper: 1).
+  double primitiveAttempts = 1.0;
 
   // Swing trajectory engine (Procedure 2).
   double hMin = 0.02;  ///< h_min: first apex height tried [m]

@@ -1,0 +1,103 @@
+// `wos walk`: plan, generate the gait, walk it in MuJoCo, write the run directory.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "wos/core/error.hpp"
+#include "wos/pipeline/walk.hpp"
+
+namespace wos::cli {
+namespace {
+
+std::function<int()> setupWalk(CLI::App& app) {
+  auto req = std::make_shared<pipeline::WalkRequest>();
+  app.footer(
+      "\nThe off-line pipeline of the paper (Sec. 3): the RRT* footstep planner finds a plan to\n"
+      "the goal within the budget, IS-MPC turns it into CoM and swing-foot references every\n"
+      "10 ms, the whole-body kinematic controller turns those into joint commands every 2 ms,\n"
+      "and the HRP-4-like robot walks them in MuJoCo (physics every 2 ms, joint PD servos).\n"
+      "RUN_DIR receives summary.json (success, reached_goal, fell, steps_taken, sim_time_s,\n"
+      "wall_time_s, real_time_factor, max_friction_ratio, max_com_tracking_error_m, ...),\n"
+      "log.csv (references and measurements per 10 ms), footsteps.json (planned and measured),\n"
+      "walk.png (top view), snapshot_*.png and walk.mp4 (offscreen MuJoCo rendering).\n"
+      "Exit code 0 if the walk succeeded, 2 if there was no plan or the robot fell.\n\n"
+      "Examples:\n"
+      "  wos walk data/scenarios/rod.yaml -o runs/rod\n"
+      "  wos walk data/scenarios/ditch.yaml --criterion height --budget 5 --seed 3 -o runs/ditch\n"
+      "  wos walk data/scenarios/rod.yaml --no-video --snapshots 0 -o runs/rod-fast\n"
+      "  wos walk data/scenarios/rod.yaml --plan data/plans/walks/rod_seed5.json -o "
+      "runs/rod-stored");
+  app.add_option("scenario", req->scenarioPath, "Scenario file (YAML)")->required();
+  app.add_option("-o,--output", req->runDirectory, "Run directory to create")->required();
+  app.add_option("--criterion", req->criterion, "Planner criterion")
+      ->check(CLI::IsMember({"steps", "height", "clearance"}))
+      ->capture_default_str();
+  app.add_option("--budget", req->budget, "Planner time budget [s]")
+      ->check(finite())
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--iterations", req->iterations,
+                 "Planner iteration budget instead of time (deterministic plans)");
+  app.add_option("--seed", req->seed, "Planner random seed")->capture_default_str();
+  app.add_option("--plan", req->planPath,
+                 "Walk this stored plan.json (from wos plan) instead of planning");
+  app.add_option("--body-radius", req->bodyRadius,
+                 "Planner's body-cylinder radius r_b for this robot [m] (<= 0: the paper's)")
+      ->check(finite())
+      ->capture_default_str();
+  app.add_option("--robot", req->robotPath, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  app.add_option("--snapshots", req->snapshots, "Number of offscreen snapshots")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  app.add_flag("!--no-video", req->video, "Do not render the MP4");
+  app.add_option("--profile-above", req->loop.profileAboveApex,
+                 "Execute steps whose apex exceeds this with a clearance-hugging height profile "
+                 "[m] (< 0: never)")
+      ->check(finite())
+      ->capture_default_str();
+  app.add_option("--swing-acceleration", req->loop.profileAcceleration,
+                 "Vertical acceleration a_v of the clearance-hugging swing profiles [m/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--foot-damping", req->loop.footDamping,
+               "Foot damping control of the ankles (experimental; docs/simulation.md)");
+  app.add_option("--roll-damping", req->loop.footDampingSettings.rollDamping,
+                 "Foot damping D of the ankle roll [N m s/rad]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--level-gain", req->loop.footDampingSettings.levelGain,
+                 "Foot damping: levelling gain of a sole in the air [1/s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--pitch-damping", req->loop.footDampingSettings.pitchDamping,
+                 "Foot damping D of the ankle pitch [N m s/rad]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return [req]() {
+    try {
+      const pipeline::WalkSummary s = pipeline::runWalk(*req);
+      if (!s.planned) {
+        spdlog::error("no footstep plan reaches the goal: {}", s.fallReason);
+        return static_cast<int>(kNoSolution);
+      }
+      spdlog::info(
+          "{}: {} ({} of {} steps, {:.1f} s simulated, real-time factor {:.1f}, "
+          "friction ratio peak {:.3f}, CoM error peak {:.3f} m){}",
+          req->scenarioPath, s.success ? "success" : "failure", s.stepsTaken, s.stepsPlanned,
+          s.simTime, s.realTimeFactor, s.maxFrictionRatio, s.maxComTrackingError,
+          s.fell ? ": fell, " + s.fallReason : "");
+      return s.success ? static_cast<int>(kOk) : static_cast<int>(kNoSolution);
+    } catch (const InputError& e) {
+      spdlog::error("{}", e.what());
+      return static_cast<int>(kBadInput);
+    }
+  };
+}
+
+const Register reg{
+    {"walk", "Plan, generate the gait and walk it in MuJoCo (off-line case)", setupWalk, 50}};
+
+}  // namespace
+}  // namespace wos::cli

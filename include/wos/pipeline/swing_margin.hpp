@@ -1,0 +1,71 @@
+#pragma once
+/// @file swing_margin.hpp
+/// Swing apexes for execution. The planner's R3 check (Procedure 2) picks the smallest apex h for
+/// which the sole's sweep clears the map exactly; a real foot tracks its reference within a few
+/// centimetres, so the walk re-deforms each step's trajectory (the same engine: h grows from h_min
+/// by dh) until the sole clears every cell by a safety margin, horizontally (the sole enlarged on
+/// every side) and vertically. Cells no higher than the footstep the foot is leaving (first half of
+/// the swing) or landing on (second half) are never obstacles, so the margins do not forbid the
+/// lift-off and the touch-down themselves. If no apex up to h_max meets the margins, they are
+/// relaxed (withSafeApexes); failing that the plan's own apex is kept (collision-free by R3, see
+/// wos/core/swing_trajectory.hpp).
+
+#include <vector>
+
+#include "wos/core/footstep_plan.hpp"
+#include "wos/terrain/elevation_map.hpp"
+
+namespace wos::pipeline {
+
+/// Margins and the apex range of the re-deformation.
+struct SwingMarginOptions {
+  double horizontalMargin = 0.015;  ///< sole enlarged by this on every side [m]
+  double verticalMargin = 0.02;     ///< clearance above every obstacle cell [m]
+  double hMin = 0.02;               ///< h_min [m]
+  double hMax = 0.24;               ///< h_max [m]
+  double dh = 0.01;                 ///< Delta h [m]
+  double sampleSpacing = 0.01;      ///< largest travel of the sole between two checked samples [m]
+};
+
+/// The smallest apex h in {hMin, hMin + dh, ..., <= hMax} for which the trajectory of `step`
+/// (its shape, with that apex) keeps the enlarged sole `verticalMargin` above every obstacle cell
+/// of `map`; a negative value if there is none (unknown cells count as obstacles).
+double safeApex(const SwingTrajectory& step, const ElevationMap& map, const FootGeometry& foot,
+                const SwingMarginOptions& options = {});
+
+/// The height [m] the sole must keep at the phases tau_k = k / n, k = 0..n, of `step`'s
+/// horizontal motion (the sole enlarged as in safeApex): the top of the cells under it that are
+/// higher than the footstep being left (tau <= 1/2) or reached, plus the vertical margin; -inf
+/// where there is none, +inf over unknown cells.
+std::vector<double> requiredSoleHeights(const SwingTrajectory& step, const ElevationMap& map,
+                                        const FootGeometry& foot, const SwingMarginOptions& options,
+                                        int n);
+
+/// The height of the sole as a function of the swing phase tau in [0, 1], sampled uniformly
+/// (empty: none; the swing then follows its trajectory's own z).
+struct SwingHeightProfile {
+  std::vector<double> z;  ///< z(tau_k), tau_k = k / (size - 1) [m]
+  /// z(tau), linear between samples [m].
+  double height(double tau) const;
+  /// dz / dtau (divide by T_ss for the vertical velocity) [m].
+  double rate(double tau) const;
+};
+
+/// A clearance-hugging height profile for executing `step` (its horizontal motion unchanged):
+/// z(tau) = max(base(tau) + h_min bump(tau), max_k [need_k - a_v T_ss^2 (tau - tau_k)^2 / 2])
+/// with need from requiredSoleHeights, i.e. the sole rises only where and as high as the map
+/// requires, with vertical accelerations of the order of a_v = `verticalAcceleration` [m/s^2],
+/// instead of the apex shape's hump, which must be much higher to clear a riser met early or late
+/// in the swing. Empty if the profile cannot start at f^a and end at f^b (an obstacle too close
+/// to either) or the sweep meets unknown cells.
+SwingHeightProfile clearanceProfile(const SwingTrajectory& step, const ElevationMap& map,
+                                    const FootGeometry& foot, const SwingMarginOptions& options,
+                                    double verticalAcceleration);
+
+/// `plan` with every step's apex replaced by safeApex() where one exists: with `options`, else
+/// without the horizontal margin, else without any margin (a footstep may touch a higher riser,
+/// which the enlarged sole cannot approach); the plan's own apex where none of them admits one.
+FootstepPlan withSafeApexes(const FootstepPlan& plan, const ElevationMap& map,
+                            const FootGeometry& foot, const SwingMarginOptions& options = {});
+
+}  // namespace wos::pipeline

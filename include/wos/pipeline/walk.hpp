@@ -1,0 +1,74 @@
+#pragma once
+/// @file walk.hpp
+/// `wos walk`: the off-line pipeline end to end (paper Fig. 2): plan the footsteps with the RRT*
+/// planner, generate the gait with IS-MPC, walk the plan in MuJoCo, and write the run directory:
+/// summary.json, log.csv, plan.json-like footsteps, a top-view plot, offscreen snapshots and an
+/// MP4 video (ffmpeg).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "wos/core/footstep_plan.hpp"
+#include "wos/pipeline/walk_loop.hpp"
+
+namespace wos::pipeline {
+
+/// What `wos walk` is asked.
+struct WalkRequest {
+  std::string scenarioPath;         ///< scenario file (YAML)
+  std::string criterion = "steps";  ///< planner criterion: steps | height | clearance
+  double budget = 1.0;              ///< planner time budget [s]
+  std::uint64_t iterations = 0;     ///< planner iteration budget (0: none; with it, deterministic)
+  std::uint64_t seed = 1;           ///< planner seed
+  /// A stored plan.json to walk instead of planning ("" : plan with the RRT* planner). The plan
+  /// is checked against the scenario only by the walk itself (docs/simulation.md).
+  std::string planPath;
+  /// r_b of the planner's body cylinder B for this robot [m]: the paper's 0.25 m does not hold
+  /// the HRP-4-like robot's arms (0.21 m either side of the torso) while the waist sways up to
+  /// ~0.1 m over the support foot; walking with 0.25 m, the elbows brush the walls of Corridor
+  /// and Maze. <= 0: the planner's default.
+  double bodyRadius = 0.32;
+  std::string runDirectory;  ///< where the outputs go
+  std::string robotPath;     ///< robot MJCF ("" : data/robots/hrp4like.xml)
+  int snapshots = 6;         ///< offscreen snapshots spread over the run (0: none)
+  bool video = true;         ///< render an MP4 with ffmpeg
+  double videoFps = 25.0;    ///< video frame rate [1/s]
+  WalkLoopOptions loop;      ///< loop settings
+};
+
+/// What a walk achieved (the content of summary.json).
+struct WalkSummary {
+  bool planned = false;      ///< the planner returned a plan reaching G
+  bool success = false;      ///< reached_goal and not fell
+  bool reachedGoal = false;  ///< a measured touch-down inside the goal region
+  bool fell = false;         ///< see WalkOutcome
+  std::string fallReason;    ///< see WalkOutcome
+  int stepsPlanned = 0;      ///< steps of the plan
+  int stepsTaken = 0;        ///< touch-downs with the robot standing
+  double simTime = 0.0;      ///< simulated time [s]
+  double wallTime = 0.0;     ///< wall time of the closed loop (planning and rendering excluded) [s]
+  double realTimeFactor = 0.0;        ///< simTime / wallTime
+  double planningTime = 0.0;          ///< [s]
+  double maxFrictionRatio = 0.0;      ///< see WalkOutcome (total ground reaction)
+  double maxFootFrictionRatio = 0.0;  ///< see WalkOutcome (loaded feet one by one)
+  double maxComTrackingError = 0.0;   ///< see WalkOutcome [m]
+  double maxLandingError = 0.0;       ///< largest distance touch-down vs planned footstep [m]
+  int qpFailures = 0;                 ///< MPC steps without an optimal QP
+};
+
+/// Whether a footstep list has a measured touch-down in the goal region of the scenario.
+bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal);
+
+/// Walks one given plan in one scenario (no planning) and fills the summary; writes nothing.
+WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
+                     const FootstepPlan& plan, const WalkLoopOptions& options,
+                     std::vector<WalkLogRow>* log = nullptr);
+
+/// The whole pipeline: plan, walk, write RUN_DIR. Throws wos::InputError on bad input.
+WalkSummary runWalk(const WalkRequest& request);
+
+/// summary.json's text.
+std::string summaryJson(const WalkSummary& s, const WalkRequest& request);
+
+}  // namespace wos::pipeline

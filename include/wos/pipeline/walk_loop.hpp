@@ -1,0 +1,189 @@
+#pragma once
+/// @file walk_loop.hpp
+/// The closed loop of the off-line case (paper Fig. 2, Sec. 3.1): IS-MPC gait generation every
+/// delta = 10 ms, the whole-body kinematic controller every control step (2 ms), the simulated
+/// robot's joint servos and physics every physics step (2 ms or less), feedback through the state
+/// estimator. Deterministic (same inputs, same trajectory) and allocation-free after construction.
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wos/control/foot_damping.hpp"
+#include "wos/control/whole_body_ik.hpp"
+#include "wos/core/footstep_plan.hpp"
+#include "wos/gait/gait_generator.hpp"
+#include "wos/pipeline/swing_margin.hpp"
+#include "wos/sim/gravity_compensation.hpp"
+#include "wos/sim/mujoco_kinematic_model.hpp"
+#include "wos/sim/simulation.hpp"
+#include "wos/sim/simulator_state_estimator.hpp"
+#include "wos/terrain/scenario.hpp"
+
+namespace wos::pipeline {
+
+/// Timing and safety settings of the loop.
+struct WalkLoopOptions {
+  double physicsStep = 0.002;      ///< MuJoCo step [s]
+  int physicsStepsPerControl = 1;  ///< physics steps per control (IK) step
+  int controlStepsPerMpc = 5;      ///< control steps per MPC step (delta / control step)
+  double minBaseHeight = 0.45;     ///< a fall: waist lower than this above the lower sole [m]
+  double extraTime = 0.0;          ///< simulate this long after the gait generator finishes [s]
+  double dcmFeedbackGain =
+      1.0;                 ///< CoM target shift per metre of measured DCM error (0: open loop)
+  bool safeApexes = true;  ///< re-deform each swing to clear the map by the margins below
+  SwingMarginOptions swingMargins;  ///< margins of the swing re-deformation (swing_margin.hpp)
+  /// Steps whose (re-deformed) apex exceeds this are executed with a clearance-hugging height
+  /// profile (pipeline::clearanceProfile) where it is lower than the apex shape [m]; negative:
+  /// never.
+  double profileAboveApex = 0.04;
+  double profileAcceleration = 20.0;             ///< a_v of those profiles [m/s^2]
+  control::IkSettings ik = defaultIkSettings();  ///< kinematic controller gains
+  /// Foot damping control of the ankles' roll and pitch (control/foot_damping.hpp): the CoP of
+  /// each loaded foot is kept inside its sole (see copReferenceFromZmp). Off by default: in the
+  /// measurements of docs/simulation.md it did not reduce the falls.
+  bool footDamping = false;
+  control::FootDampingSettings footDampingSettings;  ///< its gains
+  double copMargin = 0.02;  ///< the reference CoP keeps this far inside the sole's edges [m]
+  /// Reference CoP: true, the point of the sole nearest the ZMP reference (Kajita-style CoP
+  /// tracking); false, the measured CoP clamped into the shrunk sole (the ankle yields only near
+  /// an edge).
+  bool copReferenceFromZmp = false;
+
+  /// The controller gains used while walking (feet in contact held at their footsteps).
+  static control::IkSettings defaultIkSettings() {
+    control::IkSettings s;
+    s.contactGain = 10.0;
+    s.comHeightWeight = 10.0;
+    return s;
+  }
+};
+
+/// One row of the log, written every MPC step.
+struct WalkLogRow {
+  double t = 0.0;                  ///< time [s]
+  Vec3 comRef = Vec3::Zero();      ///< p_c^r [m]
+  Vec3 com = Vec3::Zero();         ///< p_c_hat, the estimate [m]
+  Vec3 zmpRef = Vec3::Zero();      ///< p_z from IS-MPC [m]
+  Vec3 swingRef = Vec3::Zero();    ///< swing-foot reference [m]
+  Vec3 leftFoot = Vec3::Zero();    ///< measured left sole centre [m]
+  Vec3 rightFoot = Vec3::Zero();   ///< measured right sole centre [m]
+  double baseHeight = 0.0;         ///< waist height [m]
+  double frictionRatio = 0.0;      ///< peak over this MPC step of the total reaction's |F_xy|/F_z
+  double footFrictionRatio = 0.0;  ///< peak over this MPC step of the loaded feet's |F_xy|/F_z
+  double leftForce = 0.0;          ///< vertical ground reaction on the left foot [N]
+  double rightForce = 0.0;         ///< vertical ground reaction on the right foot [N]
+  int singleSupport = 0;           ///< 1 in single support
+  int qpIterations = 0;            ///< active-set changes of the MPC's QP
+  /// Tilt of each sole (left, right): angle between its normal and the vertical [rad].
+  std::array<double, 2> soleTilt{0.0, 0.0};
+  /// Measured CoP of each foot in its sole frame (x forward, y left) [m] (0 if unloaded).
+  std::array<Vec2, 2> cop{Vec2::Zero(), Vec2::Zero()};
+  /// Foot damping offsets of each ankle (x: roll, y: pitch) [rad].
+  std::array<Vec2, 2> ankleOffset{Vec2::Zero(), Vec2::Zero()};
+  int torqueSaturations = 0;  ///< joint-steps with a clamped servo torque during this MPC step
+  double qpSolveTime = 0.0;   ///< QP wall time [s]
+};
+
+/// What a finished (or aborted) run amounts to.
+struct WalkOutcome {
+  bool fell = false;               ///< a non-foot contact with the world, or the waist too low
+  std::string fallReason;          ///< what made it a fall
+  double fallTime = -1.0;          ///< when [s] (-1: no fall)
+  int stepsTaken = 0;              ///< steps whose single support ended with the robot standing
+  std::vector<Footstep> landings;  ///< measured footsteps at each touchdown (sole centre, yaw)
+  double simTime = 0.0;            ///< simulated time [s]
+  /// Peak of |F_xy| / F_z of the total ground reaction (A4 as the paper checks it; see
+  /// sim::ContactReport::frictionRatio), over every physics step.
+  double maxFrictionRatio = 0.0;
+  /// Peak of the same ratio foot by foot, over the feet carrying >= 20 % of the weight.
+  double maxFootFrictionRatio = 0.0;
+  double maxComTrackingError = 0.0;  ///< peak |p_c^r - p_c_hat| [m]
+  int maxQpIterations = 0;           ///< largest QP active-set changes
+  int qpFailures = 0;                ///< MPC steps whose QP was not solved to optimality
+};
+
+/// The off-line closed loop over one footstep plan in one scenario's world.
+class WalkLoop {
+ public:
+  /// Builds the world, the controller and the gait generator, and places the robot in the
+  /// initial stance of `plan` (feet on f^1, f^2; CoM at the generator's initial state).
+  /// Throws std::runtime_error if the stance cannot be reached.
+  WalkLoop(const Scenario& scenario, const std::string& robotXml, const FootstepPlan& plan,
+           const WalkLoopOptions& options = {}, const gait::GaitParams& gaitParams = {});
+
+  /// Advances one MPC step (delta): returns false once the run is over (fell, or finished and
+  /// the extra time elapsed), without stepping.
+  bool stepMpc();
+  /// Runs to the end; `perMpcStep` (may be empty) is called after every MPC step.
+  void run(const std::function<void(const WalkLoop&)>& perMpcStep = {});
+
+  /// True once stepMpc() would return false.
+  bool done() const;
+  /// The outcome so far.
+  const WalkOutcome& outcome() const { return outcome_; }
+  /// The log so far (reserved for the whole run at construction).
+  const std::vector<WalkLogRow>& log() const { return log_; }
+  /// The simulated world.
+  const sim::Simulation& simulation() const { return sim_; }
+  /// The kinematic controller's task errors at the last control step.
+  const control::IkErrors& ikErrors() const { return ik_.errors(); }
+  /// The gait generator.
+  const gait::GaitGenerator& gaitGenerator() const { return gait_; }
+  /// The plan being walked (the given one, with the swing apexes used for execution).
+  const FootstepPlan& plan() const { return plan_; }
+  /// Simulated time [s].
+  double time() const { return sim_.time(); }
+  /// Time at which the run ends if nothing fails [s].
+  double endTime() const { return endTime_; }
+
+ private:
+  void controlStep(const gait::GaitSample& g, double tau);
+  void advanceStep(double t);
+  void checkContacts();
+  Footstep recordTouchdown(Foot foot);
+  void dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot);
+
+  FootstepPlan plan_;
+  WalkLoopOptions options_;
+  sim::Simulation sim_;
+  sim::MujocoKinematicModel kinematics_;
+  sim::SimulatorStateEstimator estimator_;
+  sim::GravityCompensation gravity_;
+  control::WholeBodyIk ik_;
+  gait::GaitGenerator gait_;
+  control::RobotStateEstimate estimate_;
+  control::IkReference ref_;
+  Eigen::VectorXd qModel_, qNext_;        // the controller's configuration q^r (nq)
+  Eigen::VectorXd qCommand_, qdCommand_;  // the controller's joint commands (jointCount)
+  Eigen::VectorXd qServo_, qdServo_;      // sent to the servos: the above + foot damping
+  control::FootDamping footDamping_;
+  FootGeometry foot_;                              // the sole
+  std::array<int, 2> ankleRoll_{}, anklePitch_{};  // joint indices (left, right)
+  long saturationsBefore_ = 0;
+  double endTime_ = 0.0;
+  double bottom_ = 0.0;  // lowest z of the world's solids [m]
+  double controlDt_ = 0.0;
+  double eta_ = 3.6;
+  double stepFriction_ = 0.0, stepFootFriction_ = 0.0;
+  // Re-anchoring: where each foot (0 left, 1 right) stands, as measured at its touch-down (x, y,
+  // yaw; z from the plan, the patch height), and the step in progress with its swing trajectory
+  // re-based to start from the measured footstep.
+  std::array<Footstep, 2> anchor_{};
+  std::size_t nextStep_ = 0;    // index of the next step of plan_ to begin
+  double nextStepStart_ = 0.0;  // when it begins [s]
+  bool swinging_ = false;       // a step's single support is in progress
+  SwingTrajectory swing_;       // the step in progress (from = anchor of the swing foot)
+  std::vector<SwingHeightProfile> profiles_;     // per step of plan_ (empty: the trajectory's z)
+  const SwingHeightProfile* profile_ = nullptr;  // that of the step in progress
+  Vec3 swingRef_ = Vec3::Zero();                 // the swing foot's executed reference [m]
+  double swingStart_ = 0.0;                      // its start [s]
+  sim::ContactReport lastContacts_;
+  std::vector<WalkLogRow> log_;
+  WalkOutcome outcome_;
+};
+
+}  // namespace wos::pipeline

@@ -1,0 +1,29 @@
+#pragma once
+/// @file scene.hpp
+/// The MuJoCo scene of a scenario, generated as MJCF text: the robot file's XML plus the world of
+/// stairs (paper Sec. 2): each patch a solid box from its top down to below the lowest level, the
+/// ground (if the scenario has one) a box over the map bounds, lights; where there is neither a
+/// patch nor ground the world is a bottomless hole.
+
+#include <string>
+
+#include "wos/terrain/scenario.hpp"
+
+namespace wos::sim {
+
+/// Options of the generated scene.
+struct SceneOptions {
+  double depthBelowLowest = 0.5;  ///< how far boxes reach below the lowest top [m]
+  double groundMargin = 1.0;  ///< the ground box extends this far beyond the map bounds [m]
+};
+
+/// The lowest z of the generated world's boxes [m] (below it there is nothing but holes).
+double sceneBottom(const Scenario& s, const SceneOptions& options = {});
+
+/// The MJCF of the scene: `robotXml` (a complete <mujoco> document whose <worldbody> holds the
+/// robot) with the scenario's geometry, materials and lights inserted. Throws std::runtime_error
+/// if the robot XML has no <worldbody>.
+std::string sceneXml(const Scenario& s, const std::string& robotXml,
+                     const SceneOptions& options = {});
+
+}  // namespace wos::sim

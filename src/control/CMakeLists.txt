@@ -1,0 +1,3 @@
+wos_add_module(control
+  SOURCES whole_body_ik.cpp foot_damping.cpp
+  DEPS wos::core)

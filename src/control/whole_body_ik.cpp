@@ -1,0 +1,190 @@
+#include "wos/control/whole_body_ik.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace wos::control {
+
+Vec3 rotationVector(const Eigen::Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d rotationZ(double yaw) {
+  return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).matrix();
+}
+
+namespace {
+constexpr int kLevel1Rows = 15;
+}  // namespace
+
+WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nominalPosture,
+                         IkSettings settings)
+    : settings_(settings),
+      nv_(model.nv()),
+      nj_(model.jointCount()),
+      neckYaw_(model.jointIndex("NECK_Y")),
+      neckPitch_(model.jointIndex("NECK_P")),
+      nominal_(nominalPosture),
+      jacobian6_(6, nv_),
+      j1_(kLevel1Rows, nv_),
+      j1Free_(kLevel1Rows, nv_),
+      j2_(6 + nj_, nv_),
+      j2Free_(6 + nj_, nv_),
+      r1_(kLevel1Rows),
+      r2_(6 + nj_),
+      w2_(6 + nj_),
+      g1_(kLevel1Rows, kLevel1Rows),
+      y1_(kLevel1Rows, nv_),
+      n1_(nv_, nv_),
+      a2_(6 + nj_, nv_),
+      a2w_(6 + nj_, nv_),
+      h2_(nv_, nv_),
+      v1_(nv_),
+      b2_(nv_),
+      z_(nv_),
+      v_(nv_),
+      llt1_(kLevel1Rows),
+      ldlt2_(nv_),
+      locked_(static_cast<std::size_t>(nj_), 0) {
+  if (nominal_.size() != nj_) nominal_ = Eigen::VectorXd::Zero(nj_);
+}
+
+void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,
+                             const IkReference& ref) {
+  model.setConfiguration(q);
+  const IkSettings& s = settings_;
+
+  // Level 1: feet (rows 0-5 left, 6-11 right) and CoM (rows 12-14).
+  const FootReference* feet[2] = {&ref.left, &ref.right};
+  const Frame frames[2] = {Frame::LeftSole, Frame::RightSole};
+  Vec3* footErrors[2] = {&errors_.leftFoot, &errors_.rightFoot};
+  for (int i = 0; i < 2; ++i) {
+    const FootReference& f = *feet[i];
+    const Pose pose = model.framePose(frames[i]);
+    model.frameJacobian(frames[i], jacobian6_);
+    j1_.middleRows(6 * i, 6) = jacobian6_;
+    const Vec3 ePos = f.position - pose.position;
+    const Vec3 eRot = rotationVector(rotationZ(f.yaw) * pose.rotation.transpose());
+    *footErrors[i] = ePos;
+    if (f.inContact) {
+      r1_.segment<3>(6 * i) = s.contactGain * ePos;
+      r1_.segment<3>(6 * i + 3) = s.contactGain * eRot;
+    } else {
+      r1_.segment<3>(6 * i) = f.velocity + s.swingGain * ePos;
+      r1_.segment<3>(6 * i + 3) = Vec3(0.0, 0.0, f.yawRate) + s.swingGain * eRot;
+    }
+  }
+  model.comJacobian(j1_.middleRows(12, 3));
+  errors_.com = ref.comPosition - model.com();
+  r1_.segment<3>(12) = ref.comVelocity + s.comGain * errors_.com;
+
+  // Level 2: waist orientation (rows 0-2), neck (3-4), posture (5..), CoM height (last).
+  j2_.setZero();
+  model.frameJacobian(Frame::Pelvis, jacobian6_);
+  j2_.topRows(3) = jacobian6_.bottomRows(3);
+  const Pose pelvis = model.framePose(Frame::Pelvis);
+  errors_.torso = rotationVector(rotationZ(ref.torsoYaw) * pelvis.rotation.transpose());
+  r2_.head<3>() = Vec3(0.0, 0.0, ref.torsoYawRate) + s.torsoGain * errors_.torso;
+  w2_.head<3>().setConstant(s.torsoWeight);
+  const int neck[2] = {neckYaw_, neckPitch_};
+  const double neckTarget[2] = {ref.neckYaw, ref.neckPitch};
+  for (int k = 0; k < 2; ++k) {
+    if (neck[k] >= 0) {
+      j2_(3 + k, 6 + neck[k]) = 1.0;
+      r2_(3 + k) = s.neckGain * (neckTarget[k] - q(7 + neck[k]));
+      w2_(3 + k) = s.neckWeight;
+    } else {
+      r2_(3 + k) = 0.0;
+      w2_(3 + k) = 0.0;
+    }
+  }
+  for (int i = 0; i < nj_; ++i) {
+    j2_(5 + i, 6 + i) = 1.0;
+    r2_(5 + i) = s.postureGain * (nominal_(i) - q(7 + i));
+    w2_(5 + i) = s.postureWeight;
+  }
+  const int comZ = 5 + nj_;  // level-2 row of the CoM height
+  r2_(comZ) = 0.0;
+  w2_(comZ) = 0.0;
+  if (s.comHeightWeight > 0.0) {
+    // The CoM height moves to level 2; its level-1 row is void.
+    j2_.row(comZ) = j1_.row(14);
+    r2_(comZ) = r1_(14);
+    w2_(comZ) = s.comHeightWeight;
+    j1_.row(14).setZero();
+    r1_(14) = 0.0;
+  }
+}
+
+void WholeBodyIk::solveLevels() {
+  j1Free_ = j1_;
+  j2Free_ = j2_;
+  for (int i = 0; i < nj_; ++i) {
+    if (locked_[static_cast<std::size_t>(i)]) {
+      j1Free_.col(6 + i).setZero();
+      j2Free_.col(6 + i).setZero();
+    }
+  }
+  // Level 1: v1 = J1^T (J1 J1^T + l1 I)^-1 r1, N1 = I - J1^T (J1 J1^T + l1 I)^-1 J1.
+  g1_.noalias() = j1Free_ * j1Free_.transpose();
+  g1_.diagonal().array() += settings_.damping1;
+  llt1_.compute(g1_);
+  y1_ = j1Free_;
+  llt1_.solveInPlace(y1_);
+  v1_.noalias() = y1_.transpose() * r1_;
+  n1_.setIdentity();
+  n1_.noalias() -= j1Free_.transpose() * y1_;
+  for (int i = 0; i < nj_; ++i) {
+    if (locked_[static_cast<std::size_t>(i)]) {
+      n1_.row(6 + i).setZero();
+      n1_.col(6 + i).setZero();
+    }
+  }
+  // Level 2: z = argmin |J2 (v1 + N1 z) - r2|_W^2 + l2 |z|^2; v = v1 + N1 z.
+  a2_.noalias() = j2Free_ * n1_;
+  r2_.noalias() -= j2Free_ * v1_;  // r2 now holds the level-2 residual target
+  a2w_.noalias() = w2_.asDiagonal() * a2_;
+  h2_.noalias() = a2_.transpose() * a2w_;
+  h2_.diagonal().array() += settings_.damping2;
+  b2_.noalias() = a2w_.transpose() * r2_;
+  r2_.noalias() += j2Free_ * v1_;  // restore r2 for a possible re-solve
+  ldlt2_.compute(h2_);
+  z_ = b2_;
+  ldlt2_.solveInPlace(z_);
+  v_ = v1_;
+  v_.noalias() += n1_ * z_;
+}
+
+const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::VectorXd& q,
+                                          const Eigen::VectorXd& jointCommand,
+                                          const IkReference& ref, double dt) {
+  buildTasks(model, q, ref);
+  std::fill(locked_.begin(), locked_.end(), 0);
+  const double margin = settings_.jointLimitMargin;
+  int lockedCount = 0;
+  for (int iter = 0; iter <= settings_.maxLockIterations; ++iter) {
+    solveLevels();
+    bool changed = false;
+    for (int i = 0; i < nj_ && iter < settings_.maxLockIterations; ++i) {
+      if (locked_[static_cast<std::size_t>(i)]) continue;
+      const double rate = v_(6 + i);
+      const double next = jointCommand(i) + rate * dt;
+      if ((rate > 0.0 && next > model.jointUpper(i) - margin) ||
+          (rate < 0.0 && next < model.jointLower(i) + margin)) {
+        locked_[static_cast<std::size_t>(i)] = 1;
+        ++lockedCount;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  errors_.lockedJoints = lockedCount;
+  // Bound the joint rates by scaling the whole solution (keeps the tasks' directions).
+  const double peak = v_.tail(nj_).cwiseAbs().maxCoeff();
+  if (peak > settings_.maxJointRate) v_ *= settings_.maxJointRate / peak;
+  return v_;
+}
+
+}  // namespace wos::control

@@ -1,0 +1,6 @@
+if(TARGET wos_sim AND TARGET wos_gait AND TARGET wos_planning AND TARGET wos_viz)
+  wos_add_module(pipeline
+    SOURCES walk_loop.cpp walk_log.cpp walk.cpp swing_margin.cpp
+    DEPS wos::sim wos::gait wos::control wos::terrain wos::planning wos::viz
+    PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
+endif()

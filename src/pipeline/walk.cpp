@@ -1,0 +1,291 @@
+#include "wos/pipeline/walk.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "wos/core/error.hpp"
+#include "wos/pipeline/walk_log.hpp"
+#include "wos/planning/footstep_planner.hpp"
+#include "wos/planning/plan_io.hpp"
+#include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/offscreen_renderer.hpp"
+#include "wos/viz/map_painter.hpp"
+
+namespace wos::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+void fillFromOutcome(const WalkOutcome& o, const FootstepPlan& plan, const GoalRegion& goal,
+                     WalkSummary& s) {
+  s.fell = o.fell;
+  s.fallReason = o.fallReason;
+  s.stepsPlanned = static_cast<int>(plan.stepCount());
+  s.stepsTaken = o.stepsTaken;
+  s.simTime = o.simTime;
+  s.maxFrictionRatio = o.maxFrictionRatio;
+  s.maxFootFrictionRatio = o.maxFootFrictionRatio;
+  s.maxComTrackingError = o.maxComTrackingError;
+  s.qpFailures = o.qpFailures;
+  s.maxLandingError = 0.0;
+  for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
+    s.maxLandingError = std::max(s.maxLandingError,
+                                 (o.landings[i].position - plan.footsteps[i + 2].position).norm());
+  }
+  s.reachedGoal = touchdownInGoal(o.landings, goal);
+  s.success = s.reachedGoal && !s.fell;
+}
+
+nlohmann::json footstepJson(const Footstep& f) {
+  return {{"foot", std::string(toString(f.foot))},
+          {"x", f.position.x()},
+          {"y", f.position.y()},
+          {"z", f.position.z()},
+          {"theta", f.theta}};
+}
+
+/// Pipes raw RGB frames into ffmpeg, which encodes an H.264 MP4.
+class VideoWriter {
+ public:
+  VideoWriter(const std::string& path, int width, int height, double fps) {
+    const std::string cmd = fmt::format(
+        "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s {}x{} -r {} -i - -c:v libx264 "
+        "-pix_fmt yuv420p -crf 23 '{}'",
+        width, height, fps, path);
+    pipe_ = popen(cmd.c_str(), "w");
+  }
+  ~VideoWriter() {
+    if (pipe_ != nullptr) pclose(pipe_);
+  }
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+  bool ok() const { return pipe_ != nullptr; }
+  void write(const std::vector<std::uint8_t>& rgb) {
+    if (pipe_ != nullptr) std::fwrite(rgb.data(), 1, rgb.size(), pipe_);
+  }
+  /// Closes the pipe; true if ffmpeg exited with status 0.
+  bool close() {
+    if (pipe_ == nullptr) return false;
+    const int status = pclose(pipe_);
+    pipe_ = nullptr;
+    return status == 0;
+  }
+
+ private:
+  std::FILE* pipe_ = nullptr;
+};
+
+sim::CameraView followView(const WalkLoop& loop) {
+  sim::CameraView v;
+  const mjData* d = loop.simulation().data();
+  v.lookAt = Vec3(d->qpos[0], d->qpos[1], d->qpos[2] - 0.1);
+  v.distance = 3.2;
+  v.azimuth = 120.0;
+  v.elevation = -22.0;
+  return v;
+}
+
+void drawWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
+                     const std::string& path) {
+  const ElevationMap map = buildElevationMap(s);
+  viz::MapPainter p = viz::paintScenario(s, map);
+  viz::FootStyle planned;
+  planned.fillAlpha = 0.25;
+  p.drawFootsteps(plan.footsteps, s.foot, false, planned);
+  viz::FootStyle landed;
+  landed.fillAlpha = 0.8;
+  p.drawFootsteps(loop.outcome().landings, s.foot, false, landed);
+  std::vector<Vec2> comRef, com;
+  for (const WalkLogRow& r : loop.log()) {
+    comRef.push_back(r.comRef.head<2>());
+    com.push_back(r.com.head<2>());
+  }
+  p.drawPolyline(comRef, viz::palette::kInk, 1.0);
+  p.drawPolyline(com, viz::palette::kGoal, 1.5);
+  p.setTitle(s.name + ": walked in MuJoCo");
+  p.setSubtitle(
+      "pale: planned footsteps; solid: measured touch-downs; black: CoM reference; "
+      "magenta: measured CoM");
+  p.save(path);
+}
+
+}  // namespace
+
+bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal) {
+  for (const Footstep& f : landings) {
+    if (goal.contains(f.xy())) return true;
+  }
+  return false;
+}
+
+WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
+                     const FootstepPlan& plan, const WalkLoopOptions& options,
+                     std::vector<WalkLogRow>* log) {
+  WalkSummary s;
+  s.planned = true;
+  WalkLoop loop(scenario, robotXml, plan, options);
+  const Clock::time_point start = Clock::now();
+  loop.run();
+  s.wallTime = seconds(Clock::now() - start);
+  fillFromOutcome(loop.outcome(), plan, scenario.goal, s);
+  s.realTimeFactor = s.wallTime > 0.0 ? s.simTime / s.wallTime : 0.0;
+  if (log != nullptr) *log = loop.log();
+  return s;
+}
+
+std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
+  nlohmann::json j;
+  j["scenario"] = r.scenarioPath;
+  j["criterion"] = r.criterion;
+  j["budget_s"] = r.budget;
+  j["seed"] = r.seed;
+  j["plan"] = r.planPath;
+  j["body_radius_m"] = r.bodyRadius;
+  j["planned"] = s.planned;
+  j["success"] = s.success;
+  j["reached_goal"] = s.reachedGoal;
+  j["fell"] = s.fell;
+  j["fall_reason"] = s.fallReason;
+  j["steps_planned"] = s.stepsPlanned;
+  j["steps_taken"] = s.stepsTaken;
+  j["sim_time_s"] = s.simTime;
+  j["wall_time_s"] = s.wallTime;
+  j["real_time_factor"] = s.realTimeFactor;
+  j["planning_time_s"] = s.planningTime;
+  j["max_friction_ratio"] = s.maxFrictionRatio;
+  j["max_foot_friction_ratio"] = s.maxFootFrictionRatio;
+  j["max_com_tracking_error_m"] = s.maxComTrackingError;
+  j["max_landing_error_m"] = s.maxLandingError;
+  j["qp_failures"] = s.qpFailures;
+  j["physics_step_s"] = r.loop.physicsStep;
+  j["control_step_s"] = r.loop.physicsStep * r.loop.physicsStepsPerControl;
+  return j.dump(2) + "\n";
+}
+
+WalkSummary runWalk(const WalkRequest& request) {
+  namespace fs = std::filesystem;
+  const Scenario scenario = loadScenario(request.scenarioPath);
+  const std::string robotXml =
+      sim::readTextFile(request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath);
+  fs::create_directories(request.runDirectory);
+  const fs::path dir(request.runDirectory);
+  const auto writeText = [&](const std::string& name, const std::string& text) {
+    std::ofstream out(dir / name);
+    if (!out) throw InputError((dir / name).string(), "", "cannot write the file");
+    out << text;
+  };
+
+  // 1. Footstep planning (Sec. 3.2).
+  WalkSummary summary;
+  std::optional<FootstepPlan> plan;
+  if (!request.planPath.empty()) {
+    std::ifstream in(request.planPath);
+    if (!in) throw InputError(request.planPath, "", "cannot read the plan");
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(request.planPath, "", std::string("not JSON: ") + e.what());
+    }
+    plan = planning::planFromJson(j, request.planPath);
+    if (plan->stepCount() == 0) throw InputError(request.planPath, "steps", "the plan is empty");
+  } else {
+    planning::PlannerParameters params;
+    params.setCriterion(planning::parseCriterion(request.criterion));
+    if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
+    planning::FootstepPlanner planner(params, request.seed);
+    const planning::PlanningProblem problem = planning::PlanningProblem::fromScenario(scenario);
+    if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||
+        planner.statistics().treeSize > 0) {
+      const planning::PlannerTerminationCondition ptc =
+          request.iterations > 0 ? planning::iterationBudget(request.iterations)
+                                 : planning::timeBudget(request.budget);
+      planner.solve(ptc);
+    }
+    summary.planningTime = planner.statistics().planningSeconds;
+    plan = planner.bestPlan();
+    if (!plan) {
+      summary.fallReason = "no plan: " + planner.message();
+      writeText("summary.json", summaryJson(summary, request));
+      return summary;
+    }
+  }
+  summary.planned = true;
+
+  // 2-3. Gait generation and closed-loop simulation (Sec. 3.3-3.5).
+  WalkLoop loop(scenario, robotXml, *plan, request.loop);
+  std::unique_ptr<sim::OffscreenRenderer> renderer;
+  if (request.snapshots > 0 || request.video) {
+    try {
+      renderer = std::make_unique<sim::OffscreenRenderer>(loop.simulation().model());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wos walk: no offscreen rendering (%s)\n", e.what());
+    }
+  }
+  std::unique_ptr<VideoWriter> video;
+  if (renderer && request.video) {
+    video = std::make_unique<VideoWriter>((dir / "walk.mp4").string(), renderer->width(),
+                                          renderer->height(), request.videoFps);
+  }
+  std::vector<std::uint8_t> rgb;
+  const double delta = loop.gaitGenerator().params().delta;
+  const int framePeriod =
+      std::max(1, static_cast<int>(std::lround(1.0 / (request.videoFps * delta))));
+  const double snapshotPeriod =
+      request.snapshots > 0 ? loop.endTime() / request.snapshots : loop.endTime() + 1.0;
+  int snapshotIndex = 0;
+  long mpcSteps = 0;
+  Clock::duration loopTime{};
+  while (true) {
+    const Clock::time_point t0 = Clock::now();
+    const bool more = loop.stepMpc();
+    loopTime += Clock::now() - t0;
+    if (!more) break;
+    ++mpcSteps;
+    if (!renderer) continue;
+    const bool frame = video && mpcSteps % framePeriod == 0;
+    const bool snapshot = request.snapshots > 0 && snapshotIndex < request.snapshots &&
+                          loop.time() >= (snapshotIndex + 0.5) * snapshotPeriod;
+    if (!frame && !snapshot) continue;
+    renderer->render(loop.simulation().data(), followView(loop), rgb);
+    if (frame) video->write(rgb);
+    if (snapshot) {
+      sim::writePng((dir / fmt::format("snapshot_{}.png", ++snapshotIndex)).string(), rgb,
+                    renderer->width(), renderer->height());
+    }
+  }
+  if (video && !video->close()) std::fprintf(stderr, "wos walk: ffmpeg failed\n");
+  if (renderer && loop.outcome().fell) {  // the moment of the fall, for the record
+    renderer->render(loop.simulation().data(), followView(loop), rgb);
+    sim::writePng((dir / "fall.png").string(), rgb, renderer->width(), renderer->height());
+  }
+
+  summary.wallTime = seconds(loopTime);
+  fillFromOutcome(loop.outcome(), *plan, scenario.goal, summary);
+  summary.realTimeFactor = summary.wallTime > 0.0 ? summary.simTime / summary.wallTime : 0.0;
+
+  // 4. Outputs.
+  writeText("summary.json", summaryJson(summary, request));
+  writeLogCsv((dir / "log.csv").string(), loop.log());
+  nlohmann::json steps;
+  steps["planned"] = nlohmann::json::array();
+  for (const Footstep& f : plan->footsteps) steps["planned"].push_back(footstepJson(f));
+  steps["landed"] = nlohmann::json::array();
+  for (const Footstep& f : loop.outcome().landings) steps["landed"].push_back(footstepJson(f));
+  writeText("footsteps.json", steps.dump(2) + "\n");
+  drawWalkPicture(scenario, *plan, loop, (dir / "walk.png").string());
+  return summary;
+}
+
+}  // namespace wos::pipeline

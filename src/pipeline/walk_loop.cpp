@@ -1,0 +1,351 @@
+#include "wos/pipeline/walk_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "wos/sim/scene.hpp"
+#include "wos/sim/standing.hpp"
+
+namespace wos::pipeline {
+
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+
+sim::SimulationOptions simulationOptions(const WalkLoopOptions& o) {
+  sim::SimulationOptions s;
+  s.timestep = o.physicsStep;
+  return s;
+}
+
+Vec3 sitePosition(const sim::Simulation& sim, control::Frame f) {
+  const int s = sim.layout().frameSite[static_cast<std::size_t>(f)];
+  const mjtNum* p = sim.data()->site_xpos + 3 * s;
+  return {p[0], p[1], p[2]};
+}
+
+Mat3 soleRotation(const sim::Simulation& sim, control::Frame f) {
+  const int s = sim.layout().frameSite[static_cast<std::size_t>(f)];
+  const mjtNum* r = sim.data()->site_xmat + 9 * s;  // row-major
+  Mat3 m;
+  m << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  return m;
+}
+
+double siteYaw(const sim::Simulation& sim, control::Frame f) {
+  const int s = sim.layout().frameSite[static_cast<std::size_t>(f)];
+  const mjtNum* r = sim.data()->site_xmat + 9 * s;  // row-major
+  return std::atan2(r[3], r[0]);
+}
+
+// A foot bearing less vertical force than this is not a support [N].
+constexpr double kLoadedForce = 30.0;
+
+}  // namespace
+
+WalkLoop::WalkLoop(const Scenario& scenario, const std::string& robotXml, const FootstepPlan& plan,
+                   const WalkLoopOptions& options, const gait::GaitParams& gaitParams)
+    : plan_(options.safeApexes ? withSafeApexes(plan, buildElevationMap(scenario), scenario.foot,
+                                                options.swingMargins)
+                               : plan),
+      options_(options),
+      sim_(scenario, robotXml, simulationOptions(options)),
+      kinematics_(sim_.model(), sim_.layout()),
+      estimator_(sim_),
+      gravity_(sim_.model(), sim_.layout()),
+      ik_(kinematics_, sim::nominalPosture(kinematics_), options.ik),
+      gait_(plan_, gaitParams),
+      footDamping_(options.footDampingSettings),
+      foot_(scenario.foot) {
+  controlDt_ = options.physicsStep * options.physicsStepsPerControl;
+  eta_ = gaitParams.eta;
+  if (std::abs(controlDt_ * options.controlStepsPerMpc - gaitParams.delta) > 1e-9) {
+    throw std::invalid_argument("walk loop: control step x steps per MPC must equal delta");
+  }
+  if (plan.footsteps.size() < 2) throw std::invalid_argument("walk loop: plan has no stance");
+  Stance stance{plan.footsteps[0], plan.footsteps[1]};
+  const sim::StandingResult standing =
+      sim::standingConfiguration(kinematics_, stance, gait_.state().com);
+  if (!standing.converged) {
+    throw std::runtime_error(
+        "walk loop: the initial stance is out of the robot's reach (CoM error " +
+        std::to_string(standing.comError) + " m, foot error " + std::to_string(standing.footError) +
+        " m)");
+  }
+  sim_.setState(standing.q, Eigen::VectorXd::Zero(sim_.model()->nv));
+  const int nj = sim_.layout().jointCount;
+  qModel_ = standing.q;
+  qNext_ = standing.q;
+  qCommand_ = standing.q.tail(nj);
+  qdCommand_ = Eigen::VectorXd::Zero(nj);
+  qServo_ = qCommand_;
+  qdServo_ = qdCommand_;
+  for (int i = 0; i < 2; ++i) {
+    const std::string side = i == 0 ? "L_" : "R_";
+    ankleRoll_[static_cast<std::size_t>(i)] = kinematics_.jointIndex(side + "ANKLE_R");
+    anklePitch_[static_cast<std::size_t>(i)] = kinematics_.jointIndex(side + "ANKLE_P");
+    if (ankleRoll_[static_cast<std::size_t>(i)] < 0 || anklePitch_[static_cast<std::size_t>(i)] < 0)
+      throw std::runtime_error("walk loop: robot model lacks the ankle joints");
+  }
+  estimator_.estimate(estimate_);
+  for (int i = 0; i < 2; ++i) {
+    const Footstep& f = plan.footsteps[static_cast<std::size_t>(i)];
+    anchor_[f.foot == Foot::Left ? 0 : 1] = f;
+  }
+  nextStepStart_ = gait_.firstStepTime() + plan.startTime(1);
+  profiles_.resize(plan_.steps.size());
+  if (options.profileAboveApex >= 0.0) {
+    const ElevationMap map = buildElevationMap(scenario);
+    for (std::size_t k = 0; k < plan_.steps.size(); ++k) {
+      const SwingTrajectory& step = plan_.steps[k];
+      if (step.apexHeight <= options.profileAboveApex) continue;
+      SwingHeightProfile p = clearanceProfile(step, map, scenario.foot, options.swingMargins,
+                                              options.profileAcceleration);
+      if (p.z.empty()) continue;
+      const double apexTop =
+          std::max(step.from.position.z(), step.to.position.z()) + step.apexHeight;
+      if (*std::max_element(p.z.begin(), p.z.end()) < apexTop) profiles_[k] = std::move(p);
+    }
+  }
+  bottom_ = sim::sceneBottom(scenario);
+  endTime_ = gait_.restTime() + gaitParams.settleDuration + options.extraTime;
+  log_.reserve(static_cast<std::size_t>(endTime_ / gaitParams.delta) + 16);
+  outcome_.landings.reserve(plan.footsteps.size() + 4);
+}
+
+bool WalkLoop::done() const {
+  return outcome_.fell || time() >= endTime_ - 1e-9;
+}
+
+void WalkLoop::run(const std::function<void(const WalkLoop&)>& perMpcStep) {
+  while (stepMpc()) {
+    if (perMpcStep) perMpcStep(*this);
+  }
+}
+
+bool WalkLoop::stepMpc() {
+  if (done()) return false;
+  const gait::GaitSample& g = gait_.step();
+  if (g.qpStatus != qp::QpStatus::Optimal) ++outcome_.qpFailures;
+  outcome_.maxQpIterations = std::max(outcome_.maxQpIterations, g.qpIterations);
+  stepFriction_ = 0.0;
+  stepFootFriction_ = 0.0;
+  const Vec3 comRef = g.com;
+  for (int s = 0; s < options_.controlStepsPerMpc && !outcome_.fell; ++s) {
+    controlStep(g, s * controlDt_);
+  }
+
+  WalkLogRow row;
+  row.t = g.t;
+  row.comRef = comRef;
+  row.com = estimate_.com;
+  row.zmpRef = g.zmp;
+  row.swingRef = swinging_ ? swingRef_ : g.swing.position;
+  row.leftFoot = sitePosition(sim_, control::Frame::LeftSole);
+  row.rightFoot = sitePosition(sim_, control::Frame::RightSole);
+  row.baseHeight = sim_.baseHeight();
+  row.frictionRatio = stepFriction_;
+  row.footFrictionRatio = stepFootFriction_;
+  const sim::ContactReport c = sim_.contacts();
+  row.leftForce = c.footForce[0].z();
+  row.rightForce = c.footForce[1].z();
+  row.singleSupport = g.singleSupport ? 1 : 0;
+  row.qpIterations = g.qpIterations;
+  row.qpSolveTime = g.qpSolveTime;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Mat3 r =
+        soleRotation(sim_, i == 0 ? control::Frame::LeftSole : control::Frame::RightSole);
+    row.soleTilt[i] = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
+    const Vec3 f = r.transpose() * c.footForce[i], m = r.transpose() * c.footMoment[i];
+    if (f.z() > kLoadedForce) row.cop[i] = Vec2(-m.y() / f.z(), m.x() / f.z());
+    row.ankleOffset[i] = footDamping_.offset(static_cast<int>(i));
+  }
+  row.torqueSaturations = static_cast<int>(sim_.torqueSaturations() - saturationsBefore_);
+  saturationsBefore_ = sim_.torqueSaturations();
+  if (log_.size() < log_.capacity()) log_.push_back(row);
+  outcome_.simTime = time();
+  return true;
+}
+
+void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
+  const double t = g.t + tau;
+  estimator_.estimate(estimate_);
+  // The CoM reference between MPC samples: Eq. (10) integrated with the sample's acceleration.
+  ref_.comPosition = g.com + g.comVel * tau + 0.5 * g.comAcc * tau * tau;
+  ref_.comVelocity = g.comVel + g.comAcc * tau;
+  outcome_.maxComTrackingError =
+      std::max(outcome_.maxComTrackingError, (ref_.comPosition - estimate_.com).norm());
+  // Feedback (Sec. 3.1): the horizontal error of the divergent component of motion
+  // xi = p_c + p_c_dot / eta, measured by the state estimator, shifts the controller's CoM target.
+  if (options_.dcmFeedbackGain > 0.0) {
+    const Vec3 eXi =
+        (ref_.comPosition - estimate_.com) + (ref_.comVelocity - estimate_.comVelocity) / eta_;
+    ref_.comPosition.head<2>() += options_.dcmFeedbackGain * eXi.head<2>();
+  }
+  advanceStep(t);
+  const bool singleSupport = swinging_;
+  const Foot swingFoot = swing_.from.foot;
+  control::FootReference* feet[2] = {&ref_.left, &ref_.right};
+  for (int i = 0; i < 2; ++i) {
+    const Foot foot = i == 0 ? Foot::Left : Foot::Right;
+    control::FootReference& f = *feet[i];
+    if (singleSupport && swingFoot == foot) {
+      // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the
+      // foot actually stands and to land on the planned footstep f^(j+2).
+      const SwingSample swing = swing_.at(t - swingStart_);
+      f.inContact = false;
+      f.position = swing.position;
+      f.yaw = swing.theta;
+      f.velocity = swing.velocity;
+      f.yawRate = swing.thetaRate;
+      if (profile_ != nullptr) {
+        const double T = swing_.singleSupportDuration;
+        const double tauSwing = std::clamp((t - swingStart_) / T, 0.0, 1.0);
+        f.position.z() = profile_->height(tauSwing);
+        f.velocity.z() = profile_->rate(tauSwing) / T;
+      }
+      swingRef_ = f.position;
+      continue;
+    }
+    // A foot on the ground holds the pose it was measured at when it touched down.
+    const Footstep& a = anchor_[static_cast<std::size_t>(i)];
+    f.position = a.position;
+    f.yaw = a.theta;
+    f.velocity.setZero();
+    f.yawRate = 0.0;
+    f.inContact = true;
+  }
+  ref_.torsoYaw = g.box.yaw;
+  ref_.torsoYawRate = 0.0;
+  // The kinematic controller integrates its own configuration (q^r); the servos track its joints.
+  const Eigen::VectorXd& v = ik_.solve(kinematics_, qModel_, qCommand_, ref_, controlDt_);
+  kinematics_.integrate(qModel_, v, controlDt_, qNext_);
+  const int nj = sim_.layout().jointCount;
+  for (int j = 0; j < nj; ++j) {
+    qNext_(7 + j) = std::clamp(qNext_(7 + j), kinematics_.jointLower(j), kinematics_.jointUpper(j));
+    qCommand_(j) = qNext_(7 + j);
+    qdCommand_(j) = v(6 + j);
+  }
+  std::swap(qModel_, qNext_);
+  // Share of the weight on the left foot: all of it in single support, else where the ZMP lies
+  // between the two feet.
+  double leftShare = 0.5;
+  if (singleSupport) {
+    leftShare = swingFoot == Foot::Right ? 1.0 : 0.0;
+  } else {
+    const Vec2 l = ref_.left.position.head<2>(), r = ref_.right.position.head<2>();
+    const double span = (l - r).squaredNorm();
+    if (span > 1e-9) leftShare = std::clamp((g.zmp.head<2>() - r).dot(l - r) / span, 0.0, 1.0);
+  }
+  const Eigen::VectorXd& feedforward = gravity_.compute(qModel_, leftShare);
+  qServo_ = qCommand_;
+  qdServo_ = qdCommand_;
+  if (options_.footDamping) dampFeet(g, singleSupport, swingFoot);
+  for (int p = 0; p < options_.physicsStepsPerControl && !outcome_.fell; ++p) {
+    sim_.stepServo(qServo_, qdServo_, feedforward);
+    checkContacts();
+  }
+}
+
+void WalkLoop::advanceStep(double t) {
+  constexpr double kEps = 1e-6;  // [s], well below the control step
+  if (swinging_ && t - swingStart_ >= swing_.singleSupportDuration - kEps) {
+    // Touch-down (end of single support): re-anchor the landed foot to its measured pose.
+    const Foot foot = swing_.from.foot;
+    Footstep& a = anchor_[foot == Foot::Left ? 0 : 1];
+    a = recordTouchdown(foot);
+    a.position.z() = swing_.to.position.z();  // the patch's height: the sole is flat on it
+    swinging_ = false;
+  }
+  if (!swinging_ && nextStep_ < plan_.stepCount() && t >= nextStepStart_ - kEps) {
+    // Lift-off of step j = nextStep_: its trajectory starts from the measured footstep.
+    swing_ = plan_.steps[nextStep_];
+    const Footstep& a = anchor_[swing_.from.foot == Foot::Left ? 0 : 1];
+    swing_.from.position = a.position;
+    swing_.from.theta = a.theta;
+    swingStart_ = nextStepStart_;
+    profile_ = profiles_[nextStep_].z.empty() ? nullptr : &profiles_[nextStep_];
+    ++nextStep_;
+    nextStepStart_ = gait_.firstStepTime() + plan_.startTime(nextStep_ + 1);
+    swinging_ = true;
+  }
+}
+
+void WalkLoop::dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot) {
+  // Foot damping (control/foot_damping.hpp): for each loaded foot, the measured ground moment
+  // about the sole centre against the moment of the reference CoP, the point of the sole
+  // (shrunk by copMargin) nearest to the ZMP reference p_z.
+  const double hx = std::max(0.0, 0.5 * foot_.length - options_.copMargin);
+  const double hy = std::max(0.0, 0.5 * foot_.width - options_.copMargin);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+    const Mat3 r = soleRotation(sim_, frame);
+    const Vec3 f = r.transpose() * lastContacts_.footForce[i];
+    const Vec3 m = r.transpose() * lastContacts_.footMoment[i];
+    const bool swing = singleSupport && swingFoot == (i == 0 ? Foot::Left : Foot::Right);
+    const bool loaded = !swing && f.z() > kLoadedForce;
+    Vec2 reference = Vec2::Zero();
+    if (loaded) {
+      // Edge-only: the reference is the measured CoP itself brought inside the shrunk sole, so
+      // the ankle yields only to the part of the moment that would roll the foot over an edge.
+      const Vec2 measured(-m.y() / f.z(), m.x() / f.z());
+      const Vec3 p = options_.copReferenceFromZmp
+                         ? Vec3(r.transpose() * (g.zmp - sitePosition(sim_, frame)))
+                         : Vec3(measured.x(), measured.y(), 0.0);
+      const Vec2 cop(std::clamp(p.x(), -hx, hx), std::clamp(p.y(), -hy, hy));
+      reference = control::FootDamping::referenceMoment(cop, f.z());
+    }
+    const int foot = static_cast<int>(i);
+    if (loaded) {
+      footDamping_.updateLoaded(foot, m.head<2>(), reference, controlDt_);
+    } else {
+      // Roll and pitch of the sole (R = Rz(yaw) Ry(pitch) Rx(roll)).
+      const Vec2 tilt(std::atan2(r(2, 1), r(2, 2)), -std::asin(std::clamp(r(2, 0), -1.0, 1.0)));
+      footDamping_.updateFree(foot, tilt, controlDt_);
+    }
+    qServo_(ankleRoll_[i]) += footDamping_.offset(foot).x();
+    qdServo_(ankleRoll_[i]) += footDamping_.rate(foot).x();
+    qServo_(anklePitch_[i]) += footDamping_.offset(foot).y();
+    qdServo_(anklePitch_[i]) += footDamping_.rate(foot).y();
+  }
+}
+
+void WalkLoop::checkContacts() {
+  lastContacts_ = sim_.contacts();
+  const sim::ContactReport& c = lastContacts_;
+  outcome_.maxFrictionRatio = std::max(outcome_.maxFrictionRatio, c.frictionRatio);
+  outcome_.maxFootFrictionRatio = std::max(outcome_.maxFootFrictionRatio, c.footFrictionRatio);
+  stepFriction_ = std::max(stepFriction_, c.frictionRatio);
+  stepFootFriction_ = std::max(stepFootFriction_, c.footFrictionRatio);
+  const double soleLow = std::min(sitePosition(sim_, control::Frame::LeftSole).z(),
+                                  sitePosition(sim_, control::Frame::RightSole).z());
+  const char* reason = nullptr;
+  if (c.nonFootContact) {
+    reason = "a part other than the feet touched the world";
+  } else if (sim_.baseHeight() - soleLow < options_.minBaseHeight) {
+    reason = "the waist dropped too low above the feet";
+  } else if (sim_.baseHeight() < bottom_) {
+    reason = "the robot fell into a hole";
+  }
+  if (reason != nullptr) {
+    outcome_.fell = true;
+    outcome_.fallReason = reason;
+    outcome_.fallTime = time();
+  }
+}
+
+Footstep WalkLoop::recordTouchdown(Foot foot) {
+  const control::Frame f = control::soleFrame(foot);
+  Footstep landed;
+  landed.foot = foot;
+  landed.position = sitePosition(sim_, f);
+  landed.theta = siteYaw(sim_, f);
+  if (outcome_.landings.size() < outcome_.landings.capacity()) outcome_.landings.push_back(landed);
+  ++outcome_.stepsTaken;
+  return landed;
+}
+
+}  // namespace wos::pipeline

@@ -1,0 +1,50 @@
+#include "wos/sim/mujoco_handles.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "wos/core/error.hpp"
+
+namespace wos::sim {
+
+ModelPtr loadModelFromXml(const std::string& xml, const std::string& name) {
+  // mjVFS holds fixed arrays of about 2 MB: keep it off the stack.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("MuJoCo: cannot create virtual file " + name);
+  }
+  const int index = mj_findFileVFS(vfs.get(), name.c_str());
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  char error[1024] = {0};
+  mjModel* m = mj_loadXML(name.c_str(), vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) throw std::runtime_error(std::string("MuJoCo: ") + name + ": " + error);
+  return ModelPtr(m);
+}
+
+DataPtr makeData(const mjModel* model) {
+  mjData* d = mj_makeData(model);
+  if (d == nullptr) throw std::runtime_error("MuJoCo: mj_makeData failed");
+  return DataPtr(d);
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string dataDirectory() {
+  if (const char* env = std::getenv("WOS_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  return WOS_DEFAULT_DATA_DIR;
+}
+
+std::string defaultRobotPath() { return dataDirectory() + "/robots/hrp4like.xml"; }
+
+}  // namespace wos::sim

@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include "wos/control/whole_body_ik.hpp"
+#include "wos/sim/mujoco_kinematic_model.hpp"
+#include "wos/sim/standing.hpp"
+
+namespace wos::control {
+namespace {
+
+class WholeBodyIkTest : public ::testing::Test {
+ protected:
+  WholeBodyIkTest()
+      : model_(sim::loadModelFromXml(sim::readTextFile(sim::defaultRobotPath()))),
+        layout_(model_.get()),
+        kin_(model_.get(), layout_) {
+    Stance st;
+    st.swing.foot = Foot::Right;
+    st.swing.position = Vec3(0, -0.1, 0);
+    st.support.foot = Foot::Left;
+    st.support.position = Vec3(0, 0.1, 0);
+    const sim::StandingResult r = sim::standingConfiguration(kin_, st, Vec3(0, 0, 0.757));
+    EXPECT_TRUE(r.converged);
+    q0_ = r.q;
+    ref_.comPosition = Vec3(0, 0, 0.757);
+    ref_.left.position = Vec3(0, 0.1, 0);
+    ref_.right.position = Vec3(0, -0.1, 0);
+  }
+  sim::ModelPtr model_;
+  sim::RobotLayout layout_;
+  sim::MujocoKinematicModel kin_;
+  Eigen::VectorXd q0_;
+  IkReference ref_;
+};
+
+TEST_F(WholeBodyIkTest, RotationHelpers) {
+  const Eigen::Matrix3d r = rotationZ(0.3);
+  EXPECT_NEAR(rotationVector(r).z(), 0.3, 1e-12);
+  EXPECT_NEAR(rotationVector(r).head<2>().norm(), 0.0, 1e-12);
+}
+
+TEST_F(WholeBodyIkTest, LevelOneTasksAreTrackedExactlyDespiteLevelTwo) {
+  // Swing the right foot up and sideways, move the CoM: the first-order prediction J v of every
+  // level-1 task equals its commanded velocity, although the posture task pulls elsewhere.
+  IkSettings s;
+  s.postureWeight = 1.0;  // a strong, conflicting level-2 task
+  WholeBodyIk ik(kin_, Eigen::VectorXd::Zero(kin_.jointCount()), s);
+  IkReference ref = ref_;
+  ref.right.inContact = false;
+  ref.right.position = Vec3(0.05, -0.12, 0.05);
+  ref.right.velocity = Vec3(0.1, 0, 0.2);
+  ref.comVelocity = Vec3(0, 0.05, 0);
+  const Eigen::VectorXd& v = ik.solve(kin_, q0_, q0_.tail(kin_.jointCount()), ref, 0.002);
+  kin_.setConfiguration(q0_);
+  Eigen::MatrixXd j(6, kin_.nv()), jc(3, kin_.nv());
+  kin_.frameJacobian(Frame::RightSole, j);
+  const Vec3 swingTarget = ref.right.velocity + s.swingGain * ik.errors().rightFoot;
+  EXPECT_LT((j.topRows(3) * v - swingTarget).norm(), 1e-5);
+  kin_.frameJacobian(Frame::LeftSole, j);
+  EXPECT_LT((j * v).norm(), 1e-5);  // support foot still (contact gain 0, no error)
+  kin_.comJacobian(jc);
+  EXPECT_LT((jc * v - (ref.comVelocity + s.comGain * ik.errors().com)).norm(), 1e-5);
+}
+
+TEST_F(WholeBodyIkTest, ClosedLoopConvergesToTheReference) {
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_));
+  IkReference ref = ref_;
+  ref.right.inContact = false;
+  ref.right.position = Vec3(0.1, -0.1, 0.08);
+  ref.right.yaw = 0.2;
+  ref.comPosition = Vec3(0.01, 0.07, 0.74);
+  Eigen::VectorXd q = q0_, next(q.size());
+  for (int k = 0; k < 1000; ++k) {  // 2 s at 2 ms
+    const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
+    kin_.integrate(q, v, 0.002, next);
+    q = next;
+  }
+  kin_.setConfiguration(q);
+  EXPECT_LT((kin_.com() - ref.comPosition).norm(), 1e-4);
+  const Pose foot = kin_.framePose(Frame::RightSole);
+  EXPECT_LT((foot.position - ref.right.position).norm(), 1e-4);
+  EXPECT_NEAR(std::atan2(foot.rotation(1, 0), foot.rotation(0, 0)), 0.2, 1e-3);
+  EXPECT_NEAR(foot.rotation(2, 2), 1.0, 1e-6);  // flat
+  // The support foot has no position feedback here (contact gain 0): only the first-order
+  // integration error of 1000 steps moves it.
+  EXPECT_LT((kin_.framePose(Frame::LeftSole).position - ref.left.position).norm(), 5e-4);
+  EXPECT_LT(ik.errors().torso.norm(), 1e-3);  // upright waist
+}
+
+TEST_F(WholeBodyIkTest, JointLimitsAreRespected) {
+  // Ask for a foot far out of reach: the legs stretch, and the knee stops at its limit.
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_));
+  IkReference ref = ref_;
+  ref.comPosition = Vec3(0, 0, 1.2);
+  Eigen::VectorXd q = q0_, next(q.size());
+  const int knee = kin_.jointIndex("R_KNEE_P");
+  int locks = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
+    locks = std::max(locks, ik.errors().lockedJoints);
+    kin_.integrate(q, v, 0.002, next);
+    q = next;
+    for (int i = 0; i < kin_.jointCount(); ++i) {
+      ASSERT_GE(q(7 + i), kin_.jointLower(i) - 1e-9) << i;
+      ASSERT_LE(q(7 + i), kin_.jointUpper(i) + 1e-9) << i;
+    }
+  }
+  EXPECT_GT(locks, 0);
+  EXPECT_LT(q(7 + knee), kin_.jointLower(knee) + 0.05);
+}
+
+}  // namespace
+}  // namespace wos::control

@@ -1,0 +1,160 @@
+// Whole walks in MuJoCo (label "slow"): turning on the spot, side steps with turns, a step up
+// planned once by the RRT* planner (stored), and complete scenarios (Rod, Spacious) from stored
+// plans.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "../planning/plan_checker.hpp"
+#include "walk_test_util.hpp"
+#include "wos/core/angles.hpp"
+#include "wos/pipeline/walk.hpp"
+#include "wos/pipeline/walk_loop.hpp"
+#include "wos/planning/plan_io.hpp"
+#include "wos/sim/mujoco_handles.hpp"
+
+namespace wos::pipeline {
+namespace {
+
+std::string robot() {
+  return sim::readTextFile(sim::defaultRobotPath());
+}
+
+// A stored plan.json from data/plans.
+FootstepPlan loadPlan(const std::string& name) {
+  const std::string path = std::string(WOS_SOURCE_DIR) + "/data/plans/" + name;
+  return planning::planFromJson(nlohmann::json::parse(sim::readTextFile(path)), path);
+}
+
+// A primitive of the paper's catalogue relative to the support foot: forward dx, lateral dy
+// (towards the swing side) [m], yaw dtheta (towards the swing side) [rad].
+struct Primitive {
+  double dx, dy, dtheta;
+};
+
+FootstepPlan planFrom(const std::vector<Primitive>& primitives, double apex) {
+  FootstepPlan plan = testing::straightPlan(0, 0.0, apex, [](double) { return 0.0; });
+  for (const Primitive& p : primitives) {
+    const Footstep& support = plan.footsteps.back();
+    const Footstep& from = plan.footsteps[plan.footsteps.size() - 2];
+    const double side = from.foot == Foot::Left ? 1.0 : -1.0;
+    const double c = std::cos(support.theta), s = std::sin(support.theta);
+    Footstep to = from;
+    to.position =
+        support.position + Vec3(c * p.dx - s * side * p.dy, s * p.dx + c * side * p.dy, 0);
+    to.theta = wrapAngle(support.theta + side * p.dtheta);
+    SwingTrajectory swing;
+    swing.from = from;
+    swing.to = to;
+    swing.apexHeight = apex;
+    plan.footsteps.push_back(to);
+    plan.steps.push_back(swing);
+  }
+  return plan;
+}
+
+void expectLandings(const WalkOutcome& o, const FootstepPlan& plan, double position, double yaw) {
+  ASSERT_EQ(o.landings.size(), plan.stepCount());
+  for (std::size_t i = 0; i < o.landings.size(); ++i) {
+    const Footstep& want = plan.footsteps[i + 2];
+    EXPECT_LT((o.landings[i].position - want.position).norm(), position) << "step " << i + 1;
+    EXPECT_LT(std::abs(angleDiff(o.landings[i].theta, want.theta)), yaw) << "step " << i + 1;
+  }
+}
+
+TEST(WalkLoopSlow, TurnsInPlace) {
+  // Eight steps turning 0.4 rad each time the left foot swings: 1.6 rad in all.
+  std::vector<Primitive> u;
+  for (int i = 0; i < 8; ++i) u.push_back({0.0, 0.2, i % 2 == 0 ? 0.0 : 0.4});
+  const FootstepPlan plan = planFrom(u, 0.03);
+  ASSERT_EQ(plan.validate(), "");
+  WalkLoop loop(testing::floorScenario(), robot(), plan);
+  loop.run();
+  const WalkOutcome& o = loop.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason << " at " << o.fallTime;
+  expectLandings(o, plan, 0.03, 0.05);
+  EXPECT_NEAR(std::abs(o.landings.back().theta), 1.6, 0.05);
+  EXPECT_LT(o.maxComTrackingError, 0.03);
+  EXPECT_LT(o.maxFrictionRatio, 0.3);
+}
+
+TEST(WalkLoopSlow, WalksTheCatalogue) {
+  // Forward, backward, wide and narrow, turning: the paper's primitives in sequence.
+  const std::vector<Primitive> u = {
+      {0.2, 0.2, 0.0}, {0.16, 0.3, 0.0},  {0.08, 0.25, 0.4}, {0.08, 0.2, 0.0}, {0.2, 0.3, 0.4},
+      {0.0, 0.2, 0.0}, {-0.08, 0.2, 0.0}, {-0.08, 0.3, 0.0}, {0.16, 0.2, 0.0}, {0.0, 0.2, 0.0}};
+  const FootstepPlan plan = planFrom(u, 0.03);
+  ASSERT_EQ(plan.validate(), "");
+  WalkLoop loop(testing::floorScenario(), robot(), plan);
+  loop.run();
+  const WalkOutcome& o = loop.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason << " at " << o.fallTime;
+  expectLandings(o, plan, 0.04, 0.06);
+  EXPECT_LT(o.maxFrictionRatio, 0.5);
+}
+
+TEST(WalkLoopSlow, ClimbsAStep) {
+  // A 0.08 m step whose riser is at x = 0.6, and a plan for it found once by the RRT* planner
+  // (data/plans/climb_step.json, from data/plans/climb_step.yaml, the same terrain): with the
+  // 0.25 m sole no forward primitive spans the riser, so the plan turns the feet to climb. The
+  // plan is stored so that this test does not change with the planner; it is checked here for
+  // R1-R3 against the scenario by the planner tests' independent checker.
+  Scenario s = testing::floorScenario(0.6);
+  s.goal = {Vec2(1.4, 0.0), 0.3};
+  const FootstepPlan plan = loadPlan("climb_step.json");
+  ASSERT_GT(plan.stepCount(), 2u);
+  const ElevationMap map = buildElevationMap(s);
+  const std::vector<std::string> violations =
+      planning::ptest::checkPlan(map, planning::PlannerParameters{}, s.foot, plan);
+  EXPECT_TRUE(violations.empty()) << violations.front();
+  EXPECT_TRUE(touchdownInGoal({plan.footsteps.back()}, s.goal));
+  WalkLoop loop(s, robot(), plan);
+  loop.run();
+  const WalkOutcome& o = loop.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason << " at " << o.fallTime;
+  EXPECT_EQ(o.stepsTaken, static_cast<int>(plan.stepCount()));
+  ASSERT_FALSE(o.landings.empty());
+  // On the step (0.08 m), not on the floor: the sole site is measured at the planned end of the
+  // swing, when the sole may still be settling up to ~1.5 cm above the tread.
+  EXPECT_NEAR(o.landings.back().position.z(), 0.08, 0.02);
+  expectLandings(o, plan, 0.05, 0.06);
+  EXPECT_TRUE(touchdownInGoal(o.landings, s.goal));
+}
+
+// A paper scenario walked from a stored plan (data/plans/walks, the plans of the walk table in
+// docs/benchmarks.md), so that the test depends neither on planner timing nor on planner changes;
+// the plan is first checked for R1-R3 (with the body radius the walks plan with) by the planner
+// tests' independent checker.
+void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string& planName) {
+  const Scenario s =
+      loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/" + scenarioName + ".yaml");
+  const FootstepPlan plan = loadPlan("walks/" + planName);
+  planning::PlannerParameters params;
+  params.rB = WalkRequest{}.bodyRadius;
+  const std::vector<std::string> violations =
+      planning::ptest::checkPlan(buildElevationMap(s), params, s.foot, plan);
+  ASSERT_TRUE(violations.empty()) << violations.front();
+  ASSERT_TRUE(touchdownInGoal({plan.footsteps.back()}, s.goal));
+  const WalkSummary w = walkPlan(s, robot(), plan, WalkLoopOptions{});
+  EXPECT_FALSE(w.fell) << w.fallReason;
+  EXPECT_TRUE(w.reachedGoal);
+  EXPECT_TRUE(w.success);
+  EXPECT_EQ(w.stepsTaken, w.stepsPlanned);
+  EXPECT_LT(w.maxComTrackingError, 0.06);
+  EXPECT_LT(w.maxLandingError, 0.05);
+}
+
+TEST(WalkScenario, RodFromAStoredPlanReachesTheGoal) {
+  // Rod (the shortest scenario): over the rod, up and down the three treads, 19 steps.
+  walksStoredPlanToTheGoal("rod", "rod_seed5.json");
+}
+
+TEST(WalkScenario, SpaciousFromAStoredPlanReachesTheGoal) {
+  walksStoredPlanToTheGoal("spacious", "spacious_seed4.json");
+}
+
+}  // namespace
+}  // namespace wos::pipeline

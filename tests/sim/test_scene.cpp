@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "sim_test_util.hpp"
+#include "wos/sim/scene.hpp"
+#include "wos/sim/simulation.hpp"
+
+namespace wos::sim {
+namespace {
+
+TEST(Robot, MassAndHeightAreHrp4s) {
+  const ModelPtr m = loadModelFromXml(testing::robotXml(), "hrp4like.xml");
+  const RobotLayout layout(m.get());
+  double mass = 0.0;
+  for (int b = layout.firstRobotBody; b < m->nbody; ++b) mass += m->body_mass[b];
+  EXPECT_NEAR(mass, 38.05, 0.01);
+  EXPECT_EQ(layout.jointCount, 24);
+  EXPECT_EQ(m->nu, 24);
+  // Standing height with straight legs: top of the head above the soles.
+  DataPtr d = makeData(m.get());
+  mj_forward(m.get(), d.get());
+  const int head = mj_name2id(m.get(), mjOBJ_GEOM, "head");
+  const int sole = mj_name2id(m.get(), mjOBJ_SITE, "r_sole");
+  const double top = d->geom_xpos[3 * head + 2] + m->geom_size[3 * head];
+  const double height = top - d->site_xpos[3 * sole + 2];
+  EXPECT_NEAR(height, 1.5, 0.03);
+}
+
+TEST(Scene, EveryPatchIsASolidBoxDownToTheBottom) {
+  const Scenario s = testing::flatScenario(0.3);
+  const ModelPtr m = loadModelFromXml(sceneXml(s, testing::robotXml()));
+  const double bottom = sceneBottom(s);
+  EXPECT_DOUBLE_EQ(bottom, 0.3 - 0.5);
+  for (std::size_t i = 0; i < s.patches.size(); ++i) {
+    const int g = mj_name2id(m.get(), mjOBJ_GEOM, ("patch_" + std::to_string(i)).c_str());
+    ASSERT_GE(g, 0);
+    EXPECT_EQ(m->geom_type[g], mjGEOM_BOX);
+    EXPECT_NEAR(m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2], s.patches[i].height, 1e-9);
+    EXPECT_NEAR(m->geom_pos[3 * g + 2] - m->geom_size[3 * g + 2], bottom, 1e-9);
+    EXPECT_NEAR(2 * m->geom_size[3 * g], s.patches[i].size.x(), 1e-9);
+  }
+  EXPECT_LT(mj_name2id(m.get(), mjOBJ_GEOM, "ground"), 0);  // no ground: holes elsewhere
+}
+
+TEST(Scene, GroundBoxWhenTheScenarioHasOne) {
+  Scenario s = testing::flatScenario();
+  s.ground = -0.2;
+  const ModelPtr m = loadModelFromXml(sceneXml(s, testing::robotXml()));
+  const int g = mj_name2id(m.get(), mjOBJ_GEOM, "ground");
+  ASSERT_GE(g, 0);
+  EXPECT_NEAR(m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2], -0.2, 1e-9);
+  EXPECT_NEAR(m->geom_pos[3 * g + 2] - m->geom_size[3 * g + 2], -0.7, 1e-9);
+}
+
+TEST(Scene, RejectsRobotWithoutWorldbody) {
+  EXPECT_THROW(sceneXml(testing::flatScenario(), "<mujoco/>"), std::runtime_error);
+}
+
+TEST(Scene, LoadsEveryShippedScenario) {
+  const std::filesystem::path dir = std::filesystem::path(dataDirectory()) / "scenarios";
+  int loaded = 0;
+  if (std::filesystem::exists(dir)) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(entry.path().string());
+      const Scenario s = loadScenario(entry.path().string());
+      const Simulation sim(s, testing::robotXml());
+      int patches = 0;
+      for (int g = 0; g < sim.model()->ngeom; ++g) {
+        const char* name = mj_id2name(sim.model(), mjOBJ_GEOM, g);
+        if (name != nullptr && std::string(name).rfind("patch_", 0) == 0) ++patches;
+      }
+      EXPECT_EQ(patches, static_cast<int>(s.patches.size()));
+      ++loaded;
+    }
+  }
+  if (loaded == 0) GTEST_SKIP() << "no scenario files in " << dir;
+}
+
+}  // namespace
+}  // namespace wos::sim
