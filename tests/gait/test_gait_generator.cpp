@@ -10,6 +10,11 @@
 #include "plan_builder.hpp"
 #include "wos/core/angles.hpp"
 #include "wos/gait/gait_generator.hpp"
+#include "wos/planning/plan_io.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
 
 using namespace wos;
 using namespace wos::gait;
@@ -283,3 +288,22 @@ TEST(GaitGenerator, RejectsBadInput) {
   gen.step();
   EXPECT_THROW(gen.replacePlan(test::straightPlan(2, 0.1), -1.0), std::invalid_argument);
 }
+
+// The planner's plans of the paper's five scenarios (the bundled plans of data/plans/walks/, made
+// by `wos plan`; up and down stairs, over the rod, around walls): every property, at every 10 ms.
+class ScenarioPlan : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ScenarioPlan, EveryPropertyHoldsAtEveryControlStep) {
+  const std::string path = std::string(WOS_SOURCE_DIR) + "/data/plans/walks/" + GetParam();
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  const FootstepPlan plan = planning::planFromJson(nlohmann::json::parse(in), path);
+  ASSERT_GT(plan.stepCount(), 10u);
+  walk(plan);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, ScenarioPlan,
+                         ::testing::Values("rod_seed1.json", "ditch_seed1.json",
+                                           "corridor_seed1.json", "maze_seed1.json",
+                                           "spacious_seed1.json"),
+                         [](const auto& p) { return p.param.substr(0, p.param.find('_')); });
