@@ -53,30 +53,13 @@ FootstepPlan benchPlan() {
   return test::makePlan(s);
 }
 
-GaitParams tightParams() {
-  GaitParams p;
-  p.boxSize = Vec3(0.02, 0.02, 0.02);
-  p.beta = 5.0;
-  p.zmpVelocityLimit = 1.0;
-  return p;
-}
-
-FootstepPlan tightPlan() {
-  FootstepPlan plan = test::stairsPlan(4, 0.12, 0.25);
-  for (SwingTrajectory& s : plan.steps) {
-    s.singleSupportDuration = 0.5;
-    s.doubleSupportDuration = 0.35;
-  }
-  return plan;
-}
-
 const std::vector<Instance>& paperSequence() {
   static const std::vector<Instance> seq = recordWalk(GaitParams{}, benchPlan());
   return seq;
 }
 
 const std::vector<Instance>& tightSequence() {
-  static const std::vector<Instance> seq = recordWalk(tightParams(), tightPlan());
+  static const std::vector<Instance> seq = recordWalk(test::tightParams(), test::tightPlan());
   return seq;
 }
 

@@ -18,6 +18,7 @@ struct ShowOptions {
   bool clearance = false;            ///< draw the clearance layer
   double clearanceThreshold = 0.16;  ///< [m]
   double pixelsPerMetre = 0.0;       ///< 0: automatic
+  double time = 0.0;                 ///< the world as it is at this time [s]
 };
 
 std::function<int()> setupShow(CLI::App& app) {
@@ -35,7 +36,8 @@ std::function<int()> setupShow(CLI::App& app) {
       "Examples:\n"
       "  wos show data/scenarios/rod.yaml -o rod.png\n"
       "  wos show data/scenarios/corridor.yaml -o corridor.svg --clearance\n"
-      "  wos show data/scenarios/maze.yaml -o maze.png --ppm 200");
+      "  wos show data/scenarios/maze.yaml -o maze.png --ppm 200\n"
+      "  wos show data/scenarios/maze_dynamic.yaml -o maze-45s.png --time 45");
   app.add_option("scenario", opt->scenario, "Scenario file (YAML, see docs/scenario-format.md)")
       ->required();
   app.add_option("-o,--output", opt->output,
@@ -51,9 +53,15 @@ std::function<int()> setupShow(CLI::App& app) {
                  "Scale in pixels per metre (default: the map's longer side is ~900 px)")
       ->check(finite())
       ->check(CLI::Range(1.0, 2000.0));
+  app.add_option("--time", opt->time,
+                 "Draw the world as it is at this time [s]: the moving obstacles present then, "
+                 "where they are then (default 0)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   return [opt]() {
     const Scenario s = loadScenario(opt->scenario);
-    const ElevationMap map = buildElevationMap(s);
+    const ElevationMap map = buildElevationMap(s, opt->time);
     viz::ScenarioPictureOptions po;
     po.clearance = opt->clearance;
     po.clearanceThreshold = opt->clearanceThreshold;

@@ -3,9 +3,11 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
+#include "wos/pipeline/online_walk.hpp"
 #include "wos/pipeline/walk.hpp"
 
 namespace wos::cli {
@@ -28,7 +30,10 @@ std::function<int()> setupWalk(CLI::App& app) {
       "  wos walk data/scenarios/ditch.yaml --criterion height --budget 5 --seed 3 -o runs/ditch\n"
       "  wos walk data/scenarios/rod.yaml --no-video --snapshots 0 -o runs/rod-fast\n"
       "  wos walk data/scenarios/rod.yaml --plan data/plans/walks/rod_seed5.json -o "
-      "runs/rod-stored");
+      "runs/rod-stored\n"
+      "  wos walk data/scenarios/corridor.yaml --online -o runs/corridor-online\n"
+      "  wos walk data/scenarios/maze.yaml --online --localization drift --iterations-per-step "
+      "3000 -o runs/maze-online");
   app.add_option("scenario", req->scenarioPath, "Scenario file (YAML)")->required();
   app.add_option("-o,--output", req->runDirectory, "Run directory to create")->required();
   app.add_option("--criterion", req->criterion, "Planner criterion")
@@ -61,6 +66,13 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Vertical acceleration a_v of the clearance-hugging swing profiles [m/s^2]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_flag("--no-zmp-compensation{false}", req->loop.multibodyZmpCompensation,
+               "Walk IS-MPC's point-mass CoM reference as it is (no multi-body ZMP compensation; "
+               "docs/simulation.md)");
+  app.add_option("--compensation-iterations", req->loop.compensationIterations,
+                 "Roll-outs of the multi-body ZMP compensation")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
   app.add_flag("--foot-damping", req->loop.footDamping,
                "Foot damping control of the ankles (experimental; docs/simulation.md)");
   app.add_option("--roll-damping", req->loop.footDampingSettings.rollDamping,
@@ -75,7 +87,65 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Foot damping D of the ankle pitch [N m s/rad]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  return [req]() {
+  // The on-line case (paper Sec. 4, Fig. 14; docs/online.md).
+  auto online = std::make_shared<pipeline::OnlineRequest>();
+  auto onlineFlag = std::make_shared<bool>(false);
+  auto localization = std::make_shared<std::string>("truth");
+  app.add_flag("--online", *onlineFlag,
+               "On-line case: map with the head camera while walking, replan every step with the "
+               "sensor-based planner (budget T_ss + T_ds); adds map.png and planner.csv");
+  app.add_option("--localization", *localization,
+                 "On-line: camera pose estimate, ground truth or with drift and noise")
+      ->check(CLI::IsMember({"truth", "drift"}))
+      ->capture_default_str();
+  app.add_option("--iterations-per-step", online->online.iterationsPerStep,
+                 "On-line: ExpandTree iterations per invocation instead of the wall-time budget "
+                 "(deterministic)");
+  app.add_option("--snapshot-period", online->snapshotPeriod,
+                 "On-line: simulated time between snapshots [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-sim-time", online->online.maxSimTime,
+                 "On-line: give up after this much simulated time [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  app.add_option(
+      "--set", *sets,
+      "On-line: override one planner parameter, KEY=VALUE (repeatable; wos plan's keys)");
+  app.add_flag("!--no-depth-noise", online->online.depthNoise,
+               "On-line: noise-free depth images (the structured-light noise is on by default)");
+  app.add_flag("!--no-gaze", online->online.gaze,
+               "On-line: keep the neck still instead of looking at the subgoal (Sec. 4.4)");
+  app.add_option("--stop-planning-cap", online->online.stopPlanningCap,
+                 "On-line: wall-time cap of the unlimited planning at a Fig. 17 stop [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return [req, online, onlineFlag, localization, sets]() {
+    if (*onlineFlag) {
+      try {
+        for (const std::string& kv : *sets) {
+          const auto eq = kv.find('=');
+          if (eq == std::string::npos) throw InputError("--set", kv, "expected KEY=VALUE");
+          online->online.planner.set(kv.substr(0, eq), kv.substr(eq + 1));
+        }
+        online->walk = *req;
+        online->online.driftingLocalization = *localization == "drift";
+        online->online.progress = true;
+        pipeline::OnlineReport report;
+        const pipeline::WalkSummary s = pipeline::runOnlineWalk(*online, &report);
+        spdlog::info(
+            "{} (on-line): {} ({}; {} steps taken, {} planner invocations, {} stops, {:.1f} s "
+            "simulated, real-time factor {:.2f}){}",
+            req->scenarioPath, s.success ? "success" : "failure", report.endReason, s.stepsTaken,
+            report.invocations.size(), report.stops, s.simTime, s.realTimeFactor,
+            s.fell ? ": fell, " + s.fallReason : "");
+        return s.success ? static_cast<int>(kOk) : static_cast<int>(kNoSolution);
+      } catch (const InputError& e) {
+        spdlog::error("{}", e.what());
+        return static_cast<int>(kBadInput);
+      }
+    }
     try {
       const pipeline::WalkSummary s = pipeline::runWalk(*req);
       if (!s.planned) {

@@ -8,6 +8,8 @@
   placeholder masses of the source table are not physical and are left out. Geometry is our own:
   simple boxes, capsules and a sphere, of which only the two foot boxes touch the ground while
   walking; the others collide with the world (so a fall is a contact) but never with each other.
+  Every robot geom is in geom group 1 (the world's are in group 0), so that the simulated head
+  depth camera (wos::sim::DepthSensor) does not see the robot itself.
 
   Units: metres, kilograms, radians, newton-metres. Total mass 38.05 kg; standing height ~1.5 m.
 -->
@@ -23,7 +25,7 @@
   <default>
     <default class="robot">
       <joint limited="true" damping="0.2" armature="0.05"/>
-      <geom contype="2" conaffinity="1" condim="3" rgba="0.85 0.85 0.9 1" density="0"/>
+      <geom group="1" contype="2" conaffinity="1" condim="3" rgba="0.85 0.85 0.9 1" density="0"/>
       <default class="foot">
         <geom contype="2" conaffinity="1" condim="3" friction="1.0 0.005 0.0001" rgba="0.15 0.25 0.75 1"
               solref="0.005 1" solimp="0.95 0.99 0.001"/>

@@ -132,7 +132,15 @@ void GaitGenerator::replacePlan(const FootstepPlan& plan, double startTime) {
          steps_[stale].start + steps_[stale].swing.duration() < horizonOfPast)
     ++stale;
   steps_.erase(steps_.begin(), steps_.begin() + static_cast<long>(stale));
-  box_.truncate(startTime);
+  // A plan whose first support is not where the box stands at startTime (the robot came to rest
+  // over a stance, Fig. 17): the box slides there during the initialShift before startTime
+  // instead of jumping.
+  const BoxPose firstSupport = plan.stepCount() > 0 ? boxPoseOf(plan.footsteps[1]) : BoxPose{};
+  const bool shift = plan.stepCount() > 0 &&
+                     (box_.at(startTime).center - firstSupport.center).norm() > 1e-6 &&
+                     startTime - params_.initialShift >= time() - kTimeEps;
+  box_.truncate(shift ? startTime - params_.initialShift : startTime);
+  if (shift) box_.slideTo(firstSupport, startTime);
   box_.forgetBefore(horizonOfPast);
   appendPlan(plan, startTime);
 }

@@ -18,6 +18,14 @@ CameraIntrinsics CameraIntrinsics::fromVerticalFov(int width, int height, double
   return k;
 }
 
+void applyDepthNoise(DepthImage& image, const StructuredLightNoise& noise, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (float& d : image.depth) {
+    if (!(std::isfinite(d) && d > 0.0f)) continue;
+    d = static_cast<float>(d + noise.axialSigma(d) * gauss(rng));
+  }
+}
+
 void depthToPointCloud(const DepthImage& image, const CameraIntrinsics& K, const CameraPose& pose,
                        const StructuredLightNoise& noise, PointCloud& out) {
   out.clear();

@@ -91,7 +91,7 @@ void ElevationMapper::fuse(int i, int j, float p, float var) {
   // Innovation gate: the difference has variance s2 + var.
   const float m = std::abs(p - h) / std::sqrt(s2 + var);
   if (m > params_.mahalanobisThreshold) {
-    if (p > h) {
+    if (p > h + params_.minReplaceJump) {
       h = p;
       s2 = var;
     } else {

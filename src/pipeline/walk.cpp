@@ -122,6 +122,95 @@ void drawWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop
 
 }  // namespace
 
+void fillSummary(const WalkOutcome& o, const FootstepPlan& plan, const GoalRegion& goal,
+                 WalkSummary& s) {
+  fillFromOutcome(o, plan, goal, s);
+}
+
+void writeWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
+                      const std::string& path) {
+  drawWalkPicture(s, plan, loop, path);
+}
+
+void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& planned,
+                        const std::vector<Footstep>& landed) {
+  nlohmann::json steps;
+  steps["planned"] = nlohmann::json::array();
+  for (const Footstep& f : planned) steps["planned"].push_back(footstepJson(f));
+  steps["landed"] = nlohmann::json::array();
+  for (const Footstep& f : landed) steps["landed"].push_back(footstepJson(f));
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "", "cannot write the file");
+  out << steps.dump(2) << "\n";
+}
+
+struct WalkRecorder::Impl {
+  std::filesystem::path dir;
+  int snapshots = 0;
+  double snapshotPeriod = 1.0;
+  int snapshotIndex = 0;
+  int framePeriod = 1;
+  long mpcSteps = 0;
+  std::unique_ptr<sim::OffscreenRenderer> renderer;
+  std::unique_ptr<VideoWriter> video;
+  std::vector<std::uint8_t> rgb;
+};
+
+WalkRecorder::WalkRecorder(const WalkLoop& loop, const std::string& directory, int snapshots,
+                           double snapshotPeriod, bool video, double videoFps)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->dir = directory;
+  impl_->snapshots = snapshots;
+  impl_->snapshotPeriod = snapshotPeriod > 0.0 ? snapshotPeriod : 1.0;
+  if (snapshots > 0 || video) {
+    try {
+      impl_->renderer = std::make_unique<sim::OffscreenRenderer>(loop.simulation().model());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wos walk: no offscreen rendering (%s)\n", e.what());
+    }
+  }
+  if (impl_->renderer && video) {
+    impl_->video =
+        std::make_unique<VideoWriter>((impl_->dir / "walk.mp4").string(), impl_->renderer->width(),
+                                      impl_->renderer->height(), videoFps);
+  }
+  const double delta = loop.gaitGenerator().params().delta;
+  impl_->framePeriod = std::max(1, static_cast<int>(std::lround(1.0 / (videoFps * delta))));
+}
+
+WalkRecorder::~WalkRecorder() = default;
+
+void WalkRecorder::afterMpcStep(const WalkLoop& loop) {
+  Impl& r = *impl_;
+  ++r.mpcSteps;
+  if (!r.renderer) return;
+  const bool frame = r.video && r.mpcSteps % r.framePeriod == 0;
+  const bool snapshot =
+      r.snapshotIndex < r.snapshots && loop.time() >= (r.snapshotIndex + 0.5) * r.snapshotPeriod;
+  if (!frame && !snapshot) return;
+  r.renderer->render(loop.simulation().data(), followView(loop), r.rgb);
+  if (frame) r.video->write(r.rgb);
+  if (snapshot) {
+    sim::writePng((r.dir / fmt::format("snapshot_{}.png", ++r.snapshotIndex)).string(), r.rgb,
+                  r.renderer->width(), r.renderer->height());
+  }
+}
+
+bool WalkRecorder::finish(const WalkLoop& loop) {
+  Impl& r = *impl_;
+  bool ok = true;
+  if (r.video) {
+    ok = r.video->close();
+    if (!ok) std::fprintf(stderr, "wos walk: ffmpeg failed\n");
+    r.video.reset();
+  }
+  if (r.renderer && loop.outcome().fell) {
+    r.renderer->render(loop.simulation().data(), followView(loop), r.rgb);
+    sim::writePng((r.dir / "fall.png").string(), r.rgb, r.renderer->width(), r.renderer->height());
+  }
+  return ok;
+}
+
 bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal) {
   for (const Footstep& f : landings) {
     if (goal.contains(f.xy())) return true;

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "wos/pipeline/zmp_compensation.hpp"
 #include "wos/sim/scene.hpp"
 #include "wos/sim/standing.hpp"
 
@@ -59,7 +60,8 @@ WalkLoop::WalkLoop(const Scenario& scenario, const std::string& robotXml, const 
       ik_(kinematics_, sim::nominalPosture(kinematics_), options.ik),
       gait_(plan_, gaitParams),
       footDamping_(options.footDampingSettings),
-      foot_(scenario.foot) {
+      foot_(scenario.foot),
+      momentum_(sim_.model(), sim_.layout()) {
   controlDt_ = options.physicsStep * options.physicsStepsPerControl;
   eta_ = gaitParams.eta;
   if (std::abs(controlDt_ * options.controlStepsPerMpc - gaitParams.delta) > 1e-9) {
@@ -114,6 +116,7 @@ WalkLoop::WalkLoop(const Scenario& scenario, const std::string& robotXml, const 
   endTime_ = gait_.restTime() + gaitParams.settleDuration + options.extraTime;
   log_.reserve(static_cast<std::size_t>(endTime_ / gaitParams.delta) + 16);
   outcome_.landings.reserve(plan.footsteps.size() + 4);
+  if (options.multibodyZmpCompensation) planZmpCompensation(0.0);
 }
 
 bool WalkLoop::done() const {
@@ -184,6 +187,17 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     const Vec3 eXi =
         (ref_.comPosition - estimate_.com) + (ref_.comVelocity - estimate_.comVelocity) / eta_;
     ref_.comPosition.head<2>() += options_.dcmFeedbackGain * eXi.head<2>();
+  }
+  if (!comShift_.empty()) {
+    // The multi-body ZMP compensation (planZmpCompensation): a feed-forward added after the DCM
+    // feedback, which keeps measuring the error to IS-MPC's point-mass reference (with the
+    // shift inside that error, 11 of the 25 walks of docs/benchmarks.md fell at once). Only the
+    // position target moves (adding the shift's rate to the velocity target measured no better).
+    const long k = std::lround((g.t - comShiftStart_) / gait_.params().delta);
+    if (k >= 0 && k < static_cast<long>(comShift_.size())) {
+      const auto i = static_cast<std::size_t>(k);
+      ref_.comPosition.head<2>() += comShift_[i] + comShiftRate_[i] * tau;
+    }
   }
   advanceStep(t);
   const bool singleSupport = swinging_;
@@ -269,9 +283,176 @@ void WalkLoop::advanceStep(double t) {
     swingStart_ = nextStepStart_;
     profile_ = profiles_[nextStep_].z.empty() ? nullptr : &profiles_[nextStep_];
     ++nextStep_;
-    nextStepStart_ = gait_.firstStepTime() + plan_.startTime(nextStep_ + 1);
+    nextStepStart_ = gait_.firstStepTime() + timeShift_ + plan_.startTime(nextStep_ + 1);
     swinging_ = true;
   }
+}
+
+void WalkLoop::replacePlan(const FootstepPlan& next, double startTime, const ElevationMap& map) {
+  constexpr double kTol = 1e-3;  // [m]
+  const std::size_t k = nextStep_;
+  if (next.footsteps.size() < 2) throw std::invalid_argument("replacePlan: the plan has no stance");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Footstep& a = plan_.footsteps[k + i];
+    const Footstep& b = next.footsteps[i];
+    if (a.foot != b.foot || (a.position - b.position).norm() > kTol) {
+      throw std::invalid_argument(
+          "replacePlan: the new plan does not start from the stance reached by the current step");
+    }
+  }
+  if (startTime < nextStepStart_ - 1e-9 || startTime < gait_.time() - 1e-9) {
+    throw std::invalid_argument("replacePlan: the new plan would start in the past");
+  }
+  FootstepPlan tail =
+      options_.safeApexes ? withSafeApexes(next, map, foot_, options_.swingMargins) : next;
+  gait_.replacePlan(tail, startTime);
+  plan_.footsteps.resize(k + 2);
+  plan_.steps.resize(k);
+  plan_.footsteps.insert(plan_.footsteps.end(), tail.footsteps.begin() + 2, tail.footsteps.end());
+  plan_.steps.insert(plan_.steps.end(), tail.steps.begin(), tail.steps.end());
+  profiles_.resize(k);
+  for (const SwingTrajectory& step : tail.steps) {
+    SwingHeightProfile p;
+    if (options_.profileAboveApex >= 0.0 && step.apexHeight > options_.profileAboveApex) {
+      p = clearanceProfile(step, map, foot_, options_.swingMargins, options_.profileAcceleration);
+      const double apexTop =
+          std::max(step.from.position.z(), step.to.position.z()) + step.apexHeight;
+      if (!p.z.empty() && *std::max_element(p.z.begin(), p.z.end()) >= apexTop) p = {};
+    }
+    profiles_.push_back(std::move(p));
+  }
+  // The step in progress (index k - 1) keeps its profile; the vector may have moved.
+  if (k > 0) profile_ = profiles_[k - 1].z.empty() ? nullptr : &profiles_[k - 1];
+  timeShift_ = startTime - gait_.firstStepTime() - plan_.startTime(k + 1);
+  nextStepStart_ = startTime;
+  endTime_ = gait_.restTime() + gait_.params().settleDuration + options_.extraTime;
+  const std::size_t rows = static_cast<std::size_t>(endTime_ / gait_.params().delta) + 16;
+  if (log_.capacity() < rows) log_.reserve(2 * rows);
+  if (outcome_.landings.capacity() < plan_.footsteps.size() + 4)
+    outcome_.landings.reserve(2 * plan_.footsteps.size() + 4);
+  if (options_.multibodyZmpCompensation) planZmpCompensation(options_.compensationHorizon);
+}
+
+void WalkLoop::planZmpCompensation(double horizon) {
+  // Roll the whole-body motion out on the controller's model, from the loop's present state, as
+  // the controller would execute it (same references, same IK, every delta, feet landing on the
+  // plan), predict its multi-body ZMP and shift the CoM reference by the bounded solution that
+  // cancels the error to IS-MPC's ZMP (zmp_compensation.hpp); repeat on the residual.
+  const double delta = gait_.params().delta;
+  const double end = horizon > 0.0 ? std::min(endTime_, gait_.time() + horizon) : endTime_;
+  const auto n = static_cast<std::size_t>(std::max(0.0, std::ceil((end - gait_.time()) / delta)));
+  comShift_.assign(n, Vec2::Zero());
+  comShiftRate_.assign(n, Vec2::Zero());
+  comShiftStart_ = gait_.time();
+  if (n < 3) {
+    comShift_.clear();
+    comShiftRate_.clear();
+    return;
+  }
+  const int nj = sim_.layout().jointCount;
+  std::vector<MotionSample> motion(n);
+  std::vector<Vec2> error(n);
+  for (int iteration = 0; iteration < options_.compensationIterations; ++iteration) {
+    gait::GaitGenerator gait = gait_;
+    control::WholeBodyIk ik = ik_;
+    Eigen::VectorXd q = qModel_, qNext = qModel_;
+    Eigen::VectorXd command = qCommand_;
+    std::array<Footstep, 2> anchor = anchor_;
+    std::size_t next = nextStep_;
+    double nextStart = nextStepStart_;
+    bool swinging = swinging_;
+    SwingTrajectory swing = swing_;
+    double swingStart = swingStart_;
+    const SwingHeightProfile* profile = profile_;
+    control::IkReference ref = ref_;
+    for (std::size_t k = 0; k < n; ++k) {
+      const gait::GaitSample& g = gait.step();
+      const double t = g.t;
+      constexpr double kEps = 1e-6;  // [s]
+      if (swinging && t - swingStart >= swing.singleSupportDuration - kEps) {
+        anchor[swing.from.foot == Foot::Left ? 0 : 1] = swing.to;
+        swinging = false;
+      }
+      if (!swinging && next < plan_.stepCount() && t >= nextStart - kEps) {
+        swing = plan_.steps[next];
+        const Footstep& a = anchor[swing.from.foot == Foot::Left ? 0 : 1];
+        swing.from.position = a.position;
+        swing.from.theta = a.theta;
+        swingStart = nextStart;
+        profile = profiles_[next].z.empty() ? nullptr : &profiles_[next];
+        ++next;
+        nextStart = gait_.firstStepTime() + timeShift_ + plan_.startTime(next + 1);
+        swinging = true;
+      }
+      ref.comPosition = g.com;
+      ref.comVelocity = g.comVel;
+      ref.comPosition.head<2>() += comShift_[k];
+      for (int i = 0; i < 2; ++i) {
+        const Foot foot = i == 0 ? Foot::Left : Foot::Right;
+        control::FootReference& f = i == 0 ? ref.left : ref.right;
+        if (swinging && swing.from.foot == foot) {
+          const SwingSample sample = swing.at(t - swingStart);
+          f.inContact = false;
+          f.position = sample.position;
+          f.yaw = sample.theta;
+          f.velocity = sample.velocity;
+          f.yawRate = sample.thetaRate;
+          if (profile != nullptr) {
+            const double T = swing.singleSupportDuration;
+            const double tauSwing = std::clamp((t - swingStart) / T, 0.0, 1.0);
+            f.position.z() = profile->height(tauSwing);
+            f.velocity.z() = profile->rate(tauSwing) / T;
+          }
+        } else {
+          const Footstep& a = anchor[static_cast<std::size_t>(i)];
+          f.position = a.position;
+          f.yaw = a.theta;
+          f.velocity.setZero();
+          f.yawRate = 0.0;
+          f.inContact = true;
+        }
+      }
+      ref.torsoYaw = g.box.yaw;
+      ref.torsoYawRate = 0.0;
+      const Eigen::VectorXd& v = ik.solve(kinematics_, q, command, ref, delta);
+      momentum_.compute(q, v);
+      motion[k].com = momentum_.com();
+      motion[k].angularMomentum = momentum_.angularMomentum();
+      motion[k].zmpReference = g.zmp;
+      kinematics_.integrate(q, v, delta, qNext);
+      for (int j = 0; j < nj; ++j) {
+        qNext(7 + j) =
+            std::clamp(qNext(7 + j), kinematics_.jointLower(j), kinematics_.jointUpper(j));
+        command(j) = qNext(7 + j);
+      }
+      std::swap(q, qNext);
+    }
+    const std::vector<Vec2> zmp = multibodyZmp(motion, delta, kinematics_.totalMass());
+    // Each error is clamped to kMaxZmpError: the roll-out's velocities jump where a joint locks
+    // at a limit or a foot switches task, and the differences then give one-sample spikes of
+    // metres (a servo-driven robot smooths them; passed through the filter they would shift
+    // the CoM by decimetres).
+    constexpr double kMaxZmpError = 0.15;  // [m], beyond the sole's half-length
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 e = zmp[k] - motion[k].zmpReference.head<2>();
+      error[k] = e.cwiseMax(-kMaxZmpError).cwiseMin(kMaxZmpError);
+    }
+    const std::vector<Vec2> shift = zmpCancellingComShift(error, delta, eta_);
+    for (std::size_t k = 0; k < n; ++k) comShift_[k] += shift[k];
+  }
+  // The shift's rate (central differences); after replacePlan the shift fades out over the last
+  // second of the horizon (a later replacePlan plans the next span).
+  if (horizon > 0.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double remaining = static_cast<double>(n - 1 - k) * delta;
+      comShift_[k] *= std::clamp(remaining / 1.0, 0.0, 1.0);
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(n - 1, k + 1);
+    comShiftRate_[k] = (comShift_[b] - comShift_[a]) / (static_cast<double>(b - a) * delta);
+  }
+  kinematics_.setConfiguration(qModel_);
 }
 
 void WalkLoop::dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot) {

@@ -61,12 +61,7 @@ void AStarFootstepPlanner::push(std::int32_t n) {
 
 PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
                                           std::shared_ptr<const FeasibilityChecker> checker) {
-  ready_ = false;
-  problem_ = problem;
-  checker_ = checker ? std::move(checker)
-                     : std::make_shared<FeasibilityChecker>(problem.map, params_, problem.foot);
-  stats_ = {};
-  stats_.precomputeSeconds = checker_->precomputeSeconds();
+  beginSetup(problem, std::move(checker), params_);
   nodes_.clear();
   index_.clear();
   open_.clear();

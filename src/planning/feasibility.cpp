@@ -1,6 +1,7 @@
 #include "wos/planning/feasibility.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@ namespace wos::planning {
 namespace {
 
 constexpr float kInfF = std::numeric_limits<float>::infinity();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSqrt2 = 1.4142135623730951;
 // Slack on "strictly above the ground" comparisons of the swing check [m].
 constexpr double kSwingEps = 1e-6;
@@ -46,25 +48,65 @@ std::vector<float> flatten(const Eigen::MatrixXf& m) {
 
 }  // namespace
 
+SensedHeight determineFootstepHeight(const FootprintSurvey& s, double conjecturedZ,
+                                     const SensedHeightRule& rule) {
+  SensedHeight h;
+  const int n = s.known + s.unknown;
+  // n_k / (n_k + n_u) > n-bar, written without a division.
+  h.known = n > 0 && s.known > rule.knownFraction * n;
+  h.z = h.known ? s.mean : conjecturedZ;
+  // |z_k - z| <= z-bar for every known z_k: the extreme ones decide.
+  h.feasible = s.holes == 0 && (s.known == 0 || (s.maxZ - h.z <= rule.heightTolerance &&
+                                                 h.z - s.minZ <= rule.heightTolerance));
+  return h;
+}
+
 FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
-                                       const PlannerParameters& params, const FootGeometry& foot)
-    : map_(std::move(map)), params_(params), foot_(foot) {
+                                       const PlannerParameters& params, const FootGeometry& foot,
+                                       UnknownCells unknown)
+    : map_(std::move(map)), params_(params), foot_(foot), unknown_(unknown) {
   const auto t0 = std::chrono::steady_clock::now();
   res_ = map_->resolution();
   origin_ = map_->origin();
   nx_ = map_->cellsX();
   ny_ = map_->cellsY();
   z_ = flatten(map_->elevationLayer());
+  obstacle_ = z_;
+  if (unknown_ == UnknownCells::Ignored)
+    for (float& z : obstacle_)
+      if (std::isnan(z)) z = -kInfF;
   flatDistance_ = flatten(computeClearance(*map_, params_.heightTolerance));
-  clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
   footLength_ = foot_.length + 2 * params_.footprintMargin;
   footWidth_ = foot_.width + 2 * params_.footprintMargin;
   footCircumradius_ = 0.5 * std::hypot(footLength_, footWidth_);
   // A swing sample's rectangle grows by at most res/2 per side, its circumradius by res/sqrt(2).
   footHalf_ = static_cast<int>(std::ceil((footCircumradius_ + res_) / res_)) + 1;
   bodyHalf_ = static_cast<int>(std::ceil(params_.rB / res_)) + 1;
-  maxFoot_ = squareMax(z_, nx_, ny_, footHalf_);
-  maxBody_ = squareMax(z_, nx_, ny_, bodyHalf_);
+  maxFoot_ = squareMax(obstacle_, nx_, ny_, footHalf_);
+  maxBody_ = squareMax(obstacle_, nx_, ny_, bodyHalf_);
+  if (params_.weights.clearance != 0) {  // l_3 is used: no lazy computation on the hot path
+    clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
+    clearanceReady_ = true;
+  }
+  // Column range maxima (transposed: iy + ny * ix) over runs of 1, 2, 4, 8 cells; unknown cells
+  // (NaN) count as +inf, as they collide.
+  colMax_[0].resize(obstacle_.size());
+  for (int ix = 0; ix < nx_; ++ix)
+    for (int iy = 0; iy < ny_; ++iy) {
+      const float v = obstacle_[static_cast<std::size_t>(ix + nx_ * iy)];
+      colMax_[0][static_cast<std::size_t>(iy + ny_ * ix)] = std::isnan(v) ? kInfF : v;
+    }
+  for (std::size_t k = 1; k < colMax_.size(); ++k) {
+    const std::vector<float>& a = colMax_[k - 1];
+    std::vector<float>& b = colMax_[k];
+    b = a;
+    const int half = 1 << (k - 1);
+    for (int ix = 0; ix < nx_; ++ix)
+      for (int iy = 0; iy + half < ny_; ++iy) {
+        const auto i = static_cast<std::size_t>(iy + ny_ * ix);
+        b[i] = std::max(a[i], a[i + static_cast<std::size_t>(half)]);
+      }
+  }
   precomputeSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -91,6 +133,43 @@ std::optional<double> FeasibilityChecker::footstepHeight(const Vec2& xy, double 
   return z0;
 }
 
+FootprintSurvey FeasibilityChecker::surveyFootprint(const Vec2& xy, double yaw) const {
+  FootprintSurvey s;
+  const CellIndex c0 = map_->index(xy);
+  const float z0 = cellZ(c0.ix, c0.iy);
+  // The fast path of footstepHeight: no cell at another height (unknown and holes included)
+  // within reach, so every overlapped cell is ground within height_tolerance of z0.
+  if (ElevationMap::isGround(z0) &&
+      gridAt(flatDistance_, c0.ix, c0.iy, 0.0f) > footCircumradius_ + res_ * kSqrt2 + 1e-4) {
+    s.known = 1;
+    s.mean = s.minZ = s.maxZ = z0;
+    return s;
+  }
+  double sum = 0.0;
+  s.minZ = std::numeric_limits<double>::infinity();
+  s.maxZ = -s.minZ;
+  map_->forEachCellIn(footprint(xy, yaw), [&](const CellIndex& c) {
+    const float z = cellZ(c.ix, c.iy);
+    if (std::isnan(z)) {
+      ++s.unknown;
+    } else if (std::isinf(z)) {
+      ++s.holes;  // -inf (a +inf cell never occurs on a map; it would be no ground either)
+    } else {
+      ++s.known;
+      sum += z;
+      s.minZ = std::min(s.minZ, static_cast<double>(z));
+      s.maxZ = std::max(s.maxZ, static_cast<double>(z));
+    }
+    return true;
+  });
+  if (s.known > 0) {
+    s.mean = sum / s.known;
+  } else {
+    s.minZ = s.maxZ = 0.0;
+  }
+  return s;
+}
+
 bool FeasibilityChecker::kinematicallyAdmissible(const Footstep& next,
                                                  const Footstep& previous) const {
   const PlannerParameters& p = params_;
@@ -109,17 +188,43 @@ bool FeasibilityChecker::kinematicallyAdmissible(const Footstep& next,
 }
 
 double FeasibilityChecker::maxHeightIn(const OrientedRect& r, double stopAbove) const {
+  // The cells of ElevationMap::forEachCellIn, column by column; each column's run of cells is
+  // reduced with the range-maximum tables (two lookups per 16 cells) instead of cell by cell.
   double best = -std::numeric_limits<double>::infinity();
-  map_->forEachCellIn(r, [&](const CellIndex& c) {
-    const float z = cellZ(c.ix, c.iy);
-    if (std::isnan(z)) {
-      best = std::numeric_limits<double>::infinity();
-      return false;
-    }
-    best = std::max(best, static_cast<double>(z));
-    return best <= stopAbove;
-  });
+  const auto poly = r.corners();
+  double xmin = poly[0].x(), xmax = poly[0].x();
+  for (const auto& q : poly) xmin = std::min(xmin, q.x()), xmax = std::max(xmax, q.x());
+  constexpr double eps = 1e-9;
+  const int ix0 = static_cast<int>(std::floor((xmin + eps - origin_.x()) / res_));
+  const int ix1 = static_cast<int>(std::ceil((xmax - eps - origin_.x()) / res_)) - 1;
+  for (int ix = ix0; ix <= ix1; ++ix) {
+    const double x0 = origin_.x() + ix * res_, x1 = x0 + res_;
+    double ylo = 0, yhi = 0;
+    if (!ElevationMap::stripExtent(poly, x0 + eps, x1 - eps, ylo, yhi)) continue;
+    if (yhi - ylo <= 2 * eps) continue;  // touches the strip along a line only
+    const int iy0 = static_cast<int>(std::floor((ylo + eps - origin_.y()) / res_));
+    const int iy1 = static_cast<int>(std::ceil((yhi - eps - origin_.y()) / res_)) - 1;
+    if (iy1 < iy0) continue;
+    if (ix < 0 || ix >= nx_ || iy0 < 0 || iy1 >= ny_) return kInf;  // outside: unknown
+    best = std::max(best, static_cast<double>(columnMax(ix, iy0, iy1)));
+    if (!(best <= stopAbove)) return best;
+  }
   return best;
+}
+
+float FeasibilityChecker::columnMax(int ix, int iy0, int iy1) const {
+  const std::size_t col = static_cast<std::size_t>(ny_) * static_cast<std::size_t>(ix);
+  float m = -kInfF;
+  int lo = iy0;
+  while (iy1 - lo + 1 > 16) {  // long runs: 8 cells at a time
+    m = std::max(m, colMax_[3][col + static_cast<std::size_t>(lo)]);
+    lo += 8;
+  }
+  const int len = iy1 - lo + 1;
+  const int k = len >= 8 ? 3 : len >= 4 ? 2 : len >= 2 ? 1 : 0;
+  const std::vector<float>& t = colMax_[static_cast<std::size_t>(k)];
+  return std::max({m, t[col + static_cast<std::size_t>(lo)],
+                   t[col + static_cast<std::size_t>(iy1 - (1 << k) + 1)]});
 }
 
 std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
@@ -178,7 +283,7 @@ bool FeasibilityChecker::bodyCollisionFree(const Footstep& a, const Footstep& b)
   const CellIndex c0 = map_->index(m);
   if (gridAt(maxBody_, c0.ix, c0.iy, kInfF) < top) return true;
   return map_->forEachCellInDisc(m, params_.rB, [&](const CellIndex& c) {
-    return cellZ(c.ix, c.iy) < top;  // NaN (unknown) fails
+    return obstacleZ(c.ix, c.iy) < top;  // NaN (unknown, blocking) fails
   });
 }
 
@@ -194,18 +299,31 @@ SwingTrajectory FeasibilityChecker::trajectory(const Footstep& from, const Foots
 }
 
 double FeasibilityChecker::clearance(const Vec2& p) const {
+  if (!clearanceReady_)
+    std::call_once(clearanceOnce_, [this]() {
+      clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
+    });
   const CellIndex c = map_->index(p);
   return gridAt(clearance_, c.ix, c.iy, 0.0f);
 }
 
-double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& landing) const {
+double FeasibilityChecker::landingTerm(const Footstep& landing) const {
+  const double w3 = params_.weights.clearance;
+  return w3 != 0 ? w3 / std::max(clearance(landing.xy()), params_.minClearance) : 0.0;  // Eq. (7)
+}
+
+double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& landing,
+                                    double landingTerm) const {
   const EdgeCostWeights& w = params_.weights;
   double l = w.steps;  // Eq. (5)
   if (w.height != 0)
     l += w.height * std::abs(landing.position.z() - swingFrom.position.z());  // Eq. (6)
-  if (w.clearance != 0)
-    l += w.clearance / std::max(clearance(landing.xy()), params_.minClearance);  // Eq. (7)
+  if (w.clearance != 0) l += landingTerm;                                     // Eq. (7)
   return l;
+}
+
+double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& landing) const {
+  return edgeCost(swingFrom, landing, landingTerm(landing));
 }
 
 }  // namespace wos::planning

@@ -39,6 +39,18 @@ PlanningProblem PlanningProblem::fromScenario(const Scenario& s) {
   return p;
 }
 
+void PlannerBase::beginSetup(const PlanningProblem& problem,
+                             std::shared_ptr<const FeasibilityChecker> checker,
+                             const PlannerParameters& params, UnknownCells unknown) {
+  ready_ = false;
+  problem_ = problem;
+  checker_ = checker
+                 ? std::move(checker)
+                 : std::make_shared<FeasibilityChecker>(problem.map, params, problem.foot, unknown);
+  stats_ = {};
+  stats_.precomputeSeconds = checker_->precomputeSeconds();
+}
+
 PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
                                         const FeasibilityChecker& checker) {
   const Stance& s = problem.start;
@@ -70,12 +82,8 @@ FootstepPlanner::FootstepPlanner(PlannerParameters params, std::uint64_t seed)
 
 PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
                                      std::shared_ptr<const FeasibilityChecker> checker) {
-  ready_ = false;
-  problem_ = problem;
-  checker_ = checker ? std::move(checker)
-                     : std::make_shared<FeasibilityChecker>(problem.map, params_, problem.foot);
-  stats_ = {};
-  stats_.precomputeSeconds = checker_->precomputeSeconds();
+  beginSetup(problem, std::move(checker), params_,
+             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking);
   goalVertices_.clear();
   bestDirty_ = true;
   const PlannerStatus st = checkProblem(problem, *checker_);
@@ -85,6 +93,115 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
   if (problem.goal.contains(problem.start.support.xy())) goalVertices_.push_back(tree_.root());
   ready_ = true;
   return goalVertices_.empty() ? PlannerStatus::Timeout : PlannerStatus::ExactSolution;
+}
+
+void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
+                            std::shared_ptr<const FeasibilityChecker> checker) {
+  beginSetup(problem, std::move(checker), params_,
+             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking);
+  message_.clear();
+  tree_ = std::move(tree);
+  goalVertices_.clear();
+  for (std::size_t i = 0; i < tree_.idCount(); ++i) {
+    const Vertex& x = tree_.vertex(static_cast<VertexId>(i));
+    if (x.alive && x.heightKnown && problem_.goal.contains(x.support.xy()))
+      goalVertices_.push_back(static_cast<VertexId>(i));
+  }
+  bestDirty_ = true;
+  ready_ = true;
+}
+
+bool FootstepPlanner::landingHeight(Footstep& f, const Footstep& swing, bool& known) const {
+  if (!sensed_) {  // R1 of Sec. 3.2.1
+    known = true;
+    const auto z = checker_->footstepHeight(f.xy(), f.theta);
+    if (!z) return false;
+    f.position.z() = *z;
+    return true;
+  }
+  // DetermineFootstepHeight and R1 of Sec. 4.3; an unspecified z is conjectured to be z_swg.
+  const SensedHeight h = checker_->sensedHeight(f.xy(), f.theta, swing.position.z(), *sensed_);
+  known = h.known;
+  f.position.z() = h.z;
+  return h.feasible;
+}
+
+std::optional<double> FootstepPlanner::stepApex(const Footstep& from, const Footstep& support,
+                                                const Footstep& to) const {
+  const FeasibilityChecker& ck = *checker_;
+  if (!ck.kinematicallyAdmissible(to, support)) return std::nullopt;  // R2
+  const auto h = ck.swingApex(from, to);                              // R3 (i)
+  if (!h || !ck.bodyCollisionFree(support, to)) return std::nullopt;  // R3 (ii)
+  return h;
+}
+
+TreeUpdate FootstepPlanner::updateTree(int maxDepth) {
+  TreeUpdate u;
+  if (!ready_) return u;
+  const FeasibilityChecker& ck = *checker_;
+  std::vector<std::pair<VertexId, int>> stack;  // (vertex, depth): pre-order
+  for (VertexId c : tree_.children(tree_.root())) stack.emplace_back(c, 1);
+  std::vector<VertexId> deepest;  // kept at depth kappa-bar with their unchecked subtrees
+  while (!stack.empty()) {
+    const auto [v, d] = stack.back();
+    stack.pop_back();
+    ++u.visited;
+    const VertexId p = tree_.vertex(v).parent;
+    // UpdateVertex: f_swg of v is its parent's support by construction (relocated implicitly).
+    const Footstep supParent = tree_.vertex(p).support;
+    const Footstep swgParent = tree_.swingOf(p);
+    Footstep f = tree_.vertex(v).support;
+    bool known = true;
+    std::optional<double> h;
+    if (landingHeight(f, supParent, known)) h = stepApex(swgParent, supParent, f);
+    if (!h) {  // R1, R2 or R3 violated: RemoveSubtree
+      u.removed += tree_.removeSubtree(v);
+      continue;
+    }
+    if (f.position.z() != tree_.vertex(v).support.position.z() ||
+        known != tree_.vertex(v).heightKnown)
+      tree_.setSupportHeight(v, f.position.z(), known);
+    tree_.setEdge(v, ck.edgeCost(swgParent, f), *h);  // UpdateEdge with phi^parent
+    u.checked.push_back(v);
+    if (!known) {  // a vertex of unspecified height cannot be a parent
+      for (VertexId c : tree_.children(v)) u.removed += tree_.removeSubtree(c);
+      continue;
+    }
+    if (d >= maxDepth) {
+      deepest.push_back(v);
+      continue;
+    }
+    for (VertexId c : tree_.children(v)) stack.emplace_back(c, d + 1);
+  }
+  // Below kappa-bar vertices stay as they are; their swing feet may have moved in z, so their
+  // edge costs (Eqs. 6-7 depend on z) are recomputed to keep c(v) = sum of l.
+  for (VertexId v : deepest)
+    tree_.preorder(v, [&](VertexId w) {
+      if (w == v) return;
+      const Vertex& x = tree_.vertex(w);
+      tree_.setEdge(w, ck.edgeCost(tree_.swingOf(x.parent), x.support), x.apexHeight);
+    });
+  tree_.propagateCosts(tree_.root());
+  goalVertices_.clear();
+  for (std::size_t i = 0; i < tree_.idCount(); ++i) {
+    const Vertex& x = tree_.vertex(static_cast<VertexId>(i));
+    if (x.alive && x.heightKnown && problem_.goal.contains(x.support.xy()))
+      goalVertices_.push_back(static_cast<VertexId>(i));
+  }
+  bestDirty_ = true;
+  stats_.removed += u.removed;
+  return u;
+}
+
+std::vector<VertexId> FootstepPlanner::frontierVertices() const {
+  std::vector<VertexId> out;
+  for (std::size_t i = 0; i < tree_.idCount(); ++i) {
+    const Vertex& x = tree_.vertex(static_cast<VertexId>(i));
+    if (x.alive && !x.heightKnown && x.parent != kNoVertex) out.push_back(x.parent);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 Vec2 FootstepPlanner::samplePoint() {
@@ -127,6 +244,7 @@ VertexId FootstepPlanner::iterate() {
                      [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
   }
   Footstep cand;
+  bool candKnown = true;
   std::optional<double> hNear;
   for (std::size_t j = 0; j < attempts && !hNear; ++j) {
     if (!greedy) {  // partial Fisher-Yates: order_[j] uniform among the untried ones
@@ -136,12 +254,10 @@ VertexId FootstepPlanner::iterate() {
       std::swap(order_[j], order_[j + k]);
     }
     cand = PrimitiveCatalogue::apply(supNear, prims[order_[j]]);
-    const auto z = ck.footstepHeight(cand.xy(), cand.theta);  // R1
-    if (!z) {
+    if (!landingHeight(cand, supNear, candKnown)) {  // R1 (on-line: DetermineFootstepHeight)
       ++stats_.rejectedR1;
       continue;
     }
-    cand.position.z() = *z;
     if (!ck.kinematicallyAdmissible(cand, supNear)) {  // R2 (Eq. 2 is the one U cannot ensure)
       ++stats_.rejectedR2;
       continue;
@@ -158,28 +274,42 @@ VertexId FootstepPlanner::iterate() {
     hNear = h;
   }
   if (!hNear) return kNoVertex;
+  if (!candKnown) {
+    // A frontier vertex (Sec. 4.3): never a parent, so neither ChooseParent (its z is conjectured
+    // from its parent) nor ReWire from it; never in V_goal.
+    ++stats_.added;
+    return tree_.addVertex(near, cand, ck.edgeCost(swgNear, cand), *hNear, false);
+  }
 
   // ChooseParent (Procedure 3). The cost test comes first (it is cheap); candidates are tried in
   // order of cost, which yields exactly the procedure's v^min (ties: first in N's order).
-  tree_.neighbours(cand, supNear.foot, params_.rNeigh, neighbours_);
+  // N is gathered unsorted; only the subsets that pass the cost tests are ordered (by id, as
+  // the sorted N of Procedures 3-4 would visit them).
+  tree_.neighboursUnsorted(cand, supNear.foot, params_.rNeigh, neighbours_);
   const double lNear = ck.edgeCost(swgNear, cand);
   VertexId vMin = near;
   double lMin = lNear, hMin = *hNear;
   const double cNear = tree_.vertex(near).cost + lNear;
   candidates_.clear();
+  const double candTerm = ck.landingTerm(cand);  // l_3 of cand: the same for every neighbour
   for (VertexId v : neighbours_) {
     const Vertex& x = tree_.vertex(v);
     if (v == near || !x.heightKnown) continue;
-    const double l = ck.edgeCost(tree_.swingOf(v), cand);
+    const double l = ck.edgeCost(tree_.swingOf(v), cand, candTerm);
     if (x.cost + l < cNear) candidates_.push_back({x.cost + l, l, v});
   }
-  std::stable_sort(candidates_.begin(), candidates_.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
-  for (const Candidate& c : candidates_) {
-    const Footstep& sup = tree_.vertex(c.v).support;
-    if (!ck.kinematicallyAdmissible(cand, sup)) continue;
-    const auto h = ck.swingApex(tree_.swingOf(c.v), cand);
-    if (!h || !ck.bodyCollisionFree(sup, cand)) continue;
+  // By cost, ties by id: the order of a stable sort of the id-sorted N. A heap yields them in
+  // that order; usually the first passes, so sorting all of them would be wasted.
+  const auto later = [](const Candidate& a, const Candidate& b) {
+    return a.cost > b.cost || (a.cost == b.cost && a.v > b.v);
+  };
+  std::make_heap(candidates_.begin(), candidates_.end(), later);
+  while (!candidates_.empty()) {
+    std::pop_heap(candidates_.begin(), candidates_.end(), later);
+    const Candidate c = candidates_.back();
+    candidates_.pop_back();
+    const auto h = stepApex(tree_.swingOf(c.v), tree_.vertex(c.v).support, cand);
+    if (!h) continue;
     vMin = c.v;
     lMin = c.edge;
     hMin = *h;
@@ -189,41 +319,77 @@ VertexId FootstepPlanner::iterate() {
   // v^new = (f_sup^min, f_sup^cand): its swing foot is v^min's support by construction.
   const VertexId vNew = tree_.addVertex(vMin, cand, lMin, hMin);
   ++stats_.added;
-  if (problem_.goal.contains(cand.xy())) {
+  if (problem_.goal.contains(cand.xy())) {  // cand's height is known here
     goalVertices_.push_back(vNew);
     bestDirty_ = true;
   }
 
-  // ReWire (Procedure 4).
+  // ReWire (Procedure 4), over N in id order. Until the first rewire no cost changes, so only
+  // the neighbours passing the cost test then (sorted by id) are visited; after a rewire costs
+  // may change (regenerated children's edges can cost more), so the rest of N, in id order, is
+  // tested again in full: the same sequence of tests as a loop over the id-sorted N.
   const Footstep swgNew = tree_.swingOf(vNew);
-  for (VertexId v : neighbours_) {
+  const double cNew = tree_.vertex(vNew).cost;
+  const auto passesCost = [&](VertexId v) {
     const Vertex& x = tree_.vertex(v);
-    if (!x.alive || v == tree_.root()) continue;
-    const double l = ck.edgeCost(swgNew, x.support);
-    if (!(tree_.vertex(vNew).cost + l < x.cost)) continue;
-    if (!ck.kinematicallyAdmissible(x.support, cand)) continue;
-    const auto h = ck.swingApex(swgNew, x.support);
-    if (!h || !ck.bodyCollisionFree(cand, x.support)) continue;
-    // Ancestors of v^new cost no more than v^new (Sec. 3.2.3); this guards rounding only.
-    if (tree_.isAncestorOrSelf(v, vNew)) continue;
-    tree_.reparent(v, vNew, l, *h);  // relocates v's swing foot to f_sup^new
-    ++stats_.rewires;
-    bestDirty_ = true;
-    // The children's steps now start from the relocated swing foot: regenerate them.
-    for (VertexId c : tree_.children(v)) {
-      const Footstep& sup = tree_.vertex(c).support;
-      const auto hc = ck.swingApex(cand, sup);
-      if (hc)
-        tree_.setEdge(c, ck.edgeCost(cand, sup), *hc);
-      else
-        stats_.removed += tree_.removeSubtree(c);
+    // A vertex of unspecified height keeps its parent: its conjectured z is its parent's.
+    if (!x.alive || v == tree_.root() || !x.heightKnown) return false;
+    return cNew + ck.edgeCost(swgNew, x.support) < x.cost;
+  };
+  rewireCandidates_.clear();
+  for (VertexId v : neighbours_)
+    if (passesCost(v)) rewireCandidates_.push_back(v);
+  if (rewireCandidates_.empty()) return vNew;
+  std::sort(rewireCandidates_.begin(), rewireCandidates_.end());
+  bool rewired = false;
+  for (std::size_t i = 0; i < rewireCandidates_.size(); ++i) {
+    const VertexId v = rewireCandidates_[i];
+    if (!passesCost(v)) continue;
+    if (!rewire(v, vNew, cand, swgNew)) continue;
+    if (!rewired) {  // from now on, test every later neighbour (id > v) of N
+      rewired = true;
+      std::sort(neighbours_.begin(), neighbours_.end());
+      rewireCandidates_.assign(std::upper_bound(neighbours_.begin(), neighbours_.end(), v),
+                               neighbours_.end());
+      i = static_cast<std::size_t>(-1);
     }
-    tree_.propagateCosts(v);
   }
   return vNew;
 }
 
+bool FootstepPlanner::rewire(VertexId v, VertexId vNew, const Footstep& cand,
+                             const Footstep& swgNew) {
+  const FeasibilityChecker& ck = *checker_;
+  const Vertex& x = tree_.vertex(v);
+  const double l = ck.edgeCost(swgNew, x.support);
+  const auto h = stepApex(swgNew, cand, x.support);
+  if (!h) return false;
+  // Ancestors of v^new cost no more than v^new (Sec. 3.2.3); this guards rounding only.
+  if (tree_.isAncestorOrSelf(v, vNew)) return false;
+  tree_.reparent(v, vNew, l, *h);  // relocates v's swing foot to f_sup^new
+  ++stats_.rewires;
+  bestDirty_ = true;
+  // The children's steps now start from the relocated swing foot: regenerate them.
+  for (VertexId c = tree_.vertex(v).firstChild; c != kNoVertex;) {
+    const VertexId next = tree_.vertex(c).nextSibling;
+    const Footstep& sup = tree_.vertex(c).support;
+    const auto hc = ck.swingApex(cand, sup);
+    if (hc)
+      tree_.setEdge(c, ck.edgeCost(cand, sup), *hc);
+    else
+      stats_.removed += tree_.removeSubtree(c);
+    c = next;
+  }
+  tree_.propagateCosts(v);
+  return true;
+}
+
 PlannerStatus FootstepPlanner::solve(const PlannerTerminationCondition& ptc) {
+  return solve(ptc, std::chrono::steady_clock::now());
+}
+
+PlannerStatus FootstepPlanner::solve(const PlannerTerminationCondition& ptc,
+                                     std::chrono::steady_clock::time_point since) {
   if (!ready_) {
     if (message_.empty()) message_ = "solve() before a successful setup()";
     return PlannerStatus::NotSetUp;
@@ -238,7 +404,7 @@ PlannerStatus FootstepPlanner::solve(const PlannerTerminationCondition& ptc) {
   while (true) {
     progress.iterations = stats_.iterations - startIterations;
     progress.elapsedSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
     if (ptc(progress)) break;
     iterate();
     if (callback_) callback_(*this);

@@ -1,15 +1,10 @@
 #include "wos/planning/footstep_tree.hpp"
 
-// nanoflann 1.4 copies partly built sub-indices in its dynamic adaptor; GCC 12 warns about it.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <nanoflann.hpp>
-#pragma GCC diagnostic pop
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "wos/core/angles.hpp"
 #include "wos/planning/selection_index.hpp"
@@ -17,7 +12,7 @@
 namespace wos::planning {
 namespace {
 
-// Immutable indexed points ("slots"): D coordinates searched by the k-d tree, one extra angle used
+// Immutable indexed points ("slots"): D coordinates searched by the index, one extra angle used
 // by the metric only, and the owning vertex (kNoVertex once the slot is dead).
 template <int D>
 struct SlotSet {
@@ -26,69 +21,91 @@ struct SlotSet {
   std::vector<VertexId> owner;
   double k = 0.0;  // angular weight of the metric [m/rad]
   std::size_t dead = 0;
-
-  std::size_t kdtree_get_point_count() const { return p.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const { return p[i][d]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
-  }
 };
-
-// gamma^2 (Eq. 4). Query: [x, y, z, theta] (the k-d tree reads the first three).
-struct GammaMetric {
-  using ElementType = double;
-  using DistanceType = double;
-  const SlotSet<3>& s;
-  explicit GammaMetric(const SlotSet<3>& data) : s(data) {}
-  double evalMetric(const double* a, std::uint32_t i, std::size_t) const {
-    const double dx = a[0] - s.p[i][0], dy = a[1] - s.p[i][1], dz = a[2] - s.p[i][2];
-    const double g = std::sqrt(dx * dx + dy * dy + dz * dz) +
-                     (s.k != 0 ? s.k * std::abs(angleDiff(a[3], s.yaw[i])) : 0.0);
-    return g * g;
-  }
-  template <class U, class V>
-  double accum_dist(const U a, const V b, std::size_t) const {
-    return (a - b) * (a - b);
-  }
-};
-
-template <class Metric, int D>
-using DynamicIndex =
-    nanoflann::KDTreeSingleIndexDynamicAdaptor<Metric, SlotSet<D>, D, std::uint32_t>;
 
 constexpr std::size_t kMaxPoints = std::size_t{1} << 26;
 
-template <class Metric, int D>
-struct Index {
-  SlotSet<D> slots;
-  std::unique_ptr<DynamicIndex<Metric, D>> tree;
+// The neighbour index of one support foot: the slots (x, y, z; theta) in a uniform grid over
+// (x, y) of kCell cells, each cell holding copies of its slots' coordinates (so a query reads
+// contiguous memory). The grid grows (by whole blocks of cells) to cover every point inserted.
+// A query visits the cells whose rectangle is within r of the query in (x, y) and tests the
+// squared Euclidean distance in (x, y, z): gamma >= the Euclidean distance (its angular term is
+// non-negative), so nothing with gamma <= r is skipped; gamma itself is tested by the caller.
+struct NeighbourIndex {
+  static constexpr double kCell = 0.1;       // cell side [m]
+  static constexpr std::int64_t kGrow = 16;  // cells added beyond a point outside the grid
+  struct Entry {
+    double x, y, z;
+    std::int32_t slot;
+  };
+  SlotSet<3> slots;
+  std::vector<std::vector<Entry>> cells;  // row-major, nx_ x ny_
+  std::int64_t ix0 = 0, iy0 = 0, nx = 0, ny = 0;
 
-  explicit Index(double k) {
-    slots.k = k;
-    tree = std::make_unique<DynamicIndex<Metric, D>>(
-        D, slots, nanoflann::KDTreeSingleIndexAdaptorParams(16), kMaxPoints);
+  explicit NeighbourIndex(double k) { slots.k = k; }
+  static std::int64_t cellOf(double v) { return static_cast<std::int64_t>(std::floor(v / kCell)); }
+  void cover(std::int64_t ix, std::int64_t iy) {
+    if (nx > 0 && ix >= ix0 && ix < ix0 + nx && iy >= iy0 && iy < iy0 + ny) return;
+    const std::int64_t ax = nx > 0 ? std::min(ix0, ix - kGrow) : ix - kGrow;
+    const std::int64_t ay = ny > 0 ? std::min(iy0, iy - kGrow) : iy - kGrow;
+    const std::int64_t bx = nx > 0 ? std::max(ix0 + nx, ix + kGrow + 1) : ix + kGrow + 1;
+    const std::int64_t by = ny > 0 ? std::max(iy0 + ny, iy + kGrow + 1) : iy + kGrow + 1;
+    std::vector<std::vector<Entry>> grown(static_cast<std::size_t>((bx - ax) * (by - ay)));
+    for (std::int64_t j = 0; j < ny; ++j)
+      for (std::int64_t i = 0; i < nx; ++i)
+        grown[static_cast<std::size_t>((iy0 + j - ay) * (bx - ax) + (ix0 + i - ax))] =
+            std::move(cells[static_cast<std::size_t>(j * nx + i)]);
+    cells = std::move(grown);
+    ix0 = ax, iy0 = ay, nx = bx - ax, ny = by - ay;
   }
-  std::int32_t add(const std::array<double, D>& p, double yaw, VertexId owner) {
-    const auto i = static_cast<std::uint32_t>(slots.p.size());
+  std::int32_t add(const std::array<double, 3>& p, double yaw, VertexId owner) {
+    const auto i = static_cast<std::int32_t>(slots.p.size());
+    if (slots.p.size() >= kMaxPoints) throw std::length_error("FootstepTree: too many slots");
     slots.p.push_back(p);
     slots.yaw.push_back(yaw);
     slots.owner.push_back(owner);
-    tree->addPoints(i, i);
-    return static_cast<std::int32_t>(i);
+    const std::int64_t cx = cellOf(p[0]), cy = cellOf(p[1]);
+    cover(cx, cy);
+    cells[static_cast<std::size_t>((cy - iy0) * nx + (cx - ix0))].push_back({p[0], p[1], p[2], i});
+    return i;
   }
-  void remove(std::int32_t slot) {
+  void remove(std::int32_t slot) {  // lazy: the entry stays until the index is rebuilt
     slots.owner[static_cast<std::size_t>(slot)] = kNoVertex;
     ++slots.dead;
-    tree->removePoint(static_cast<std::size_t>(slot));
+  }
+  // f(VertexId, squared distance) for every live slot within Euclidean distance r (with slack)
+  // of q.
+  template <class F>
+  void forEachWithin(const Vec3& q, double r, F&& f) const {
+    if (nx == 0) return;
+    const double rr = r * r * (1 + 1e-12) + 1e-18;
+    const std::int64_t i0 = std::max(ix0, cellOf(q.x() - r) - 1);
+    const std::int64_t i1 = std::min(ix0 + nx - 1, cellOf(q.x() + r) + 1);
+    const std::int64_t j0 = std::max(iy0, cellOf(q.y() - r) - 1);
+    const std::int64_t j1 = std::min(iy0 + ny - 1, cellOf(q.y() + r) + 1);
+    for (std::int64_t j = j0; j <= j1; ++j) {
+      const double y0 = static_cast<double>(j) * kCell;
+      const double ey = std::max({y0 - q.y(), 0.0, q.y() - (y0 + kCell)});
+      if (ey * ey > rr * (1 + 1e-9)) continue;
+      for (std::int64_t i = i0; i <= i1; ++i) {
+        const double x0 = static_cast<double>(i) * kCell;
+        const double ex = std::max({x0 - q.x(), 0.0, q.x() - (x0 + kCell)});
+        if (ex * ex + ey * ey > rr * (1 + 1e-9)) continue;
+        for (const Entry& e : cells[static_cast<std::size_t>((j - iy0) * nx + (i - ix0))]) {
+          const double dx = e.x - q.x(), dy = e.y - q.y(), dz = e.z - q.z();
+          if (dx * dx + dy * dy + dz * dz > rr) continue;
+          const VertexId v = slots.owner[static_cast<std::size_t>(e.slot)];
+          if (v != kNoVertex) f(v, dx * dx + dy * dy + dz * dz);
+        }
+      }
+    }
   }
   std::size_t live() const { return slots.p.size() - slots.dead; }
   std::size_t bytes() const {
-    std::size_t b = slots.p.capacity() * sizeof(std::array<double, D>) +
-                    slots.yaw.capacity() * sizeof(double) +
-                    slots.owner.capacity() * sizeof(VertexId) +
-                    slots.p.capacity() * (sizeof(int) + sizeof(std::uint32_t));  // treeIndex, vAcc
-    for (const auto& sub : tree->getAllIndices()) b += sub.pool.usedMemory + sub.pool.wastedMemory;
+    std::size_t b =
+        slots.p.capacity() * sizeof(std::array<double, 3>) + slots.yaw.capacity() * sizeof(double) +
+        slots.owner.capacity() * sizeof(VertexId) + cells.capacity() * sizeof(std::vector<Entry>);
+    for (const auto& c : cells) b += c.capacity() * sizeof(Entry);
     return b;
   }
 };
@@ -130,11 +147,11 @@ std::array<double, 2> selectionKey(const Footstep& swg, const Footstep& sup, dou
 
 struct FootstepTree::Indices {
   SelectionSet selection;
-  std::array<Index<GammaMetric, 3>, 2> neighbours;  // [Left], [Right] support foot
+  std::array<NeighbourIndex, 2> neighbours;  // [Left], [Right] support foot
   Indices(double kMu, double kGamma)
-      : selection(kMu), neighbours{Index<GammaMetric, 3>(kGamma), Index<GammaMetric, 3>(kGamma)} {}
-  Index<GammaMetric, 3>& of(Foot f) { return neighbours[f == Foot::Left ? 0 : 1]; }
-  const Index<GammaMetric, 3>& of(Foot f) const { return neighbours[f == Foot::Left ? 0 : 1]; }
+      : selection(kMu), neighbours{NeighbourIndex(kGamma), NeighbourIndex(kGamma)} {}
+  NeighbourIndex& of(Foot f) { return neighbours[f == Foot::Left ? 0 : 1]; }
+  const NeighbourIndex& of(Foot f) const { return neighbours[f == Foot::Left ? 0 : 1]; }
 };
 
 FootstepTree::FootstepTree(double kMu, double kGamma)
@@ -151,6 +168,7 @@ VertexId FootstepTree::reset(const Stance& root) {
   v.support = root.support;
   vertices_.push_back(v);
   alive_ = 1;
+  unknown_ = 0;
   indexVertex(0);
   return 0;
 }
@@ -197,6 +215,7 @@ VertexId FootstepTree::addVertex(VertexId parent, const Footstep& support, doubl
   vertices_.push_back(v);
   vertices_[static_cast<std::size_t>(parent)].firstChild = id;
   ++alive_;
+  if (!heightKnown) ++unknown_;
   indexVertex(id);
   return id;
 }
@@ -255,6 +274,7 @@ std::size_t FootstepTree::removeSubtree(VertexId v) {
   for (VertexId u : doomed) {
     unindexVertex(u);
     Vertex& x = vertices_[static_cast<std::size_t>(u)];
+    if (!x.heightKnown) --unknown_;
     x.alive = false;
     x.firstChild = x.nextSibling = kNoVertex;
     x.parent = kNoVertex;
@@ -264,10 +284,19 @@ std::size_t FootstepTree::removeSubtree(VertexId v) {
   return doomed.size();
 }
 
-FootstepTree FootstepTree::extractSubtree(VertexId v) const {
+FootstepTree FootstepTree::extractSubtree(VertexId v, std::vector<VertexId>* oldToNew) const {
   FootstepTree t(kMu_, kGamma_);
   t.reset(stance(v));
-  t.vertices_[0].heightKnown = vertex(v).heightKnown;
+  if (!vertex(v).heightKnown) {
+    t.unindexVertex(0);
+    t.vertices_[0].heightKnown = false;
+    t.indexVertex(0);
+    t.unknown_ = 1;
+  }
+  if (oldToNew) {
+    oldToNew->assign(vertices_.size(), kNoVertex);
+    (*oldToNew)[static_cast<std::size_t>(v)] = 0;
+  }
   std::vector<std::pair<VertexId, VertexId>> stack{{v, 0}};  // (old, new)
   while (!stack.empty()) {
     const auto [o, n] = stack.back();
@@ -277,6 +306,7 @@ FootstepTree FootstepTree::extractSubtree(VertexId v) const {
     for (VertexId c : kids) {
       const Vertex& x = vertex(c);
       const VertexId nc = t.addVertex(n, x.support, x.edgeCost, x.apexHeight, x.heightKnown);
+      if (oldToNew) (*oldToNew)[static_cast<std::size_t>(c)] = nc;
       stack.emplace_back(c, nc);
     }
   }
@@ -305,6 +335,7 @@ void FootstepTree::setSupportHeight(VertexId v, double z, bool known) {
   unindexVertex(v);
   Vertex& x = vertices_[static_cast<std::size_t>(v)];
   x.support.position.z() = z;
+  if (x.heightKnown != known) known ? --unknown_ : ++unknown_;
   x.heightKnown = known;
   indexVertex(v);
 }
@@ -366,18 +397,19 @@ VertexId FootstepTree::nearestBruteForce(const Vec2& p) const {
 
 void FootstepTree::neighbours(const Footstep& f, Foot supportFoot, double r,
                               std::vector<VertexId>& out) const {
-  out.clear();
-  const auto& index = idx_->of(supportFoot);
-  std::vector<std::pair<std::uint32_t, double>> hits;
-  const double rr = r * r * (1 + 1e-12) + 1e-18;
-  nanoflann::RadiusResultSet<double, std::uint32_t> rs(rr, hits);
-  const double q[4] = {f.position.x(), f.position.y(), f.position.z(), f.theta};
-  index.tree->findNeighbors(rs, q, nanoflann::SearchParams());
-  for (const auto& [slot, d2] : hits) {
-    const VertexId v = index.slots.owner[slot];
-    if (v != kNoVertex && gamma(f, vertex(v).support) <= r) out.push_back(v);
-  }
+  neighboursUnsorted(f, supportFoot, r, out);
   std::sort(out.begin(), out.end());
+}
+
+void FootstepTree::neighboursUnsorted(const Footstep& f, Foot supportFoot, double r,
+                                      std::vector<VertexId>& out) const {
+  out.clear();
+  // With k_gamma = 0, gamma is the distance: well inside the radius (relative margin 1e-9, far
+  // beyond rounding) it needs no exact evaluation; near the boundary gamma decides as always.
+  const double inside = kGamma_ == 0 ? r * r * (1 - 1e-9) : -1.0;
+  idx_->of(supportFoot).forEachWithin(f.position, r, [&](VertexId v, double d2) {
+    if (d2 < inside || gamma(f, vertex(v).support) <= r) out.push_back(v);
+  });
 }
 
 std::vector<VertexId> FootstepTree::neighboursBruteForce(const Footstep& f, Foot supportFoot,
@@ -454,6 +486,10 @@ std::string FootstepTree::validate(double costTol, int probes) const {
   }
   if (alive != alive_)
     return "alive count " + std::to_string(alive_) + " != " + std::to_string(alive);
+  std::size_t unknown = 0;
+  for (const Vertex& x : vertices_) unknown += x.alive && !x.heightKnown;
+  if (unknown != unknown_)
+    return "unknown-height count " + std::to_string(unknown_) + " != " + std::to_string(unknown);
   if (childLinks != alive - 1) return "child links do not match the vertex count";
   if (idx_->selection.live() != selection || idx_->selection.index.size() != selection)
     return "selection index holds stale slots";

@@ -132,7 +132,9 @@ std::int32_t SelectionIndex::build(Level& l, std::int32_t begin, std::int32_t en
 double SelectionIndex::pointMu(const Point& q, const Vec2& p, double best) const {
   // psi = angle between the sagittal axis and p - m, in [0, pi], without wrapping.
   const double dx = p.x() - q.x, dy = p.y() - q.y;
-  const double d = std::sqrt(dx * dx + dy * dy);
+  const double d2 = dx * dx + dy * dy;
+  if (d2 >= best * best) return kInf;  // mu >= d >= best cannot win (best >= 0)
+  const double d = std::sqrt(d2);
   if (d == 0.0 || kMu_ == 0.0 || d >= best) return d;  // d >= best: mu >= d cannot win
   const double c = std::abs(q.cosYaw * dy - q.sinYaw * dx), dot = q.cosYaw * dx + q.sinYaw * dy;
   const double lb = d + kMu_ * angleLowerBound(c, dot);
@@ -143,7 +145,9 @@ double SelectionIndex::pointMu(const Point& q, const Vec2& p, double best) const
 double SelectionIndex::lowerBound(const Node& n, const Vec2& p, double best) const {
   const double ex = std::max({n.x0 - p.x(), 0.0, p.x() - n.x1});
   const double ey = std::max({n.y0 - p.y(), 0.0, p.y() - n.y1});
-  const double d = std::sqrt(ex * ex + ey * ey);
+  const double e2 = ex * ex + ey * ey;
+  if (e2 >= best * best) return kInf;  // every point is at least best away: nothing can win
+  const double d = std::sqrt(e2);
   // Already pruned by distance, or p too close to the box for a useful angular bound.
   if (d >= best || kMu_ == 0.0) return d;
   const double vx = p.x() - n.cx, vy = p.y() - n.cy;
@@ -167,34 +171,52 @@ std::int32_t SelectionIndex::nearest(const Vec2& p, double* muOut) const {
     const double m = pointMu(q, p, best);
     if (m < best) best = m, bestSlot = q.slot;
   };
-  for (const Point& q : buffer_) visit(q);
-  // Depth-first branch and bound in every level, newest (smallest) first, the child of lower
-  // bound first; a node is pruned when its bound is not below the best mu found.
-  std::vector<StackEntry>& stack = stack_;
+  // Best-first branch and bound over the nodes of every level at once: a min-heap of nodes by
+  // lower bound; the search ends when the smallest bound left is not below the best mu found.
+  // From a popped node the search descends into the child of lower bound while that child is
+  // still the most promising node (the other child goes to the heap).
+  std::vector<StackEntry>& heap = stack_;
+  const auto worse = [](const StackEntry& a, const StackEntry& b) { return a.lb > b.lb; };
+  heap.clear();
   for (std::size_t i = 0; i < levels_.size(); ++i) {
     const Level& l = levels_[i];
     if (l.points.empty()) continue;
-    stack.clear();
-    stack.push_back({lowerBound(l.nodes[0], p, best), static_cast<std::int32_t>(i), 0});
-    while (!stack.empty()) {
-      const StackEntry e = stack.back();
-      stack.pop_back();
-      if (e.lb >= best + kBoundSlack) continue;
+    const double lb = lowerBound(l.nodes[0], p, best);
+    if (lb < best + kBoundSlack) heap.push_back({lb, static_cast<std::int32_t>(i), 0});
+  }
+  std::make_heap(heap.begin(), heap.end(), worse);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    StackEntry e = heap.back();
+    heap.pop_back();
+    if (e.lb >= best + kBoundSlack) break;  // every node left has a bound at least this
+    const Level& l = levels_[static_cast<std::size_t>(e.level)];
+    while (true) {
       const Node& n = l.nodes[static_cast<std::size_t>(e.node)];
       if (n.left < 0) {
         for (std::int32_t k = n.begin; k < n.end; ++k) visit(l.points[static_cast<std::size_t>(k)]);
-        continue;
+        break;
       }
       const double bl = lowerBound(l.nodes[static_cast<std::size_t>(n.left)], p, best);
       const double br = lowerBound(l.nodes[static_cast<std::size_t>(n.right)], p, best);
       const StackEntry left{bl, e.level, n.left}, right{br, e.level, n.right};
-      // Push the farther child first so that the closer one is searched first.
       const StackEntry& nearChild = bl <= br ? left : right;
       const StackEntry& farChild = bl <= br ? right : left;
-      if (farChild.lb < best + kBoundSlack) stack.push_back(farChild);
-      if (nearChild.lb < best + kBoundSlack) stack.push_back(nearChild);
+      if (farChild.lb < best + kBoundSlack) {
+        heap.push_back(farChild);
+        std::push_heap(heap.begin(), heap.end(), worse);
+      }
+      if (!(nearChild.lb < best + kBoundSlack)) break;
+      if (!heap.empty() && heap.front().lb < nearChild.lb) {
+        heap.push_back(nearChild);
+        std::push_heap(heap.begin(), heap.end(), worse);
+        break;
+      }
+      e = nearChild;
     }
   }
+  // The buffer last: with the trees' best most of its points are rejected by distance alone.
+  for (const Point& q : buffer_) visit(q);
   if (muOut) *muOut = best;
   return bestSlot;
 }

@@ -30,6 +30,14 @@ double sceneBottom(const Scenario& s, const SceneOptions& options) {
   return lowestLevel(s) - options.depthBelowLowest;
 }
 
+double hiddenObstacleZ(const Scenario& s, const SceneOptions& options) {
+  return sceneBottom(s, options) - 100.0;
+}
+
+std::string movingObstacleBodyName(std::size_t i) {
+  return fmt::format("moving_obstacle_{}", i);
+}
+
 std::string sceneXml(const Scenario& s, const std::string& robotXml, const SceneOptions& options) {
   const std::string tag = "<worldbody>";
   const std::size_t at = robotXml.find(tag);
@@ -51,7 +59,7 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
     const double cy = 0.5 * (s.bounds.max.y() + s.bounds.min.y());
     world += fmt::format(
         "    <geom name=\"ground\" type=\"box\" pos=\"{} {} {}\" size=\"{} {} {}\" "
-        "material=\"wos_ground\" friction=\"1 0.005 0.0001\"/>\n",
+        "material=\"wos_ground\" group=\"0\" friction=\"1 0.005 0.0001\"/>\n",
         cx, cy, 0.5 * (top + bottom), hx, hy, std::max(0.5 * (top - bottom), 1e-3));
   }
   for (std::size_t i = 0; i < s.patches.size(); ++i) {
@@ -59,9 +67,26 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
     const double halfHeight = std::max(0.5 * (p.height - bottom), 1e-3);
     world += fmt::format(
         "    <geom name=\"patch_{}\" type=\"box\" pos=\"{} {} {}\" size=\"{} {} {}\" "
-        "euler=\"0 0 {}\" rgba=\"{}\" friction=\"1 0.005 0.0001\"/>\n",
-        i, p.center.x(), p.center.y(), p.height - halfHeight, 0.5 * p.size.x(),
-        0.5 * p.size.y(), halfHeight, p.yaw, colourFor(p.height, lowest));
+        "euler=\"0 0 {}\" rgba=\"{}\" group=\"0\" friction=\"1 0.005 0.0001\"/>\n",
+        i, p.center.x(), p.center.y(), p.height - halfHeight, 0.5 * p.size.x(), 0.5 * p.size.y(),
+        halfHeight, p.yaw, colourFor(p.height, lowest));
+  }
+  // Moving obstacles (the dynamic Maze, Sec. 4.5): mocap boxes of the same prism as a patch,
+  // placed as at t = 0 (far below the world while absent); Simulation::updateMovingObstacles
+  // moves them. They touch the robot (whose geoms have contype 2) but not the static world.
+  for (std::size_t i = 0; i < s.movingObstacles.size(); ++i) {
+    const MovingObstacle& o = s.movingObstacles[i];
+    const Patch p = o.at(0.0);
+    const double halfHeight = std::max(0.5 * (p.height - bottom), 1e-3);
+    const double z = o.activeAt(0.0) ? p.height - halfHeight : hiddenObstacleZ(s, options);
+    world += fmt::format(
+        "    <body name=\"{}\" mocap=\"true\" pos=\"{} {} {}\" euler=\"0 0 {}\">\n"
+        "      <geom name=\"moving_obstacle_geom_{}\" type=\"box\" size=\"{} {} {}\" "
+        "group=\"0\" contype=\"0\" conaffinity=\"2\" rgba=\"0.8 0.35 0.2 1\" "
+        "friction=\"1 0.005 0.0001\"/>\n"
+        "    </body>\n",
+        movingObstacleBodyName(i), p.center.x(), p.center.y(), z, p.yaw, i, 0.5 * p.size.x(),
+        0.5 * p.size.y(), halfHeight);
   }
   const std::string assets =
       "  <asset>\n"

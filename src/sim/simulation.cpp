@@ -97,6 +97,22 @@ Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
   setServoGains(ServoGains::defaults(layout_));
   for (int b = layout_.firstRobotBody; b < model_->nbody; ++b) weight_ += model_->body_mass[b];
   weight_ *= -model_->opt.gravity[2];
+  // Moving obstacles: their mocap bodies (sceneXml), placed by updateMovingObstacles.
+  movingObstacles_ = scenario.movingObstacles;
+  hiddenZ_ = hiddenObstacleZ(scenario, options.scene);
+  const double bottom = sceneBottom(scenario, options.scene);
+  for (std::size_t i = 0; i < movingObstacles_.size(); ++i) {
+    movingObstacles_[i].patch.name.clear();
+    const std::string name = movingObstacleBodyName(i);
+    const int body = mj_name2id(model_.get(), mjOBJ_BODY, name.c_str());
+    if (body < 0 || model_->body_mocapid[body] < 0 || body >= layout_.firstRobotBody) {
+      throw std::runtime_error("scene: moving obstacle body '" + name + "' missing or not mocap");
+    }
+    obstacleBody_.push_back(body);
+    obstacleHalfHeight_.push_back(
+        std::max(0.5 * (movingObstacles_[i].patch.height - bottom), 1e-3));
+  }
+  updateMovingObstacles(0.0);
   mj_forward(model_.get(), data_.get());
 }
 
@@ -199,6 +215,37 @@ ContactReport Simulation::contacts() const {
     }
   }
   return r;
+}
+
+void Simulation::updateMovingObstacles(double t) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (std::size_t i = 0; i < movingObstacles_.size(); ++i) {
+    const MovingObstacle& o = movingObstacles_[i];
+    const Patch p = o.at(t);  // the terrain module's interpolation (no heap: the name is empty)
+    const int body = obstacleBody_[i];
+    const int mocap = m->body_mocapid[body];
+    mjtNum* pos = d->mocap_pos + 3 * mocap;
+    mjtNum* quat = d->mocap_quat + 4 * mocap;
+    pos[0] = p.center.x();
+    pos[1] = p.center.y();
+    pos[2] = o.activeAt(t) ? p.height - obstacleHalfHeight_[i] : hiddenZ_;
+    quat[0] = std::cos(0.5 * p.yaw);
+    quat[1] = 0.0;
+    quat[2] = 0.0;
+    quat[3] = std::sin(0.5 * p.yaw);
+    // The world poses mj_kinematics would compute (a mocap body's frame is its mocap pose).
+    mju_copy3(d->xpos + 3 * body, pos);
+    mju_copy4(d->xquat + 4 * body, quat);
+    mju_quat2Mat(d->xmat + 9 * body, quat);
+    for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
+      mjtNum offset[3], q[4];
+      mju_rotVecMat(offset, m->geom_pos + 3 * g, d->xmat + 9 * body);
+      mju_add3(d->geom_xpos + 3 * g, pos, offset);
+      mju_mulQuat(q, quat, m->geom_quat + 4 * g);
+      mju_quat2Mat(d->geom_xmat + 9 * g, q);
+    }
+  }
 }
 
 Vec3 Simulation::com() const {

@@ -1,7 +1,7 @@
 # End-to-end tests of the `wos` command line: they run the built binary.
-wos_add_test(test_cli_gait SOURCES test_cli_gait.cpp DEPS wos::viz)
+wos_add_test(test_cli_gait SOURCES test_cli_gait.cpp DEPS wos::viz wos_test_support)
 add_dependencies(test_cli_gait wos)
 target_compile_definitions(test_cli_gait PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
-wos_add_test(test_cli_plan SOURCES test_cli_plan.cpp DEPS wos::viz)
+wos_add_test(test_cli_plan SOURCES test_cli_plan.cpp DEPS wos::viz wos_test_support)
 add_dependencies(test_cli_plan wos)
 target_compile_definitions(test_cli_plan PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")

@@ -2,13 +2,17 @@
 // the picture's existence and size, bad input.
 #include <cairo.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "wos_test_cli.hpp"
+#include "wos_test_png.hpp"
+#include "wos_test_temp.hpp"
+
+namespace wos {
 namespace {
 
 namespace fs = std::filesystem;
@@ -17,27 +21,14 @@ const std::string kPlan = std::string(WOS_SOURCE_DIR) + "/data/plans/turning_sta
 const std::string kRod = std::string(WOS_SOURCE_DIR) + "/data/scenarios/rod.yaml";
 
 fs::path tempDir() {
-  const fs::path dir = fs::temp_directory_path() / "wos_test_cli_gait";
-  fs::create_directories(dir);
-  return dir;
+  return test::tempDir("wos_test_cli_gait");
 }
 
-// Runs `wos ARGS` (output discarded) and returns its exit code.
 int wos(const std::string& args) {
-  const std::string cmd = std::string("'") + WOS_BINARY + "' " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test::runWos(args);
 }
 
-// Width and height of a PNG file (0, 0 if it cannot be read).
-std::pair<int, int> pngSize(const fs::path& p) {
-  cairo_surface_t* s = cairo_image_surface_create_from_png(p.c_str());
-  std::pair<int, int> size{0, 0};
-  if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
-    size = {cairo_image_surface_get_width(s), cairo_image_surface_get_height(s)};
-  cairo_surface_destroy(s);
-  return size;
-}
+using test::pngSize;
 
 TEST(CliGait, WritesTheGaitAndItsPicture) {
   const fs::path json = tempDir() / "gait.json", png = tempDir() / "gait.png";
@@ -81,3 +72,4 @@ TEST(CliGait, BadPictureArgumentsAreBadInput) {
 }
 
 }  // namespace
+}  // namespace wos

@@ -1,12 +1,14 @@
 #pragma once
 /// @file plan_builder.hpp
-/// Synthetic timed footstep plans for the gait tests: straight walking, turning, stairs.
+/// Synthetic timed footstep plans for the gait tests and benchmarks: straight walking, turning,
+/// stairs, and a demanding variant that makes the box and velocity constraints active.
 
 #include <cmath>
 #include <vector>
 
 #include "wos/core/angles.hpp"
 #include "wos/core/footstep_plan.hpp"
+#include "wos/gait/gait_params.hpp"
 
 namespace wos::gait::test {
 
@@ -69,6 +71,40 @@ inline FootstepPlan stairsPlan(int stairs, double rise, double tread = 0.25) {
   s.push_back({0.15, 0.0, 0.0});
   s.push_back({0.0, 0.0, 0.0});
   return makePlan(s);
+}
+
+/// The rests of `plan` as the on-line case hands them over: element j-1 holds f^j.. and phi^j..
+/// (the plan from the stance at the start of step j + 1 on), for j = 1..n-3.
+inline std::vector<FootstepPlan> planRests(const FootstepPlan& plan) {
+  std::vector<FootstepPlan> rests;
+  for (std::size_t j = 1; j < plan.stepCount(); ++j) {
+    FootstepPlan rest;
+    rest.footsteps.assign(plan.footsteps.begin() + static_cast<long>(j), plan.footsteps.end());
+    rest.steps.assign(plan.steps.begin() + static_cast<long>(j), plan.steps.end());
+    rests.push_back(rest);
+  }
+  return rests;
+}
+
+/// Demanding gait parameters: a small box, little weight on the box centre and a low ZMP velocity
+/// limit, so that box and velocity constraints become active.
+inline GaitParams tightParams() {
+  GaitParams p;
+  p.boxSize = Vec3(0.02, 0.02, 0.02);
+  p.beta = 5.0;
+  p.zmpVelocityLimit = 1.0;
+  return p;
+}
+
+/// A demanding plan for tightParams(): up four 0.12 m stairs with long strides and quick double
+/// supports.
+inline FootstepPlan tightPlan() {
+  FootstepPlan plan = stairsPlan(4, 0.12, 0.25);
+  for (SwingTrajectory& s : plan.steps) {
+    s.singleSupportDuration = 0.5;
+    s.doubleSupportDuration = 0.35;
+  }
+  return plan;
 }
 
 }  // namespace wos::gait::test

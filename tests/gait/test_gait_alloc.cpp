@@ -12,13 +12,7 @@ using namespace wos::gait;
 
 TEST(GaitAllocation, ControlLoopAllocatesNothing) {
   const FootstepPlan plan = gait::test::stairsPlan(4, 0.12);
-  std::vector<FootstepPlan> rests;
-  for (std::size_t j = 1; j < plan.stepCount(); ++j) {
-    FootstepPlan rest;
-    rest.footsteps.assign(plan.footsteps.begin() + static_cast<long>(j), plan.footsteps.end());
-    rest.steps.assign(plan.steps.begin() + static_cast<long>(j), plan.steps.end());
-    rests.push_back(rest);
-  }
+  const std::vector<FootstepPlan> rests = gait::test::planRests(plan);
   GaitGenerator gen(plan);
   std::size_t next = 0, steps = 0;
   const wos::test::AllocationScope scope;

@@ -11,6 +11,8 @@
 #include "plan_builder.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/gait_figure.hpp"
+#include "wos_test_png.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos::viz {
 namespace {
@@ -19,35 +21,13 @@ namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
 fs::path tempFile(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "wos_test_gait_figure";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::tempFile("wos_test_gait_figure", name);
 }
 
-// Decoded PNG: size and pixel colour.
-class Png {
- public:
-  explicit Png(const fs::path& p) : s_(cairo_image_surface_create_from_png(p.c_str())) {}
-  ~Png() { cairo_surface_destroy(s_); }
-  Png(const Png&) = delete;
-  Png& operator=(const Png&) = delete;
-  bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(s_); }
-  int height() const { return cairo_image_surface_get_height(s_); }
-  Rgba at(double x, double y) const {
-    const unsigned char* row =
-        cairo_image_surface_get_data(s_) +
-        static_cast<std::ptrdiff_t>(std::floor(y)) * cairo_image_surface_get_stride(s_);
-    const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[static_cast<int>(x)];
-    return {((v >> 16) & 0xff) / 255.0, ((v >> 8) & 0xff) / 255.0, (v & 0xff) / 255.0, 1.0};
-  }
+using test::Png;
 
- private:
-  cairo_surface_t* s_;
-};
-
-bool near(const Rgba& a, const Rgba& b, double tol = 0.08) {
-  return std::abs(a.r - b.r) <= tol && std::abs(a.g - b.g) <= tol && std::abs(a.b - b.b) <= tol;
+::testing::AssertionResult near(const Rgba& got, const Rgba& want, double tol = 0.08) {
+  return test::near(got, want, tol);
 }
 
 TEST(GaitFigure, AxisAlignedExtentOfATurnedBox) {

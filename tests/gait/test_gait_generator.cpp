@@ -200,13 +200,7 @@ TEST(GaitGenerator, ReplacingThePlanEveryStepWithItsOwnRestChangesNothing) {
   // same content, the gait must be identical to the off-line one.
   const FootstepPlan plan = test::stairsPlan(4, 0.12);
   GaitGenerator offline(plan), online(plan);
-  std::vector<FootstepPlan> rests;
-  for (std::size_t j = 1; j < plan.stepCount(); ++j) {
-    FootstepPlan rest;
-    rest.footsteps.assign(plan.footsteps.begin() + static_cast<long>(j), plan.footsteps.end());
-    rest.steps.assign(plan.steps.begin() + static_cast<long>(j), plan.steps.end());
-    rests.push_back(rest);
-  }
+  const std::vector<FootstepPlan> rests = test::planRests(plan);
   std::size_t next = 0;
   while (!offline.finished()) {
     if (next < rests.size()) {

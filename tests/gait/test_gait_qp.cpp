@@ -11,33 +11,10 @@ using namespace wos::gait;
 using qp::test::AlglibAlgo;
 using qp::test::solveWithAlglib;
 
-namespace {
-
-// A demanding variant: a small box, quick double support, long strides, little weight on the
-// box centre, so that box and velocity constraints become active.
-GaitParams tightParams() {
-  GaitParams p;
-  p.boxSize = Vec3(0.02, 0.02, 0.02);
-  p.beta = 5.0;
-  p.zmpVelocityLimit = 1.0;
-  return p;
-}
-
-FootstepPlan tightPlan() {
-  FootstepPlan plan = test::stairsPlan(4, 0.12, 0.25);
-  for (SwingTrajectory& s : plan.steps) {
-    s.singleSupportDuration = 0.5;
-    s.doubleSupportDuration = 0.35;
-  }
-  return plan;
-}
-
-}  // namespace
-
 TEST(GaitQp, RealInstancesMatchAlglib) {
   for (const bool tight : {false, true}) {
-    const FootstepPlan plan = tight ? tightPlan() : test::stairsPlan(4, 0.16);
-    GaitGenerator gen(plan, tight ? tightParams() : GaitParams{});
+    const FootstepPlan plan = tight ? test::tightPlan() : test::stairsPlan(4, 0.16);
+    GaitGenerator gen(plan, tight ? test::tightParams() : GaitParams{});
     int compared = 0, withActive = 0;
     while (!gen.finished()) {
       const GaitSample& s = gen.step();
@@ -63,8 +40,8 @@ TEST(GaitQp, RealInstancesMatchAlglib) {
 }
 
 TEST(GaitQp, TightVariantStaysFeasibleAndInsideTheBox) {
-  const GaitParams p = tightParams();
-  GaitGenerator gen(tightPlan(), p);
+  const GaitParams p = test::tightParams();
+  GaitGenerator gen(test::tightPlan(), p);
   int active = 0, maxActive = 0, maxChanges = 0;
   while (!gen.finished()) {
     const GaitSample& s = gen.step();

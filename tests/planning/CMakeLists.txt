@@ -8,3 +8,14 @@ target_compile_definitions(test_planning_slow PRIVATE WOS_SOURCE_DIR="${PROJECT_
 # One CTest entry per statistical case, so that `ctest -j` runs them side by side.
 gtest_discover_tests(test_planning_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
                      ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
+# The sensor-based planner (Sec. 4.3); the long walks on the scenario files are "slow".
+wos_add_test(test_sensor_based_planner SOURCES test_sensor_based_planner.cpp plan_checker.cpp
+             DEPS wos::planning)
+add_executable(test_sensor_based_planner_slow test_sensor_based_planner_slow.cpp plan_checker.cpp)
+target_link_libraries(test_sensor_based_planner_slow PRIVATE wos::planning GTest::gtest
+                                                             GTest::gtest_main wos_warnings)
+target_compile_definitions(test_sensor_based_planner_slow PRIVATE
+                                                          WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_sensor_based_planner_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow
+                     TIMEOUT 900 ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

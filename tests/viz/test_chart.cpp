@@ -15,6 +15,8 @@
 #include "wos/viz/chart.hpp"
 #include "wos/viz/figure.hpp"
 #include "wos/viz/map_painter.hpp"
+#include "wos_test_png.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos::viz {
 namespace {
@@ -22,41 +24,13 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempFile(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "wos_test_chart";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::tempFile("wos_test_chart", name);
 }
 
-// A decoded PNG with pixel access (the pictures are opaque).
-class Png {
- public:
-  explicit Png(const fs::path& p) : s_(cairo_image_surface_create_from_png(p.c_str())) {}
-  ~Png() { cairo_surface_destroy(s_); }
-  Png(const Png&) = delete;
-  Png& operator=(const Png&) = delete;
-  bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(s_); }
-  int height() const { return cairo_image_surface_get_height(s_); }
-  Rgba at(double x, double y) const {
-    const int ix = static_cast<int>(std::floor(x)), iy = static_cast<int>(std::floor(y));
-    const unsigned char* row = cairo_image_surface_get_data(s_) +
-                               static_cast<std::ptrdiff_t>(iy) * cairo_image_surface_get_stride(s_);
-    const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[ix];
-    return {((v >> 16) & 0xff) / 255.0, ((v >> 8) & 0xff) / 255.0, (v & 0xff) / 255.0,
-            ((v >> 24) & 0xff) / 255.0};
-  }
-
- private:
-  cairo_surface_t* s_;
-};
+using test::Png;
 
 ::testing::AssertionResult near(const Rgba& got, const Rgba& want, double tol = 3.0 / 255.0) {
-  if (std::abs(got.r - want.r) <= tol && std::abs(got.g - want.g) <= tol &&
-      std::abs(got.b - want.b) <= tol)
-    return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "got (" << got.r << ", " << got.g << ", " << got.b << "), want (" << want.r << ", "
-         << want.g << ", " << want.b << ")";
+  return test::near(got, want, tol);
 }
 
 bool isNice(double step) {

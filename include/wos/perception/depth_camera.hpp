@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <random>
 #include <vector>
 
 #include "wos/core/types.hpp"
@@ -64,6 +65,13 @@ struct StructuredLightNoise {
   /// Lateral standard deviation at depth d [m].
   double lateralSigma(double d) const { return c * d; }
 };
+
+/// Adds the structured-light axial noise to a noise-free depth image in place: each valid pixel
+/// (finite, > 0) gets d + sigma_z(d) n, n ~ N(0, 1) drawn from `rng`; pixels without a return
+/// (NaN or 0) are left as they are. The lateral noise (sigma_l, well below a pixel at these focal
+/// lengths) is not sampled; depthToPointCloud accounts for it in the height variance.
+/// Allocation-free.
+void applyDepthNoise(DepthImage& image, const StructuredLightNoise& noise, std::mt19937_64& rng);
 
 /// A world-frame point cloud with the variance of each point's height.
 struct PointCloud {

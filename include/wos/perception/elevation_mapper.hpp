@@ -35,6 +35,10 @@ struct ElevationMapperParams {
   double lowerPointVariancePenalty = 0.0004;  ///< variance added per rejected lower point [m^2]
   double minVariance = 1e-6;                  ///< floor of the cell variance [m^2]
   double maxVariance = 0.01;  ///< cells above this variance are not copied to the global map [m^2]
+  /// A point above the gate replaces the cell only if it is higher by more than this (a new
+  /// obstacle); a smaller excess is treated like a rejected lower point (its variance grows), so
+  /// that noise outliers do not ratchet the heights up frame after frame [m]. 0: always replace.
+  double minReplaceJump = 0.0;
 };
 
 /// Builds the global elevation map from successive point clouds. integrate() and snapshot() may be

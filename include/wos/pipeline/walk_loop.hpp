@@ -17,6 +17,7 @@
 #include "wos/core/footstep_plan.hpp"
 #include "wos/gait/gait_generator.hpp"
 #include "wos/pipeline/swing_margin.hpp"
+#include "wos/sim/centroidal_momentum.hpp"
 #include "wos/sim/gravity_compensation.hpp"
 #include "wos/sim/mujoco_kinematic_model.hpp"
 #include "wos/sim/simulation.hpp"
@@ -52,6 +53,13 @@ struct WalkLoopOptions {
   /// tracking); false, the measured CoP clamped into the shrunk sole (the ankle yields only near
   /// an edge).
   bool copReferenceFromZmp = false;
+  /// Dynamics-consistent CoM reference (pipeline/zmp_compensation.hpp): the whole-body motion is
+  /// rolled out on the controller's model before walking, its multi-body ZMP predicted, and the
+  /// CoM reference shifted so that it falls back onto IS-MPC's ZMP (the swing leg's reaction).
+  bool multibodyZmpCompensation = true;
+  int compensationIterations = 2;  ///< roll-outs, each correcting the residual of the previous
+  /// Span of the roll-out after replacePlan() [s] (the shift fades to zero over its last second).
+  double compensationHorizon = 5.0;
 
   /// The controller gains used while walking (feet in contact held at their footsteps).
   static control::IkSettings defaultIkSettings() {
@@ -140,12 +148,35 @@ class WalkLoop {
   /// Time at which the run ends if nothing fails [s].
   double endTime() const { return endTime_; }
 
+  // ---- the on-line case (paper Sec. 4.1, Fig. 14; pipeline::OnlineWalk) ----
+  /// Replaces the steps of plan() that have not begun by those of `next`, whose initial stance
+  /// (f^1, f^2) must be the stance the robot reaches when the step in progress ends (same feet,
+  /// positions within 1 mm); its first step begins at `startTime` [s] (>= nextStepStart() and the
+  /// gait generator's time), its swings re-deformed on `map` (the planner's M_z^j, unknown cells
+  /// ignored). Allocates (called at step boundaries, not in the 10 ms loop). Throws
+  /// std::invalid_argument if the stance or the times do not fit.
+  void replacePlan(const FootstepPlan& next, double startTime, const ElevationMap& map);
+  /// Sets the kinematic controller's neck yaw and pitch setpoints [rad] (gaze, Sec. 4.4).
+  void setNeckSetpoint(double yaw, double pitch) {
+    ref_.neckYaw = yaw;
+    ref_.neckPitch = pitch;
+  }
+  /// Steps of plan() whose lift-off has happened.
+  std::size_t stepsBegun() const { return nextStep_; }
+  /// t_s of the next step of plan() to begin; the end of the last step once all have begun [s].
+  double nextStepStart() const { return nextStepStart_; }
+  /// True during a step's single support.
+  bool swinging() const { return swinging_; }
+  /// The simulated world, writable (moving obstacles advance with simulated time).
+  sim::Simulation& mutableSimulation() { return sim_; }
+
  private:
   void controlStep(const gait::GaitSample& g, double tau);
   void advanceStep(double t);
   void checkContacts();
   Footstep recordTouchdown(Foot foot);
   void dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot);
+  void planZmpCompensation(double horizon);
 
   FootstepPlan plan_;
   WalkLoopOptions options_;
@@ -175,6 +206,7 @@ class WalkLoop {
   std::array<Footstep, 2> anchor_{};
   std::size_t nextStep_ = 0;    // index of the next step of plan_ to begin
   double nextStepStart_ = 0.0;  // when it begins [s]
+  double timeShift_ = 0.0;      // t_s^j - firstStepTime - plan_.startTime(j) (replacePlan) [s]
   bool swinging_ = false;       // a step's single support is in progress
   SwingTrajectory swing_;       // the step in progress (from = anchor of the swing foot)
   std::vector<SwingHeightProfile> profiles_;     // per step of plan_ (empty: the trajectory's z)
@@ -182,6 +214,11 @@ class WalkLoop {
   Vec3 swingRef_ = Vec3::Zero();                 // the swing foot's executed reference [m]
   double swingStart_ = 0.0;                      // its start [s]
   sim::ContactReport lastContacts_;
+  // Multi-body ZMP compensation: the CoM shift (and its rate) to add to the reference at the MPC
+  // samples t = comShiftStart_ + k delta (empty: none).
+  sim::CentroidalMomentum momentum_;
+  std::vector<Vec2> comShift_, comShiftRate_;
+  double comShiftStart_ = 0.0;  // [s]
   std::vector<WalkLogRow> log_;
   WalkOutcome outcome_;
 };

@@ -66,8 +66,6 @@ class AStarFootstepPlanner : public PlannerBase {
   void push(std::int32_t n);
 
   PlannerParameters params_;
-  PlanningProblem problem_;
-  std::shared_ptr<const FeasibilityChecker> checker_;
   Footstep rootSwing_;
   std::vector<Node> nodes_;
   std::unordered_map<Key, std::int32_t, KeyHash> index_;
@@ -75,8 +73,6 @@ class AStarFootstepPlanner : public PlannerBase {
   std::uint64_t pushes_ = 0;
   std::int32_t goal_ = -1;
   double stepCostLowerBound_ = 1.0;
-  bool ready_ = false;
-  PlannerStatistics stats_;
 };
 
 }  // namespace wos::planning

@@ -9,6 +9,7 @@
 /// only the undecided ones iterate over cells. docs/planner.md gives the proofs.
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -18,16 +19,63 @@
 
 namespace wos::planning {
 
+/// How R3 (swing trajectory, body volume B) treats unknown cells of the map.
+enum class UnknownCells {
+  Blocking,  ///< off-line (Sec. 3.2.1): an unknown cell is an obstacle of infinite height
+  /// on-line (Sec. 4.3): the space above an unobserved cell is conjectured free (a landing that
+  /// passes the n-bar rule has unknown cells under the sole at touchdown); UpdateTree re-checks
+  /// the step once the cells are observed. Outside the map stays blocking.
+  Ignored,
+};
+
+/// The cells of M_z under a footprint (DetermineFootstepHeight of Sec. 4.3).
+struct FootprintSurvey {
+  int known = 0;      ///< n_k: cells with a known height
+  int unknown = 0;    ///< n_u: unknown cells (NaN, or outside the map)
+  int holes = 0;      ///< cells with no ground (-inf): never stepped on
+  double mean = 0.0;  ///< mean of the n_k known heights [m] (0 if n_k = 0)
+  double minZ = 0.0;  ///< lowest known height [m]
+  double maxZ = 0.0;  ///< highest known height [m]
+};
+
+/// The n-bar and z-bar rules of Sec. 4.3 (the on-line R1).
+struct SensedHeightRule {
+  double knownFraction = 0.9;     ///< n-bar: z is known if n_k / (n_k + n_u) > this
+  double heightTolerance = 0.02;  ///< z-bar: R1 holds if |z_k - z_sup| <= this for every z_k [m]
+};
+
+/// The on-line height of a footstep and its R1 verdict (Sec. 4.3).
+struct SensedHeight {
+  bool feasible = false;  ///< R1 holds (z-bar rule, no hole under the sole)
+  bool known = false;     ///< n_k / (n_k + n_u) > n-bar: z is the mean of the known heights
+  double z = 0.0;         ///< the mean of the known heights, or the conjecture if unspecified [m]
+};
+
+/// DetermineFootstepHeight and the on-line R1 (Sec. 4.3) on a survey: z = mean of the known
+/// heights if n_k / (n_k + n_u) > n-bar, else unspecified and conjectured to be `conjecturedZ`
+/// (z of f_swg); R1 holds if no cell is a hole and every known z_k has |z_k - z| <= z-bar.
+SensedHeight determineFootstepHeight(const FootprintSurvey& s, double conjecturedZ,
+                                     const SensedHeightRule& rule);
+
 /// Read-only, thread-safe feasibility checks on one map with one parameter set.
 class FeasibilityChecker {
  public:
   /// Precomputes the per-map data (flatness distance, clearance, max-filters); O(cells).
+  /// `unknown` says how R3 treats unknown cells (R1 always sees them as unknown).
   FeasibilityChecker(std::shared_ptr<const ElevationMap> map, const PlannerParameters& params,
-                     const FootGeometry& foot);
+                     const FootGeometry& foot, UnknownCells unknown = UnknownCells::Blocking);
 
   /// R1: the height of a footstep at (xy, yaw) if every cell overlapping the (enlarged) footprint
   /// is ground at one height (within height_tolerance) [m]; nullopt otherwise.
   std::optional<double> footstepHeight(const Vec2& xy, double yaw) const;
+  /// The cells under the (enlarged) footprint at (xy, yaw): n_k, n_u, holes, mean height.
+  FootprintSurvey surveyFootprint(const Vec2& xy, double yaw) const;
+  /// The on-line R1 (Sec. 4.3) of a footstep at (xy, yaw): surveyFootprint then
+  /// determineFootstepHeight with the conjecture `conjecturedZ` [m].
+  SensedHeight sensedHeight(const Vec2& xy, double yaw, double conjecturedZ,
+                            const SensedHeightRule& rule) const {
+    return determineFootstepHeight(surveyFootprint(xy, yaw), conjecturedZ, rule);
+  }
   /// R2 (Eqs. 1-3): `next` (f^j) is kinematically admissible from `previous` (f^(j-1)).
   bool kinematicallyAdmissible(const Footstep& next, const Footstep& previous) const;
   /// R3 (i), Procedure 2: the smallest apex height h in {h_min, h_min + dh, ..., <= h_max} for
@@ -40,11 +88,17 @@ class FeasibilityChecker {
   /// The swing trajectory phi from `from` to `to` with apex `h` and the parameters' timing.
   SwingTrajectory trajectory(const Footstep& from, const Footstep& to, double h) const;
 
-  /// sigma(f): clearance at the representative point [m] (Sec. 3.2.2; 0 off the map).
+  /// sigma(f): clearance at the representative point [m] (Sec. 3.2.2; 0 off the map). The
+  /// clearance map is computed at construction when the edge costs use l_3, else on the first
+  /// call (thread-safe), so checkers whose edge costs do not use l_3 do not pay for it.
   double clearance(const Vec2& p) const;
   /// The edge cost l(v^a, v^b) = w1 l_1 + w2 l_2 + w3 l_3 (Eqs. 5-7) of the step moving the swing
   /// foot of v^a (`swingFrom`) to the support foot of v^b (`landing`).
   double edgeCost(const Footstep& swingFrom, const Footstep& landing) const;
+  /// The part of edgeCost() that depends on the landing only: w3 l_3 of `landing` (0 if w3 = 0).
+  double landingTerm(const Footstep& landing) const;
+  /// edgeCost(swingFrom, landing) given landingTerm(landing) (the same value, bit for bit).
+  double edgeCost(const Footstep& swingFrom, const Footstep& landing, double landingTerm) const;
 
   /// The (enlarged) footprint rectangle used by R1 and R3 at (xy, yaw), grown by `extra` per side.
   OrientedRect footprint(const Vec2& xy, double yaw, double extra = 0.0) const;
@@ -56,6 +110,8 @@ class FeasibilityChecker {
   const PlannerParameters& parameters() const { return params_; }
   /// The sole.
   const FootGeometry& foot() const { return foot_; }
+  /// How R3 treats unknown cells.
+  UnknownCells unknownCells() const { return unknown_; }
   /// Seconds spent precomputing.
   double precomputeSeconds() const { return precomputeSeconds_; }
 
@@ -64,12 +120,21 @@ class FeasibilityChecker {
     return (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_) ? z_[ix + nx_ * iy]
                                                         : ElevationMap::kUnknown;
   }
+  /// Height of a cell as an obstacle for R3 (unknown: +inf if blocking, -inf if ignored inside
+  /// the map; NaN outside).
+  float obstacleZ(int ix, int iy) const {
+    return (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_) ? obstacle_[ix + nx_ * iy]
+                                                        : ElevationMap::kUnknown;
+  }
   float gridAt(const std::vector<float>& g, int ix, int iy, float outside) const {
     return (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_) ? g[ix + nx_ * iy] : outside;
   }
   /// Highest cell overlapping the rectangle (+inf if any is unknown), stopping as soon as it
   /// exceeds `stopAbove`.
   double maxHeightIn(const OrientedRect& r, double stopAbove) const;
+  /// Highest obstacle cell of column ix over rows iy0..iy1 (inside the map, iy0 <= iy1; +inf if
+  /// any is unknown).
+  float columnMax(int ix, int iy0, int iy1) const;
 
   std::shared_ptr<const ElevationMap> map_;
   PlannerParameters params_;
@@ -77,11 +142,18 @@ class FeasibilityChecker {
   double res_ = 0.02;
   Vec2 origin_ = Vec2::Zero();
   int nx_ = 0, ny_ = 0;
+  UnknownCells unknown_ = UnknownCells::Blocking;
   std::vector<float> z_;             // elevation, ix + nx * iy
+  std::vector<float> obstacle_;      // z_ with unknown cells set to -inf if ignored (R3)
   std::vector<float> flatDistance_;  // distance to the nearest cell at another height [m]
-  std::vector<float> clearance_;     // sigma [m]
-  std::vector<float> maxFoot_;       // max height over a square of half-width footHalf_ cells
-  std::vector<float> maxBody_;       // max height over a square of half-width bodyHalf_ cells
+  mutable std::once_flag clearanceOnce_;
+  bool clearanceReady_ = false;           // clearance_ computed in the constructor
+  mutable std::vector<float> clearance_;  // sigma [m], computed on first use
+  std::vector<float> maxFoot_;            // max height over a square of half-width footHalf_ cells
+  std::vector<float> maxBody_;            // max height over a square of half-width bodyHalf_ cells
+  // colMax_[k][iy + ny * ix]: max of obstacle_ (NaN as +inf) over rows iy..iy + 2^k - 1 of
+  // column ix (clipped at the map's edge).
+  std::array<std::vector<float>, 4> colMax_;
   int footHalf_ = 0, bodyHalf_ = 0;
   double footLength_ = 0, footWidth_ = 0;  // enlarged sole [m]
   double footCircumradius_ = 0;            // of the enlarged sole [m]

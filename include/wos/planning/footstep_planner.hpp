@@ -6,6 +6,7 @@
 ///   FootstepPlanner p(params); p.setup(problem); p.solve(timeBudget(5.0)); p.bestPlan();
 /// The same seed and iteration budget give the same tree and plan.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -75,9 +76,26 @@ class PlannerBase {
   const std::string& message() const { return message_; }
 
  protected:
+  /// The preamble shared by every setup(): not ready, stores the problem, takes `checker` or
+  /// builds one for the problem with `params` (R3 treating unknown cells as `unknown`), resets the
+  /// statistics.
+  void beginSetup(const PlanningProblem& problem, std::shared_ptr<const FeasibilityChecker> checker,
+                  const PlannerParameters& params, UnknownCells unknown = UnknownCells::Blocking);
   /// Checks the start stance (R1 of both feet, alternation) and the goal; sets message_.
   PlannerStatus checkProblem(const PlanningProblem& problem, const FeasibilityChecker& checker);
-  std::string message_;  ///< explanation of the last status
+  std::string message_;                                ///< explanation of the last status
+  PlanningProblem problem_;                            ///< the problem of the last setup()
+  std::shared_ptr<const FeasibilityChecker> checker_;  ///< the checks on problem_.map
+  PlannerStatistics stats_;                            ///< counters since the last setup()
+  bool ready_ = false;                                 ///< setup() succeeded
+};
+
+/// What UpdateTree (Procedure 6) did.
+struct TreeUpdate {
+  std::size_t visited = 0;  ///< vertices re-checked on the new map
+  std::size_t removed = 0;  ///< vertices removed (violating ones with their subtrees)
+  /// The vertices re-checked and kept: they satisfy R1-R3 on the new map.
+  std::vector<VertexId> checked;
 };
 
 /// Algorithm 1: the RRT*-like footstep planner.
@@ -93,6 +111,32 @@ class FootstepPlanner : public PlannerBase {
                       std::shared_ptr<const FeasibilityChecker> checker = nullptr) override;
   /// ExpandTree (Procedure 1) until `ptc`; may be called again to continue (anytime).
   PlannerStatus solve(const PlannerTerminationCondition& ptc) override;
+  /// The same, with the progress' elapsed time counted from `since` instead of from now (the
+  /// on-line planner expands for Delta T^j - Delta T_e, Sec. 4.3).
+  PlannerStatus solve(const PlannerTerminationCondition& ptc,
+                      std::chrono::steady_clock::time_point since);
+
+  /// Switches to the on-line rules of Sec. 4.3 (before setup/adopt): candidate heights by
+  /// DetermineFootstepHeight (n-bar, z-bar), vertices of unspecified height allowed (never
+  /// parents, never in V_goal), and checkers built by setup() ignore unknown cells in R3.
+  /// nullopt: the off-line rules.
+  void setSensedHeightRule(std::optional<SensedHeightRule> rule) { sensed_ = rule; }
+  /// The on-line rules in use, if any.
+  const std::optional<SensedHeightRule>& sensedHeightRule() const { return sensed_; }
+  /// Takes an existing tree (InitializeTree of Sec. 4.3) instead of rooting a new one at
+  /// problem.start: `tree`'s root must be problem.start; `checker` is for problem.map. V_goal is
+  /// rebuilt from the tree; the start stance is not re-checked (the caller did).
+  void adopt(const PlanningProblem& problem, FootstepTree tree,
+             std::shared_ptr<const FeasibilityChecker> checker);
+  /// UpdateTree (Procedure 6) from every child of the root on the current map: each vertex gets
+  /// its swing foot relocated (implicit), its height by DetermineFootstepHeight (on-line rule) or
+  /// R1, and is re-checked for R1-R3 with its incoming swing trajectory regenerated (UpdateEdge);
+  /// violating vertices are removed with their subtrees; recursion stops below depth
+  /// `maxDepth` (kappa-bar: deeper vertices are kept, only their edge costs are refreshed).
+  /// Costs are re-propagated. A vertex whose height becomes unspecified loses its children.
+  TreeUpdate updateTree(int maxDepth);
+  /// V_fron (Sec. 4.3): the vertices having at least one child of unspecified height.
+  std::vector<VertexId> frontierVertices() const;
   std::optional<FootstepPlan> bestPlan() const override;
   PlannerStatistics statistics() const override;
   std::string name() const override { return "rrt"; }
@@ -122,20 +166,29 @@ class FootstepPlanner : public PlannerBase {
  private:
   Vec2 samplePoint();
   double uniform01() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+  /// R1 of a landing at (x, y, theta) of `f`: writes its z (off-line: the patch height; on-line:
+  /// DetermineFootstepHeight with the conjecture z of `swing`, the stance's f_swg) and whether it
+  /// is known; false if R1 fails.
+  bool landingHeight(Footstep& f, const Footstep& swing, bool& known) const;
+  /// R2 and R3 of the step moving `from` to `to` while `support` stands: the apex, or nullopt.
+  std::optional<double> stepApex(const Footstep& from, const Footstep& support,
+                                 const Footstep& to) const;
+  /// ReWire of one neighbour v whose cost test passed: R2, R3 from swgNew (v^new's swing foot)
+  /// to v's support while cand (v^new's support) stands, then reparent v under vNew and
+  /// regenerate its children's steps; false if v keeps its parent.
+  bool rewire(VertexId v, VertexId vNew, const Footstep& cand, const Footstep& swgNew);
 
   PlannerParameters params_;
   std::mt19937_64 rng_;
-  PlanningProblem problem_;
-  std::shared_ptr<const FeasibilityChecker> checker_;
+  std::optional<SensedHeightRule> sensed_;
   FootstepTree tree_;
   mutable std::vector<VertexId> goalVertices_;  // V_goal (may hold dead ids until pruned)
   mutable VertexId bestCache_ = kNoVertex;
   mutable bool bestDirty_ = true;
-  PlannerStatistics stats_;
   IterationCallback callback_;
-  bool ready_ = false;
   // Scratch.
   std::vector<VertexId> neighbours_;
+  std::vector<VertexId> rewireCandidates_;  // neighbours passing ReWire's cost test, by id
   struct Candidate {
     double cost, edge;
     VertexId v;

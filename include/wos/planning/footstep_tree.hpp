@@ -11,9 +11,9 @@
 /// - selection: the midpoint m_xy(v) and sagittal yaw of every vertex with a known support height,
 ///   in a SelectionIndex (a k-d tree over (x, y, yaw) whose node bound includes the angular term of
 ///   mu), searched exactly under the vertex-to-point metric mu (Sec. 3.2.3);
-/// - neighbours: the support footstep of every vertex, one nanoflann k-d tree per foot, searched
-///   exactly under the footstep metric gamma (Eq. 4): the Euclidean cell distance is a lower bound
-///   of gamma since its angular term is non-negative.
+/// - neighbours: the support footstep of every vertex, one uniform (x, y) grid of 0.1 m cells per
+///   foot, searched exactly under the footstep metric gamma (Eq. 4): the Euclidean distance to a
+///   cell is a lower bound of gamma since its angular term is non-negative.
 ///
 /// Designed for the on-line planner (Sec. 4.3): subtree extraction (InitializeTree), root
 /// relocation, support height updates (unknown heights: frontier vertices, excluded from the
@@ -89,8 +89,9 @@ class FootstepTree {
   /// RemoveSubtree: removes v and all its descendants; returns how many were removed.
   std::size_t removeSubtree(VertexId v);
   /// ExtractSubtree (Procedure 5): a new, compact tree holding v's subtree with v as root
-  /// (v's stance kept, costs re-based to 0 at v).
-  FootstepTree extractSubtree(VertexId v) const;
+  /// (v's stance kept, costs re-based to 0 at v). With `oldToNew`, it receives for every id of
+  /// this tree the id in the new one (kNoVertex outside the subtree).
+  FootstepTree extractSubtree(VertexId v, std::vector<VertexId>* oldToNew = nullptr) const;
   /// UpdateVertex of the root (Procedure 5): the root stance becomes `s` (edges to its children
   /// are not re-checked here).
   void relocateRoot(const Stance& s);
@@ -114,6 +115,8 @@ class FootstepTree {
   int depth(VertexId v) const;
   /// Number of vertices in the tree.
   std::size_t size() const { return alive_; }
+  /// Number of vertices whose support height is unspecified (V_fron is empty iff this is 0).
+  std::size_t unknownHeightCount() const { return unknown_; }
   /// Number of vertex ids ever handed out (alive or not).
   std::size_t idCount() const { return vertices_.size(); }
   /// The children of v, most recent first.
@@ -130,6 +133,10 @@ class FootstepTree {
   /// Neighbors (Sec. 3.2.2): vertices whose support foot is `supportFoot` with
   /// gamma(f, f_sup) <= r, sorted by id. Exact.
   void neighbours(const Footstep& f, Foot supportFoot, double r, std::vector<VertexId>& out) const;
+  /// The same set as neighbours() in no particular order (saves the sort when the caller orders
+  /// a subset itself).
+  void neighboursUnsorted(const Footstep& f, Foot supportFoot, double r,
+                          std::vector<VertexId>& out) const;
   /// The same by exhaustive search.
   std::vector<VertexId> neighboursBruteForce(const Footstep& f, Foot supportFoot, double r) const;
   /// mu(v, p) = ||m_xy(v) - p|| + k_mu |psi(v, p)| [m].
@@ -159,6 +166,7 @@ class FootstepTree {
   Footstep rootSwing_;
   std::vector<Vertex> vertices_;
   std::size_t alive_ = 0;
+  std::size_t unknown_ = 0;  // alive vertices with heightKnown == false
   std::unique_ptr<Indices> idx_;
 };
 

@@ -16,9 +16,10 @@
 /// This bound is much tighter than the Euclidean one of a plain k-d tree: with k_mu = 1 m/rad
 /// the angular term is up to pi m, and it prunes every node whose vertices face away from p.
 ///
-/// Depth-first, the child of lower bound first. Leaves hold up to 24 points; the angular part
-/// of the bound uses the disc enclosing the box and a polynomial arctangent minus its error
-/// bound (both keep it a lower bound), so a node costs no libm call.
+/// Best-first over the nodes of every tree at once (a min-heap by bound, descending into the
+/// child of lower bound while it stays the most promising). Leaves hold up to 24 points; the
+/// angular part of the bound uses the disc enclosing the box and a polynomial arctangent minus its
+/// error bound (both keep it a lower bound), so a node costs no libm call.
 ///
 /// Dynamic by the logarithmic method (Bentley-Saxe): a small buffer scanned linearly plus static
 /// trees of capacities B 2^i; a full buffer is merged with the occupied levels below the first
@@ -84,7 +85,9 @@ class SelectionIndex {
 
   std::int32_t build(Level& l, std::int32_t begin, std::int32_t end);
   void flushBuffer();
+  /// A lower bound of mu over n's points, or +inf when no point of n can be below `best` [m].
   double lowerBound(const Node& n, const Vec2& p, double best) const;
+  /// mu of q, or a value >= best (possibly +inf) when q cannot be below `best` [m].
   double pointMu(const Point& q, const Vec2& p, double best) const;
   bool alive(std::int32_t slot) const {
     return static_cast<std::size_t>(slot) < alive_.size() &&
@@ -101,7 +104,7 @@ class SelectionIndex {
     double lb;  // lower bound of mu over the node [m]
     std::int32_t level, node;
   };
-  mutable std::vector<StackEntry> stack_;  // scratch of nearest(): one query at a time per index
+  mutable std::vector<StackEntry> stack_;  // scratch heap of nearest(): one query at a time
 };
 
 }  // namespace wos::planning

@@ -3,7 +3,8 @@
 /// The MuJoCo scene of a scenario, generated as MJCF text: the robot file's XML plus the world of
 /// stairs (paper Sec. 2): each patch a solid box from its top down to below the lowest level, the
 /// ground (if the scenario has one) a box over the map bounds, lights; where there is neither a
-/// patch nor ground the world is a bottomless hole.
+/// patch nor ground the world is a bottomless hole. Each moving obstacle is a mocap body with one
+/// box geom. Every world geom is in geom group 0 (what the depth camera sees).
 
 #include <string>
 
@@ -14,11 +15,18 @@ namespace wos::sim {
 /// Options of the generated scene.
 struct SceneOptions {
   double depthBelowLowest = 0.5;  ///< how far boxes reach below the lowest top [m]
-  double groundMargin = 1.0;  ///< the ground box extends this far beyond the map bounds [m]
+  double groundMargin = 1.0;      ///< the ground box extends this far beyond the map bounds [m]
 };
 
 /// The lowest z of the generated world's boxes [m] (below it there is nothing but holes).
 double sceneBottom(const Scenario& s, const SceneOptions& options = {});
+
+/// The z [m] of an absent moving obstacle's centre: 100 m below sceneBottom, out of every ray's
+/// and the robot's reach.
+double hiddenObstacleZ(const Scenario& s, const SceneOptions& options = {});
+
+/// The name of moving obstacle i's mocap body in the scene ("moving_obstacle_<i>").
+std::string movingObstacleBodyName(std::size_t i);
 
 /// The MJCF of the scene: `robotXml` (a complete <mujoco> document whose <worldbody> holds the
 /// robot) with the scenario's geometry, materials and lights inserted. Throws std::runtime_error

@@ -114,6 +114,13 @@ class Simulation {
   const Eigen::VectorXd& motorTorques() const { return motorTorque_; }
   /// Joint-steps whose servo torque had to be clamped to the limit, since construction.
   long torqueSaturations() const { return saturations_; }
+  /// Moves the scenario's moving obstacles (mocap bodies) to where they are at time t [s], as
+  /// buildElevationMap(scenario, t) has them (far below the world while absent), and updates
+  /// their bodies' and geoms' world poses at once (a DepthSensor::capture sees them before the
+  /// next step). Allocation-free.
+  void updateMovingObstacles(double t);
+  /// Number of the scenario's moving obstacles (mocap bodies "moving_obstacle_<i>").
+  int movingObstacleCount() const { return static_cast<int>(movingObstacles_.size()); }
 
  private:
   void servoStep(const Eigen::VectorXd& qCommand, const Eigen::VectorXd& qdCommand,
@@ -129,6 +136,12 @@ class Simulation {
   Eigen::VectorXd torqueLimit_;  // per joint [N m]
   Eigen::VectorXd motorTorque_;  // per joint, last step [N m]
   long saturations_ = 0;
+  // The scenario's moving obstacles, in mocap body order, names cleared (so that
+  // MovingObstacle::at copies no heap string in the control loop).
+  std::vector<MovingObstacle> movingObstacles_;
+  std::vector<int> obstacleBody_;           // body id of each moving obstacle
+  std::vector<double> obstacleHalfHeight_;  // half height of each obstacle's box [m]
+  double hiddenZ_ = 0.0;                    // z of an absent obstacle's centre [m]
 };
 
 }  // namespace wos::sim

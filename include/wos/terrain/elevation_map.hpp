@@ -133,10 +133,13 @@ class ElevationMap {
   template <class F>
   bool forEachCellInDisc(const Vec2& center, double radius, F&& f) const;
 
- private:
-  /// y-extent [ylo, yhi] of the convex polygon inside the vertical strip [x0, x1]; false if empty.
+  /// y-extent [ylo, yhi] [m] of the convex polygon inside the vertical strip [x0, x1] [m]; false
+  /// if empty. The arithmetic of forEachCellIn (callers that precompute per-column data use it to
+  /// visit exactly the same cells).
   static bool stripExtent(const std::array<Vec2, 4>& poly, double x0, double x1, double& ylo,
                           double& yhi);
+
+ private:
   template <class F>
   bool visitColumn(int ix, double ylo, double yhi, F& f) const;
 

@@ -1,0 +1,125 @@
+#pragma once
+/// @file sensor_based_planner.hpp
+/// The sensor-based footstep planner of Sec. 4.3 (Algorithm 2, Procedures 5-6): an anytime
+/// version of Algorithm 1 that keeps its tree across invocations. Invocation j takes the stance
+/// the robot will be in once the current step ends, reuses the subtree rooted at the vertex
+/// nearest to it (InitializeTree), re-checks that subtree on the newest map M_z^j (UpdateTree),
+/// expands it (ExpandTree, with footstep heights from DetermineFootstepHeight) and returns the
+/// best plan: to G (Eq. 8), else to the best frontier vertex (Eq. 24), else the still-valid part
+/// of the previous plan (Fig. 17).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "wos/core/footstep_plan.hpp"
+#include "wos/planning/feasibility.hpp"
+#include "wos/planning/footstep_planner.hpp"
+
+namespace wos::planning {
+
+/// Settings of the sensor-based planner that the off-line one does not have (Sec. 4.5 values).
+struct SensorPlannerSettings {
+  double knownFraction = 0.9;     ///< n-bar: a footprint's height is known if n_k/(n_k+n_u) > this
+  double heightTolerance = 0.02;  ///< z-bar: R1 with unknown cells: |z_k - z_sup| <= this [m]
+  int maxUpdateDepth = 5;         ///< kappa-bar: UpdateTree recursion stops at this depth
+  double kGammaStance = 1.0;      ///< k_gamma of gamma in zeta (Eq. 23) [m/rad]
+};
+
+/// What one invocation (Algorithm 2) returned.
+enum class ReplanOutcome {
+  Goal,      ///< V_goal not empty: a complete plan to G
+  Frontier,  ///< V_goal empty: a partial plan to argmin_{V_fron} c + g (Eq. 24)
+  /// V_goal and V_fron empty: the still-valid part of the previous plan (Fig. 17), up to its
+  /// deepest vertex that still has a child (a feasible next step)
+  KeptValidPart,
+  NoPlan,        ///< nothing: not even the previous plan survives UpdateTree
+  InvalidStart,  ///< the given stance violates R1 on M_z^j
+};
+/// "goal", "frontier", "kept_valid_part", "no_plan", "invalid_start".
+std::string toString(ReplanOutcome o);
+
+/// Counters of one invocation.
+struct ReplanStatistics {
+  int invocation = 0;                ///< j (1 for the first call)
+  std::uint64_t iterations = 0;      ///< ExpandTree iterations in this invocation
+  std::size_t reusedVertices = 0;    ///< |T^{j+1}| after InitializeTree (extracted subtree)
+  std::size_t removedVertices = 0;   ///< vertices removed by UpdateTree
+  std::size_t treeSize = 0;          ///< |T^{j+1}| at the end
+  std::size_t goalVertices = 0;      ///< |V_goal|
+  std::size_t frontierVertices = 0;  ///< |V_fron|
+  std::size_t planSteps = 0;         ///< steps of the returned plan
+  double bestCost = 0.0;             ///< c(v*) (+ g(v*) for a frontier plan)
+  double initializeSeconds = 0.0;    ///< InitializeTree + UpdateTree wall time [s]
+  /// Wall time of the FeasibilityChecker precomputation on M_z^j, part of initializeSeconds [s].
+  double precomputeSeconds = 0.0;
+  double updateSeconds = 0.0;    ///< UpdateTree alone, part of initializeSeconds [s]
+  double planningSeconds = 0.0;  ///< whole invocation wall time [s]
+  ReplanOutcome outcome = ReplanOutcome::NoPlan;  ///< what was returned
+};
+
+/// Algorithm 2: the anytime sensor-based footstep planner. Not thread-safe; the on-line loop runs
+/// replan() in its own thread while the robot executes the current step.
+class SensorBasedFootstepPlanner {
+ public:
+  /// A planner with the off-line parameters (criterion, catalogue, R1-R3 limits, ...), the on-line
+  /// settings and an RNG seed.
+  explicit SensorBasedFootstepPlanner(PlannerParameters params = {},
+                                      SensorPlannerSettings settings = {}, std::uint64_t seed = 1);
+  /// One invocation j: InitializeTree from T^j and the stance `next` = (f_swg^{j+1}, f_sup^{j+1}),
+  /// UpdateTree on `map` = M_z^j, ExpandTree until `ptc`, RetrieveBestPlan (Eq. 8 or Eq. 24).
+  /// The first call builds the tree from scratch. `foot` is the sole; `sampling` the region where
+  /// p_rand is drawn (none: the map's bounds).
+  ReplanOutcome replan(const Stance& next, const GoalRegion& goal,
+                       std::shared_ptr<const ElevationMap> map, const FootGeometry& foot,
+                       const PlannerTerminationCondition& ptc,
+                       std::optional<Bounds> sampling = std::nullopt);
+  /// P^{j+1,*} of the last invocation (starting with next.swing, next.support), if any.
+  const std::optional<FootstepPlan>& plan() const;
+  /// The statistics of the last invocation.
+  const ReplanStatistics& statistics() const;
+  /// T^{j+1}.
+  const FootstepTree& tree() const;
+  /// The parameters.
+  const PlannerParameters& parameters() const;
+  /// Checks the tree's invariants and that every vertex with known height satisfies R1-R3 on the
+  /// last map; "" if sound. Vertices deeper than kappa-bar that UpdateTree did not visit keep the
+  /// checks of an older map (Procedure 6) and are checked for the invariants only.
+  std::string validate() const;
+
+  /// A termination condition for replan() that stops as soon as a subgoal exists (V_goal or V_fron
+  /// not empty): the Fig. 17 recovery, "invoked with an unlimited time budget and terminates as
+  /// soon as a new subgoal is found" (Sec. 4.5). Combine it with a cap (`|| iterationBudget(n)`).
+  /// It refers to this planner, which must outlive it.
+  PlannerTerminationCondition subgoalFound() const;
+  /// The Algorithm 1 machinery in use (its statistics() count R1-R3 rejections), for diagnostics.
+  const FootstepPlanner& expander() const { return planner_; }
+  /// The settings.
+  const SensorPlannerSettings& settings() const { return settings_; }
+  /// v* of the last invocation that got past the start check (kNoVertex without a plan).
+  VertexId bestVertex() const { return best_; }
+  /// zeta(v, s) of Eq. (23) between a stance and the stance s, with k_gamma = kGammaStance [m].
+  double zeta(const Stance& a, const Stance& b) const;
+  /// g(v) of Eq. (24) for a support footstep: an admissible cost-to-go to G (Sec. 4.5 for the
+  /// steps criterion; docs/planner.md for the others).
+  double costToGo(const Footstep& support) const;
+  /// R1 of the given stance on `checker`'s map with the z-bar rule: "" if it holds, else why.
+  std::string checkStart(const Stance& s, const FeasibilityChecker& checker) const;
+
+ private:
+  PlannerParameters params_;
+  SensorPlannerSettings settings_;
+  FootstepPlanner planner_;
+  std::optional<FootstepPlan> plan_;
+  ReplanStatistics stats_;
+  int invocations_ = 0;
+  bool hasTree_ = false;
+  GoalRegion goal_;
+  double stepCostLowerBound_ = 1.0;  // a lower bound of every edge cost l
+  VertexId best_ = kNoVertex;        // v* of the last invocation
+  std::vector<char> checked_;        // UpdateTree re-checked the vertex on the last map
+  std::size_t firstNewId_ = 0;       // ids from here on were added by the last ExpandTree
+};
+
+}  // namespace wos::planning

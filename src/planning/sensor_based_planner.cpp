@@ -1,0 +1,278 @@
+#include "wos/planning/sensor_based_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "wos/core/angles.hpp"
+#include "wos/core/error.hpp"
+
+namespace wos::planning {
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+std::string toString(ReplanOutcome o) {
+  switch (o) {
+    case ReplanOutcome::Goal:
+      return "goal";
+    case ReplanOutcome::Frontier:
+      return "frontier";
+    case ReplanOutcome::KeptValidPart:
+      return "kept_valid_part";
+    case ReplanOutcome::NoPlan:
+      return "no_plan";
+    case ReplanOutcome::InvalidStart:
+      return "invalid_start";
+  }
+  return "unknown";
+}
+
+SensorBasedFootstepPlanner::SensorBasedFootstepPlanner(PlannerParameters params,
+                                                       SensorPlannerSettings settings,
+                                                       std::uint64_t seed)
+    : params_(std::move(params)), settings_(settings), planner_(params_, seed) {
+  if (!(settings_.knownFraction >= 0 && settings_.knownFraction < 1))
+    throw InputError("sensor planner", "known_fraction", "n-bar must lie in [0, 1)",
+                     std::to_string(settings_.knownFraction));
+  if (!(settings_.heightTolerance >= 0))
+    throw InputError("sensor planner", "height_tolerance", "z-bar must be >= 0",
+                     std::to_string(settings_.heightTolerance));
+  if (settings_.maxUpdateDepth < 1)
+    throw InputError("sensor planner", "max_update_depth", "kappa-bar must be >= 1",
+                     std::to_string(settings_.maxUpdateDepth));
+  if (!(settings_.kGammaStance >= 0))
+    throw InputError("sensor planner", "k_gamma_stance", "must be >= 0",
+                     std::to_string(settings_.kGammaStance));
+  planner_.setSensedHeightRule(
+      SensedHeightRule{settings_.knownFraction, settings_.heightTolerance});
+}
+
+double SensorBasedFootstepPlanner::zeta(const Stance& a, const Stance& b) const {
+  const auto gamma = [&](const Footstep& f, const Footstep& g) {  // Eq. (4)
+    return (f.position - g.position).norm() +
+           settings_.kGammaStance * std::abs(angleDiff(f.theta, g.theta));
+  };
+  return gamma(a.swing, b.swing) + gamma(a.support, b.support);  // Eq. (23)
+}
+
+double SensorBasedFootstepPlanner::costToGo(const Footstep& support) const {
+  // At least d / L steps remain (L: the longest primitive, the most a support foot advances per
+  // step), each costing at least stepCostLowerBound_ (Sec. 4.5).
+  const double d = std::max(0.0, (support.xy() - goal_.center).norm() - goal_.radius);
+  return d / params_.catalogue.longestPrimitive() * stepCostLowerBound_;
+}
+
+std::string SensorBasedFootstepPlanner::checkStart(const Stance& s,
+                                                   const FeasibilityChecker& checker) const {
+  if (s.swing.foot == s.support.foot) return "the stance has the same foot twice";
+  for (const Footstep* f : {&s.swing, &s.support}) {
+    // The robot stands there: the known fraction is not asked, only that no hole lies under the
+    // sole and every known cell is within z-bar of the foot's height.
+    const FootprintSurvey c = checker.surveyFootprint(f->xy(), f->theta);
+    const double z = f->position.z();
+    if (c.holes > 0 || (c.known > 0 && (c.maxZ - z > settings_.heightTolerance ||
+                                        z - c.minZ > settings_.heightTolerance)))
+      return std::string("the ") + (f == &s.swing ? "swing" : "support") +
+             " foot violates R1 on the map (hole or known cell farther than z-bar from its z)";
+  }
+  return {};
+}
+
+ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalRegion& goal,
+                                                 std::shared_ptr<const ElevationMap> map,
+                                                 const FootGeometry& foot,
+                                                 const PlannerTerminationCondition& ptc,
+                                                 std::optional<Bounds> sampling) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!map) throw InputError("sensor planner", "map", "no elevation map given");
+  if (!(goal.radius > 0))
+    throw InputError("sensor planner", "goal.radius", "must be positive",
+                     std::to_string(goal.radius));
+  ++invocations_;
+  stats_ = {};
+  stats_.invocation = invocations_;
+  plan_.reset();
+  goal_ = goal;
+  // The cheapest possible step: l_1 always, l_2 >= 0, and l_3 >= 1 / sigma with sigma at most the
+  // distance to the map border (the outside counts as differing), on this map or any later one.
+  const Bounds mb = map->bounds();
+  const double sigmaBound =
+      0.5 * std::min(mb.max.x() - mb.min.x(), mb.max.y() - mb.min.y()) + map->resolution();
+  stepCostLowerBound_ = params_.weights.steps +
+                        params_.weights.clearance / std::max(sigmaBound, params_.minClearance);
+
+  auto checker = std::make_shared<FeasibilityChecker>(map, params_, foot, UnknownCells::Ignored);
+  stats_.precomputeSeconds = checker->precomputeSeconds();
+  if (!checkStart(next, *checker).empty()) {
+    stats_.outcome = ReplanOutcome::InvalidStart;
+    stats_.planningSeconds = seconds(t0);
+    return stats_.outcome;  // T^j and its v* are kept for the next invocation
+  }
+  PlanningProblem problem;
+  problem.map = map;
+  problem.start = next;
+  problem.goal = goal;
+  problem.foot = foot;
+  problem.samplingBounds = sampling;
+
+  // InitializeTree (Procedure 5).
+  std::vector<VertexId> previousBranch;  // the previous v*'s branch below v^root, in new ids
+  const FootstepTree& old = planner_.tree();
+  VertexId vRoot = kNoVertex;
+  if (hasTree_) {
+    // NearestVertex under zeta (Eq. 23), among vertices of known height whose support foot is
+    // next's (their subtrees keep the alternation). Ties go to the previous v*'s branch: the tree
+    // may hold the same stance twice (the same primitive drawn twice from one vertex), and the
+    // robot is following that branch.
+    double best = std::numeric_limits<double>::infinity();
+    const auto consider = [&](VertexId v) {
+      const Vertex& x = old.vertex(v);
+      if (!x.alive || !x.heightKnown || x.support.foot != next.support.foot) return;
+      const double z = zeta(old.stance(v), next);
+      if (z < best) best = z, vRoot = v;
+    };
+    if (best_ != kNoVertex && static_cast<std::size_t>(best_) < old.idCount() &&
+        old.vertex(best_).alive) {
+      std::vector<VertexId> branch;
+      for (VertexId u = best_; u != kNoVertex; u = old.vertex(u).parent) branch.push_back(u);
+      for (auto it = branch.rbegin(); it != branch.rend(); ++it) consider(*it);
+    }
+    for (std::size_t i = 0; i < old.idCount(); ++i) consider(static_cast<VertexId>(i));
+  }
+  if (vRoot == kNoVertex) {
+    FootstepTree fresh(params_.kMu, params_.kGamma);
+    fresh.reset(next);
+    planner_.adopt(problem, std::move(fresh), checker);
+  } else {
+    std::vector<VertexId> oldToNew;
+    FootstepTree t = old.extractSubtree(vRoot, &oldToNew);
+    if (best_ != kNoVertex && static_cast<std::size_t>(best_) < old.idCount() &&
+        old.vertex(best_).alive && old.isAncestorOrSelf(vRoot, best_)) {
+      for (VertexId u = best_; u != vRoot; u = old.vertex(u).parent)
+        previousBranch.push_back(oldToNew[static_cast<std::size_t>(u)]);
+      std::reverse(previousBranch.begin(), previousBranch.end());
+    }
+    t.relocateRoot(next);  // UpdateVertex(T^{j+1}, v^root, (f_swg^{j+1}, f_sup^{j+1}))
+    planner_.adopt(problem, std::move(t), checker);
+  }
+  hasTree_ = true;
+  stats_.reusedVertices = planner_.tree().size();
+
+  // UpdateTree (Procedure 6) from every child of the root.
+  const auto tUpdate = std::chrono::steady_clock::now();
+  const TreeUpdate up = planner_.updateTree(settings_.maxUpdateDepth);
+  stats_.updateSeconds = seconds(tUpdate);
+  stats_.removedVertices = up.removed;
+  const FootstepTree& tree = planner_.tree();
+  firstNewId_ = tree.idCount();
+  checked_.assign(firstNewId_, 0);
+  for (VertexId v : up.checked) checked_[static_cast<std::size_t>(v)] = 1;
+  stats_.initializeSeconds = seconds(t0);
+
+  // ExpandTree for Delta T^j - Delta T_e.
+  planner_.solve(ptc, t0);
+  stats_.iterations = planner_.statistics().iterations;
+
+  // RetrieveBestPlan.
+  best_ = planner_.bestGoalVertex();
+  const std::vector<VertexId> frontier = planner_.frontierVertices();
+  stats_.frontierVertices = frontier.size();
+  if (best_ != kNoVertex) {  // Eq. (8)
+    stats_.outcome = ReplanOutcome::Goal;
+    stats_.bestCost = tree.vertex(best_).cost;
+  } else if (!frontier.empty()) {  // Eq. (24); ties: the vertex nearer to G
+    double bestF = std::numeric_limits<double>::infinity(), bestD = bestF;
+    for (VertexId v : frontier) {
+      const Footstep& f = tree.vertex(v).support;
+      const double c = tree.vertex(v).cost + costToGo(f);
+      const double d = (f.xy() - goal.center).norm();
+      if (c < bestF || (c == bestF && d < bestD)) bestF = c, bestD = d, best_ = v;
+    }
+    stats_.outcome = ReplanOutcome::Frontier;
+    stats_.bestCost = bestF;
+  } else {
+    // Fig. 17: the deepest vertex of the previous v*'s branch that survived (it is on the same
+    // branch unless ReWire found it a cheaper parent, which is as valid) and has a child in
+    // T^{j+1}, so that the robot never stops in a stance from which no step is feasible (the
+    // deepest survivor lies next to what invalidated the rest, and can be such a trap).
+    for (auto it = previousBranch.rbegin(); it != previousBranch.rend(); ++it)
+      if (tree.vertex(*it).alive && tree.vertex(*it).heightKnown &&
+          tree.vertex(*it).firstChild != kNoVertex) {
+        best_ = *it;
+        break;
+      }
+    if (best_ != kNoVertex) {
+      stats_.outcome = ReplanOutcome::KeptValidPart;
+      stats_.bestCost = tree.vertex(best_).cost;
+    } else {
+      stats_.outcome = ReplanOutcome::NoPlan;
+      stats_.bestCost = std::numeric_limits<double>::infinity();
+    }
+  }
+  if (best_ != kNoVertex) {
+    plan_ = planner_.planTo(best_);
+    stats_.planSteps = plan_->steps.size();
+  }
+  const PlannerStatistics ps = planner_.statistics();
+  stats_.goalVertices = ps.goalVertices;
+  stats_.treeSize = tree.size();
+  stats_.planningSeconds = seconds(t0);
+  return stats_.outcome;
+}
+
+PlannerTerminationCondition SensorBasedFootstepPlanner::subgoalFound() const {
+  return PlannerTerminationCondition([this](const PlannerProgress& p) {
+    return planner_.tree().unknownHeightCount() > 0 ||
+           p.bestCost() < std::numeric_limits<double>::infinity();
+  });
+}
+
+const std::optional<FootstepPlan>& SensorBasedFootstepPlanner::plan() const {
+  return plan_;
+}
+const ReplanStatistics& SensorBasedFootstepPlanner::statistics() const {
+  return stats_;
+}
+const FootstepTree& SensorBasedFootstepPlanner::tree() const {
+  return planner_.tree();
+}
+const PlannerParameters& SensorBasedFootstepPlanner::parameters() const {
+  return params_;
+}
+
+std::string SensorBasedFootstepPlanner::validate() const {
+  if (!hasTree_) return {};
+  if (std::string e = planner_.validate(false); !e.empty()) return e;
+  const FootstepTree& t = planner_.tree();
+  const FeasibilityChecker& ck = planner_.checker();
+  const SensedHeightRule rule{settings_.knownFraction, settings_.heightTolerance};
+  for (std::size_t i = 1; i < t.idCount(); ++i) {
+    const auto v = static_cast<VertexId>(i);
+    const Vertex& x = t.vertex(v);
+    if (!x.alive) continue;
+    const std::string at = "vertex " + std::to_string(i) + ": ";
+    if (!t.vertex(x.parent).heightKnown) return at + "its parent has an unspecified height";
+    // Vertices deeper than kappa-bar that no invocation re-checked keep the older map's checks.
+    if (i < firstNewId_ && !checked_[i]) continue;
+    const Footstep& sup = t.vertex(x.parent).support;
+    const SensedHeight h = ck.sensedHeight(x.support.xy(), x.support.theta, sup.position.z(), rule);
+    if (!h.feasible) return at + "violates R1 on the last map";
+    if (h.known != x.heightKnown || std::abs(h.z - x.support.position.z()) > 1e-9)
+      return at + "height differs from DetermineFootstepHeight on the last map";
+    if (!ck.kinematicallyAdmissible(x.support, sup)) return at + "violates R2";
+    const auto apex = ck.swingApex(t.swingOf(x.parent), x.support);
+    if (!apex || *apex != x.apexHeight) return at + "swing trajectory violates R3 or is stale";
+    if (!ck.bodyCollisionFree(sup, x.support)) return at + "body volume B violates R3";
+  }
+  if (best_ != kNoVertex && (!t.vertex(best_).alive || !t.vertex(best_).heightKnown))
+    return "v* is not a vertex of known height";
+  return {};
+}
+
+}  // namespace wos::planning

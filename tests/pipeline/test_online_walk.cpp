@@ -1,0 +1,203 @@
+// The on-line case end to end (paper Sec. 4, Fig. 14): pipeline::OnlineWalk in MuJoCo with the
+// head camera, the elevation mapper and the sensor-based planner. Slow (whole walks).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "wos/pipeline/online_walk.hpp"
+#include "wos/sim/mujoco_handles.hpp"
+
+namespace wos::pipeline {
+namespace {
+
+// A flat floor of 7 m x 3 m with a low crate beside the straight line and the goal 4.6 m ahead:
+// beyond what the head camera sees from the start (~3.8 m), so the first plans end at the
+// frontier of the map.
+Scenario smallWorld() {
+  Scenario s;
+  s.name = "small";
+  s.resolution = 0.02;
+  s.bounds = {Vec2(-0.8, -1.5), Vec2(5.6, 1.5)};
+  Patch floor;
+  floor.center = Vec2(2.4, 0);
+  floor.size = Vec2(6.4, 3.0);
+  floor.name = "floor";
+  s.patches.push_back(floor);
+  Patch crate;
+  crate.center = Vec2(2.0, 0.9);
+  crate.size = Vec2(0.4, 0.4);
+  crate.height = 0.5;
+  crate.name = "crate";
+  s.patches.push_back(crate);
+  s.startLeft = {Vec2(0, 0.1), 0.0};
+  s.startRight = {Vec2(0, -0.1), 0.0};
+  s.startSwing = Foot::Right;
+  s.goal = {Vec2(4.6, 0), 0.5};
+  return s;
+}
+
+OnlineOptions testOptions() {
+  OnlineOptions o;
+  // Noise-free depth: with the structured-light noise the walks of docs/benchmarks.md ("On-line
+  // walks") stop earlier or never start (Corridor); these tests are about the loop.
+  o.depthNoise = false;
+  o.iterationsPerStep = 3000;  // deterministic budget per invocation
+  o.planner.rB = 0.32;         // the body cylinder of `wos walk` for this robot
+  o.maxSimTime = 70.0;
+  o.stopPlanningCap = 20.0;
+  return o;
+}
+
+// Every executed footstep (touch-down) lies flat on one patch of the true map, at its height.
+void expectValidOnTrueMap(const Scenario& s, const WalkLoop& loop) {
+  const ElevationMap truth = buildElevationMap(s);
+  const std::vector<Footstep>& planned = loop.plan().footsteps;
+  const int taken = loop.outcome().stepsTaken;
+  ASSERT_LE(static_cast<std::size_t>(taken) + 2, planned.size());
+  for (int i = 0; i < taken + 2; ++i) {
+    const Footstep& f = planned[static_cast<std::size_t>(i)];
+    const auto z = footprintHeight(truth, footprintOf(f.xy(), f.theta, s.foot), 1e-3);
+    ASSERT_TRUE(z.has_value()) << "footstep " << i + 1 << " at (" << f.position.x() << ", "
+                               << f.position.y() << ") is not flat on the true map";
+    EXPECT_NEAR(*z, f.position.z(), 0.02) << "footstep " << i + 1;
+  }
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// A short on-line walk toward a goal beyond the initial map, through `wos walk --online`'s
+// pipeline function (run directory included).
+TEST(OnlineWalkSlow, WalksToAGoalBeyondTheInitialMap) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "wos_test_online_walk";
+  fs::remove_all(dir);
+  const fs::path scenarioPath = dir / "small.yaml";
+  fs::create_directories(dir);
+  { std::ofstream(scenarioPath) << toYaml(smallWorld()); }
+  OnlineRequest r;
+  r.walk.scenarioPath = scenarioPath.string();
+  r.walk.runDirectory = (dir / "run").string();
+  r.walk.snapshots = 0;
+  r.walk.video = false;
+  r.online = testOptions();
+  OnlineReport report;
+  const WalkSummary s = runOnlineWalk(r, &report);
+
+  // Several replans; frontier plans first (G is not in M_z^0); the map grows.
+  ASSERT_GE(report.invocations.size(), 5u);
+  EXPECT_EQ(report.invocations.front().stats.outcome, planning::ReplanOutcome::Frontier);
+  EXPECT_GT(report.invocations.back().knownCells, report.invocations.front().knownCells);
+  EXPECT_GT(report.finalKnownCells, report.initialKnownCells);
+  bool goalPlan = false;
+  for (const PlannerInvocation& inv : report.invocations) {
+    goalPlan = goalPlan || inv.stats.outcome == planning::ReplanOutcome::Goal;
+  }
+  EXPECT_TRUE(goalPlan) << "no invocation found a plan to G";
+  EXPECT_FALSE(s.fell) << s.fallReason;
+  // The executed plan ends in G, and the last touch-down lands in G or within 2 cm of it (the
+  // planner stops at the first stance in G, often within a centimetre of its border, and the
+  // measured landings differ from the planned footsteps by up to ~1 cm).
+  {
+    nlohmann::json steps;
+    std::ifstream(fs::path(r.walk.runDirectory) / "footsteps.json") >> steps;
+    const GoalRegion goal = smallWorld().goal;
+    ASSERT_FALSE(steps["planned"].empty());
+    ASSERT_FALSE(steps["landed"].empty());
+    const auto& last = steps["planned"].back();
+    EXPECT_TRUE(goal.contains(Vec2(last["x"], last["y"]))) << report.endReason;
+    const auto& landed = steps["landed"].back();
+    EXPECT_LT((Vec2(landed["x"], landed["y"]) - goal.center).norm(), goal.radius + 0.02);
+  }
+  EXPECT_GE(s.stepsTaken, 15);  // 4.6 m at <= 0.24 m per step, footsteps alternating
+
+  // planner.csv: a header and one row per invocation, with the documented columns.
+  const auto csv = readCsv((fs::path(r.walk.runDirectory) / "planner.csv").string());
+  ASSERT_EQ(csv.size(), report.invocations.size() + 1);
+  EXPECT_EQ(csv[0][0], "j");
+  EXPECT_EQ(csv[0][2], "outcome");
+  EXPECT_EQ(csv[0][8], "goal_or_frontier");
+  EXPECT_EQ(csv[1][2], "frontier");
+  // summary.json: the off-line fields and the on-line ones.
+  nlohmann::json j;
+  std::ifstream(fs::path(r.walk.runDirectory) / "summary.json") >> j;
+  EXPECT_EQ(j["online"], true);
+  EXPECT_EQ(j["invocations"], report.invocations.size());
+  EXPECT_EQ(j["steps_taken"], s.stepsTaken);
+  EXPECT_EQ(j["reached_goal"], s.reachedGoal);
+  EXPECT_TRUE(fs::exists(fs::path(r.walk.runDirectory) / "map.png"));
+  EXPECT_TRUE(fs::exists(fs::path(r.walk.runDirectory) / "walk.png"));
+  EXPECT_TRUE(fs::exists(fs::path(r.walk.runDirectory) / "log.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(OnlineWalkSlow, ExecutedFootstepsAreValidOnTheTrueMap) {
+  const Scenario s = smallWorld();
+  OnlineOptions o = testOptions();
+  o.maxSimTime = 25.0;  // part of the way is enough
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  walk.run();
+  ASSERT_GE(walk.loop().outcome().stepsTaken, 6) << walk.report().endReason;
+  expectValidOnTrueMap(s, walk.loop());
+  // The gaze law ran and brought the subgoal into the image (it is out of reach of the neck
+  // when it lies in the camera's blind zone, nearer than ~1.3 m).
+  ASSERT_GT(walk.report().gazeFrames, 0);
+  EXPECT_GT(walk.report().subgoalInView, walk.report().gazeFrames / 10);
+}
+
+// A crate that appears across the current plan: the mapper registers it, UpdateTree removes the
+// vertices on it, and the executed footsteps avoid it.
+TEST(OnlineWalkSlow, ReplansAroundAnObstacleAppearingOnThePlan) {
+  Scenario s = smallWorld();
+  s.patches.pop_back();          // no static crate
+  s.goal = {Vec2(3.4, 0), 0.5};  // visible from the start: a plan to G at once
+  MovingObstacle m;
+  m.patch.center = Vec2(2.0, 0.0);  // on the straight line to G
+  m.patch.size = Vec2(0.5, 0.8);
+  m.patch.height = 0.4;
+  m.patch.name = "dropped crate";
+  m.appearAt = 4.0;
+  s.movingObstacles.push_back(m);
+  OnlineOptions o = testOptions();
+  o.maxSimTime = 50.0;
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  walk.run();
+  const OnlineReport& r = walk.report();
+  // After it appears, some invocation removes vertices (UpdateTree on a map that shows it).
+  std::size_t removedAfter = 0;
+  for (const PlannerInvocation& inv : r.invocations)
+    if (inv.simTime > m.appearAt) removedAfter += inv.stats.removedVertices;
+  EXPECT_GT(removedAfter, 0u);
+  const ElevationMap finalMap = walk.map();
+  EXPECT_NEAR(finalMap.elevation(m.patch.center), 0.4, 0.05) << "the crate was not mapped";
+  // No executed footstep touches the crate.
+  const OrientedRect crate{m.patch.center, 0.0, m.patch.size.x(), m.patch.size.y()};
+  const std::vector<Footstep>& landed = walk.loop().outcome().landings;
+  for (const Footstep& f : landed) {
+    for (const Vec2& c : footprintOf(f.xy(), f.theta, s.foot).corners())
+      EXPECT_FALSE(crate.contains(c))
+          << "a touch-down at (" << f.position.x() << ", " << f.position.y() << ") is on the crate";
+  }
+  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  EXPECT_TRUE(r.reachedGoal) << r.endReason;
+}
+
+}  // namespace
+}  // namespace wos::pipeline
