@@ -121,7 +121,10 @@
               <joint name="NECK_P" axis="0 1 0" range="-0.523599 0.436332"/>
               <inertial pos="0.00532833 -0.00053047 0.0176936" mass="0.222975" fullinertia="0.00069884 0.00093286 0.00100342 -6.99995e-07 3.33e-05 -1.50993e-06"/>
               <geom name="head" type="sphere" size="0.09" pos="0.01 0 0.0"/>
-              <camera name="head_camera" pos="0.09 0 0.02" xyaxes="0 -1 0 0 0 1" fovy="45"/>
+              <!-- Pitched 0.35 rad down in the head (as RGB-D cameras on walking humanoids are), with a
+                   RealSense D435-like 58 deg vertical field of view: with the neck at its limit the
+                   ground is seen from ~0.4 m ahead of the feet. -->
+              <camera name="head_camera" pos="0.09 0 0.02" xyaxes="0 -1 0 0.34290 0 0.93937" fovy="58"/>
               <site name="head_camera" pos="0.09 0 0.02"/>
             </body>
           </body>

@@ -187,8 +187,14 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
     stats_.outcome = ReplanOutcome::Goal;
     stats_.bestCost = tree.vertex(best_).cost;
   } else if (!frontier.empty()) {  // Eq. (24); ties: the vertex nearer to G
+    // The root takes part only if it is the only frontier vertex: with an admissible g, c + g
+    // never decreases along a branch, so the root (c = 0) would beat every other frontier vertex
+    // and the plan would have no step, while its unknown neighbours lie where the camera cannot
+    // see from here (Sec. 4.5 expects the plan to lead towards the frontier).
+    const bool rootOnly = frontier.size() == 1 && frontier.front() == tree.root();
     double bestF = std::numeric_limits<double>::infinity(), bestD = bestF;
     for (VertexId v : frontier) {
+      if (v == tree.root() && !rootOnly) continue;
       const Footstep& f = tree.vertex(v).support;
       const double c = tree.vertex(v).cost + costToGo(f);
       const double d = (f.xy() - goal.center).norm();

@@ -176,9 +176,18 @@ TEST(DepthSensor, OpticalFrameIsTheHeadCamerasLookingForward) {
   s.opticalPose(sim, R, t);
   EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
   EXPECT_NEAR(R.determinant(), 1.0, 1e-9);
-  // Upright robot with yaw 0.5: optical z along the heading, y down, x to the robot's right.
-  EXPECT_LT((R.col(2) - Vec3(std::cos(0.5), std::sin(0.5), 0)).norm(), 1e-6);
-  EXPECT_LT((R.col(1) - Vec3(0, 0, -1)).norm(), 1e-6);
+  // Upright robot with yaw 0.5, neck straight: optical z along the heading pitched down by the
+  // camera's mount tilt in the head (data/robots/hrp4like.xml: atan2(0.34290, 0.93937) rad), y
+  // down, x to the robot's right.
+  const double a = std::atan2(0.34290, 0.93937);
+  EXPECT_LT(
+      (R.col(2) - Vec3(std::cos(a) * std::cos(0.5), std::cos(a) * std::sin(0.5), -std::sin(a)))
+          .norm(),
+      1e-5);
+  EXPECT_LT(
+      (R.col(1) - Vec3(-std::sin(a) * std::cos(0.5), -std::sin(a) * std::sin(0.5), -std::cos(a)))
+          .norm(),
+      1e-5);
   EXPECT_LT((R.col(0) - Vec3(std::sin(0.5), -std::cos(0.5), 0)).norm(), 1e-6);
   const int site = mj_name2id(sim.model(), mjOBJ_SITE, "head_camera");
   ASSERT_GE(site, 0);
@@ -482,14 +491,15 @@ TEST(DepthSensor, CullingCaptureEqualsPlainMjRay) {
     bool seesSomething;
   };
   const View views[] = {
-      {0.0, 9.2, -std::numbers::pi / 2, 0.3, 0.35, 0.0, true},  // start, looking at the V wall
+      {0.0, 9.2, -std::numbers::pi / 2, 0.3, 0.0, 0.0, true},  // start, looking at the V wall
       {1.4, 7.0, -std::numbers::pi / 2, 0.1, 0.2, 6.0,
        true},  // the left channel's gate just appeared
-      {-1.3, 6.6, -std::numbers::pi / 2, 0.3, 0.35, 3.0, true},  // right channel, the stairs ahead
-      {-1.0, 2.8, -1.2, 0.4, 0.4, 40.0, true},  // the crate sliding in front of the goal
-      {0.0, 9.9, std::numbers::pi / 2, 0.0, 0.0, 0.0,
-       false},                                  // the outer wall 0.1 m ahead: all too close
-      {3.5, 5.0, 0.3, -0.2, -0.5, 0.0, false},  // looking up past the walls' tops
+      {-1.3, 6.6, -std::numbers::pi / 2, 0.3, 0.0, 3.0, true},  // right channel, the stairs ahead
+      {-1.0, 2.8, -1.2, 0.4, 0.05, 40.0, true},  // the crate sliding in front of the goal
+      // The outer wall 0.1 m ahead, the optical axis level (the neck cancels the camera's mount
+      // tilt): every pixel's depth is 0.1 m, too close.
+      {0.0, 9.9, std::numbers::pi / 2, 0.0, -std::atan2(0.34290, 0.93937), 0.0, false},
+      {3.5, 5.0, 0.3, -0.4, -0.52, 0.0, false},  // looking up past the walls' tops
   };
   // The last sensor's near limit puts the V wall, seen from the start, partly closer than
   // minRange: it must still occlude what lies behind it.
