@@ -49,6 +49,11 @@ WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nom
       ldlt2_(nv_),
       locked_(static_cast<std::size_t>(nj_), 0) {
   if (nominal_.size() != nj_) nominal_ = Eigen::VectorXd::Zero(nj_);
+  // Factorise once so that the decompositions' state is defined: Eigen leaves their status
+  // uninitialised until compute(), and copying a WholeBodyIk (the walk loop's roll-outs) would
+  // read it (undefined behaviour, caught by UBSan).
+  llt1_.compute(Eigen::MatrixXd::Identity(kLevel1Rows, kLevel1Rows));
+  ldlt2_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
 }
 
 void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,

@@ -63,8 +63,12 @@ SensedHeight determineFootstepHeight(const FootprintSurvey& s, double conjecture
 
 FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
                                        const PlannerParameters& params, const FootGeometry& foot,
-                                       UnknownCells unknown)
-    : map_(std::move(map)), params_(params), foot_(foot), unknown_(unknown) {
+                                       UnknownCells unknown, double supportTolerance)
+    : map_(std::move(map)),
+      params_(params),
+      foot_(foot),
+      unknown_(unknown),
+      supportTolerance_(supportTolerance) {
   const auto t0 = std::chrono::steady_clock::now();
   res_ = map_->resolution();
   origin_ = map_->origin();
@@ -258,10 +262,15 @@ std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
     const double sm = 0.5 * (s0 + s1);
     const Vec2 c = a + sm * dxy;
     const CellIndex ci = map_->index(c);
-    if (gridAt(maxFoot_, ci.ix, ci.iy, kInfF) > zCur + kSwingEps) {
+    // In a vertical phase (no horizontal progress) the sole is over its own lift-off or landing
+    // footprint, whose cells R1 accepted as its ground: those up to supportTolerance_ above it
+    // are not obstacles (on a noisy map z is their mean, or a conjecture, not their maximum).
+    const double slack = s1 == s0 ? supportTolerance_ : 0.0;
+    if (gridAt(maxFoot_, ci.ix, ci.iy, kInfF) > zCur + slack + kSwingEps) {
       // The rectangle at mid-interval grown by half the interval's travel holds the swept sole.
       const double grow = 0.5 * travel * (s1 - s0);
-      const double h = maxHeightIn(footprint(c, from.theta + sm * dth, grow), zTop + kSwingEps);
+      double h = maxHeightIn(footprint(c, from.theta + sm * dth, grow), zTop + slack + kSwingEps);
+      h -= slack;  // the sole's own ground may reach slack above it
       if (h > zTop + kSwingEps) return std::nullopt;
       if (h > zCur + kSwingEps) {
         if (b0 > 0) hReq = std::max(hReq, (h - kSwingEps - base0) / b0);

@@ -41,12 +41,13 @@ PlanningProblem PlanningProblem::fromScenario(const Scenario& s) {
 
 void PlannerBase::beginSetup(const PlanningProblem& problem,
                              std::shared_ptr<const FeasibilityChecker> checker,
-                             const PlannerParameters& params, UnknownCells unknown) {
+                             const PlannerParameters& params, UnknownCells unknown,
+                             double supportTolerance) {
   ready_ = false;
   problem_ = problem;
-  checker_ = checker
-                 ? std::move(checker)
-                 : std::make_shared<FeasibilityChecker>(problem.map, params, problem.foot, unknown);
+  checker_ = checker ? std::move(checker)
+                     : std::make_shared<FeasibilityChecker>(problem.map, params, problem.foot,
+                                                            unknown, supportTolerance);
   stats_ = {};
   stats_.precomputeSeconds = checker_->precomputeSeconds();
 }
@@ -83,7 +84,8 @@ FootstepPlanner::FootstepPlanner(PlannerParameters params, std::uint64_t seed)
 PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
                                      std::shared_ptr<const FeasibilityChecker> checker) {
   beginSetup(problem, std::move(checker), params_,
-             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking);
+             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking,
+             sensed_ ? sensed_->heightTolerance : 0.0);
   goalVertices_.clear();
   bestDirty_ = true;
   const PlannerStatus st = checkProblem(problem, *checker_);
@@ -98,7 +100,8 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
 void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
                             std::shared_ptr<const FeasibilityChecker> checker) {
   beginSetup(problem, std::move(checker), params_,
-             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking);
+             sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking,
+             sensed_ ? sensed_->heightTolerance : 0.0);
   message_.clear();
   tree_ = std::move(tree);
   goalVertices_.clear();

@@ -107,7 +107,8 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   stepCostLowerBound_ = params_.weights.steps +
                         params_.weights.clearance / std::max(sigmaBound, params_.minClearance);
 
-  auto checker = std::make_shared<FeasibilityChecker>(map, params_, foot, UnknownCells::Ignored);
+  auto checker = std::make_shared<FeasibilityChecker>(map, params_, foot, UnknownCells::Ignored,
+                                                      settings_.heightTolerance);
   stats_.precomputeSeconds = checker->precomputeSeconds();
   if (!checkStart(next, *checker).empty()) {
     stats_.outcome = ReplanOutcome::InvalidStart;

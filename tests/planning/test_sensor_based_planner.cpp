@@ -457,3 +457,35 @@ TEST(SensorBasedPlanner, InvalidStartAndDeepVerticesKeptBelowKappa) {
   EXPECT_EQ(firstOf(ptest::checkPlan(m, truthParams, s.foot, head)), "");
   EXPECT_FALSE(ptest::checkPlan(m, truthParams, s.foot, plan).empty());
 }
+
+// The on-line map under depth noise: the exact seed disc around the start, then a speckled ring
+// of mapped floor with mm noise (every other cell unknown: cells still above maxVariance), then
+// unknown. A footstep on the ring has known cells a few mm above its z (the mean, or the
+// conjecture): R1 accepts them (z-bar), so R3 (i) must not reject the sole resting on them.
+TEST(SensorBasedPlanner, SpeckledNoisyFloorGivesAFrontierPlan) {
+  const Scenario s = ptest::flatScenario(6.0, 3.0, 5.4);
+  const ElevationMap truth = buildElevationMap(s);
+  const Stance start = initialStance(s, truth);
+  const Vec2 c = start.midpoint().head<2>();
+  ElevationMap seen = ptest::unknownLike(truth);
+  for (int ix = 0; ix < seen.cellsX(); ++ix)
+    for (int iy = 0; iy < seen.cellsY(); ++iy) {
+      const double r = (seen.center({ix, iy}) - c).norm();
+      // Deterministic noise of +-3 mm (well within z-bar).
+      const float z = 0.003f * static_cast<float>(((ix * 7 + iy * 13) % 7) - 3) / 3.0f;
+      if (r <= 0.7)
+        seen.set({ix, iy}, 0.0f);
+      else if (r <= 2.0 && (ix + iy) % 2 == 0)
+        seen.set({ix, iy}, z);
+    }
+  const auto map = std::make_shared<const ElevationMap>(seen);
+  SensorBasedFootstepPlanner sp({}, SensorPlannerSettings{}, 3);
+  const ReplanOutcome o = sp.replan(start, s.goal, map, s.foot, iterationBudget(3000));
+  const PlannerStatistics st = sp.expander().statistics();
+  std::cout << "speckled: tree " << sp.tree().size() << ", R1 " << st.rejectedR1 << ", R2 "
+            << st.rejectedR2 << ", swing " << st.rejectedSwing << ", body " << st.rejectedBody
+            << "\n";
+  EXPECT_EQ(o, ReplanOutcome::Frontier);
+  EXPECT_GT(sp.statistics().frontierVertices, 0u);
+  EXPECT_EQ(sp.validate(), "");
+}

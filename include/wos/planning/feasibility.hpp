@@ -61,9 +61,12 @@ SensedHeight determineFootstepHeight(const FootprintSurvey& s, double conjecture
 class FeasibilityChecker {
  public:
   /// Precomputes the per-map data (flatness distance, clearance, max-filters); O(cells).
-  /// `unknown` says how R3 treats unknown cells (R1 always sees them as unknown).
+  /// `unknown` says how R3 treats unknown cells (R1 always sees them as unknown);
+  /// `supportTolerance` [m]: while the sole is over its own footprint (the vertical phases of the
+  /// swing), R3 (i) ignores cells up to this above it (R1 took them as its ground: z-bar on-line).
   FeasibilityChecker(std::shared_ptr<const ElevationMap> map, const PlannerParameters& params,
-                     const FootGeometry& foot, UnknownCells unknown = UnknownCells::Blocking);
+                     const FootGeometry& foot, UnknownCells unknown = UnknownCells::Blocking,
+                     double supportTolerance = 0.0);
 
   /// R1: the height of a footstep at (xy, yaw) if every cell overlapping the (enlarged) footprint
   /// is ground at one height (within height_tolerance) [m]; nullopt otherwise.
@@ -143,6 +146,7 @@ class FeasibilityChecker {
   Vec2 origin_ = Vec2::Zero();
   int nx_ = 0, ny_ = 0;
   UnknownCells unknown_ = UnknownCells::Blocking;
+  double supportTolerance_ = 0.0;    // R3 (i) slack over the sole's own footprint [m]
   std::vector<float> z_;             // elevation, ix + nx * iy
   std::vector<float> obstacle_;      // z_ with unknown cells set to -inf if ignored (R3)
   std::vector<float> flatDistance_;  // distance to the nearest cell at another height [m]

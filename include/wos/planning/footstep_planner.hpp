@@ -80,7 +80,8 @@ class PlannerBase {
   /// builds one for the problem with `params` (R3 treating unknown cells as `unknown`), resets the
   /// statistics.
   void beginSetup(const PlanningProblem& problem, std::shared_ptr<const FeasibilityChecker> checker,
-                  const PlannerParameters& params, UnknownCells unknown = UnknownCells::Blocking);
+                  const PlannerParameters& params, UnknownCells unknown = UnknownCells::Blocking,
+                  double supportTolerance = 0.0);
   /// Checks the start stance (R1 of both feet, alternation) and the goal; sets message_.
   PlannerStatus checkProblem(const PlanningProblem& problem, const FeasibilityChecker& checker);
   std::string message_;                                ///< explanation of the last status
