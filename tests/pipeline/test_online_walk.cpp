@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -197,6 +198,38 @@ TEST(OnlineWalkSlow, ReplansAroundAnObstacleAppearingOnThePlan) {
   }
   EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
   EXPECT_TRUE(r.reachedGoal) << r.endReason;
+}
+
+// The paper's dynamic Maze (Fig. 16) on-line, from a map holding only the stance area and what the
+// camera sees at the start: the robot reaches the goal although a crate slides in front of it at
+// 38 s (data/scenarios/maze_dynamic.yaml), which the planner must see and go round. Noise-free
+// depth and an iteration budget per invocation, so the run is the same on every machine.
+TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
+  const char* data = std::getenv("WOS_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  const Scenario s = loadScenario(std::string(data) + "/scenarios/maze_dynamic.yaml");
+  ASSERT_FALSE(s.movingObstacles.empty());
+  OnlineOptions o;
+  o.depthNoise = false;
+  o.iterationsPerStep = 6000;
+  o.planner.rB = 0.32;
+  o.maxSimTime = 300.0;
+  o.stopPlanningCap = 30.0;
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  walk.run();
+  const OnlineReport& r = walk.report();
+  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  EXPECT_TRUE(r.reachedGoal) << r.endReason;
+  // The moving obstacles invalidated parts of the tree after they appeared.
+  double latest = 0.0;
+  for (const MovingObstacle& m : s.movingObstacles) latest = std::max(latest, m.appearAt);
+  std::size_t removedAfter = 0;
+  for (const PlannerInvocation& inv : r.invocations)
+    if (inv.simTime > latest) removedAfter += inv.stats.removedVertices;
+  EXPECT_GT(removedAfter, 0u);
+  // The map started small and grew.
+  ASSERT_FALSE(r.invocations.empty());
+  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
 }
 
 }  // namespace
