@@ -2,6 +2,7 @@
 // on one scenario; writes plan.json (docs/planner.md).
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
+#include "wos/terrain/map_io.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/map_painter.hpp"
 
@@ -20,7 +22,8 @@ using namespace wos;
 using namespace wos::planning;
 
 struct PlanOptions {
-  std::string scenario, criterion = "steps", output, png, planner = "rrt", params;
+  std::string scenario, criterion = "steps", output, png, planner = "rrt", params, map, swing;
+  std::vector<double> start;
   double budget = 5.0;
   double weight = 5.0;
   std::uint64_t iterations = 0, seed = 1;
@@ -88,7 +91,28 @@ int run(const PlanOptions& o, const CLI::App& app) {
   std::vector<std::string> sets = o.sets;
   if (app.count("--weight")) sets.push_back(fmt::format("astar_weight={}", o.weight));
   const PlannerParameters params = makeParameters(crit, o.params, sets);
-  const PlanningProblem problem = PlanningProblem::fromScenario(sc);
+  Scenario scn = sc;
+  if (!o.start.empty()) {  // --start LX LY LYAW RX RY RYAW (CLI11 checked the count)
+    for (double v : o.start)
+      if (!std::isfinite(v))
+        throw InputError("--start", "--start", "every value must be finite", fmt::format("{}", v));
+    scn.startLeft = {Vec2(o.start[0], o.start[1]), o.start[2]};
+    scn.startRight = {Vec2(o.start[3], o.start[4]), o.start[5]};
+  }
+  if (!o.swing.empty()) scn.startSwing = o.swing == "L" ? Foot::Left : Foot::Right;
+  PlanningProblem problem;
+  if (o.map.empty()) {
+    problem = PlanningProblem::fromScenario(scn);
+  } else {  // a recorded map (e.g. RUN_DIR/map.json of an on-line walk): unknown cells block
+    auto map = std::make_shared<ElevationMap>(loadElevationMap(o.map));
+    if (std::abs(map->resolution() - scn.resolution) > 1e-9)
+      throw InputError(o.map, "resolution", "differs from the scenario's",
+                       fmt::format("{} m vs {} m", map->resolution(), scn.resolution));
+    problem.start = initialStance(scn, *map);
+    problem.map = std::move(map);
+    problem.goal = scn.goal;
+    problem.foot = scn.foot;
+  }
   auto planner = makePlanner(o.planner, params, o.seed);
   PlannerStatus st = planner->setup(problem);
   if (st == PlannerStatus::InvalidStart || st == PlannerStatus::InvalidGoal)
@@ -109,7 +133,7 @@ int run(const PlanOptions& o, const CLI::App& app) {
   std::ofstream out(o.output);
   if (!out) throw InputError(o.output, "-o", "cannot write the output file");
   out << j.dump(1) << "\n";
-  if (!o.png.empty()) drawPlanPicture(o.png, sc, problem, *planner, params, o.criterion, o.tree);
+  if (!o.png.empty()) drawPlanPicture(o.png, scn, problem, *planner, params, o.criterion, o.tree);
   const PlannerStatistics s = planner->statistics();
   if (j["success"].get<bool>()) {
     std::cout << fmt::format(
@@ -155,6 +179,16 @@ std::function<int()> setup(CLI::App& app) {
   app.add_option("--params", o->params, "Planner parameters YAML (docs/planner.md)")
       ->check(CLI::ExistingFile);
   app.add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable), e.g. r_b=0.3");
+  app.add_option("--map", o->map,
+                 "Plan on this saved elevation map instead of the scenario's (a map.json written "
+                 "by `wos walk --online`; its unknown cells count as infeasible)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--start", o->start,
+                 "Start stance instead of the scenario's: LX LY LYAW RX RY RYAW [m, rad] (heights "
+                 "from the map)")
+      ->expected(6);
+  app.add_option("--swing", o->swing, "Initial swing foot instead of the scenario's")
+      ->check(CLI::IsMember({"L", "R"}));
   return [o, &app]() { return run(*o, app); };
 }
 

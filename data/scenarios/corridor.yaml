@@ -33,7 +33,7 @@ patches:
   - {center: [4.64, 2.84], size: [0.32, 0.32], height: 0.66, name: stair crate 2}
   - {center: [4.44, 1.76], size: [0.32, 0.32], height: 0.58, name: stair crate 3}
   - {center: [5.56, 3.4], size: [0.32, 0.32], height: 0.5, name: dark crate east}
-  - {center: [3.8, 1.06], size: [0.32, 0.32], height: 0.5, name: crate south 1}
+  - {center: [3.9, 1.06], size: [0.32, 0.32], height: 0.5, name: crate south 1}
   - {center: [3.6, 0.66], size: [0.32, 0.32], height: 0.5, name: crate south 2}
   - {center: [3.96, 0.3], size: [0.32, 0.32], height: 0.5, name: crate south 3}
 start: {left: [2.96, 8.5, -1.571], right: [2.76, 8.5, -1.571], swing: right}

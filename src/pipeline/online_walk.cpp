@@ -17,6 +17,7 @@
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/terrain/map_io.hpp"
 #include "wos/viz/map_painter.hpp"
 
 namespace wos::pipeline {
@@ -409,7 +410,7 @@ void OnlineWalk::run(const std::function<void(const OnlineWalk&)>& perMpcStep) {
 std::string plannerCsvHeader() {
   return "j,t,outcome,iterations,tree_size,reused_vertices,removed_vertices,plan_steps,"
          "goal_or_frontier,planning_s,goal_vertices,frontier_vertices,best_cost,known_cells,"
-         "at_stop,wait_s";
+         "at_stop,wait_s,update_s,added,rejected_r1,rejected_r2,rejected_swing,rejected_body";
 }
 
 void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocation>& rows) {
@@ -421,11 +422,12 @@ void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocatio
     const char* gf = s.outcome == planning::ReplanOutcome::Goal       ? "goal"
                      : s.outcome == planning::ReplanOutcome::Frontier ? "frontier"
                                                                       : "none";
-    out << fmt::format("{},{:.3f},{},{},{},{},{},{},{},{:.4f},{},{},{:.3f},{},{},{:.4f}\n", r.step,
-                       r.simTime, planning::toString(s.outcome), s.iterations, s.treeSize,
-                       s.reusedVertices, s.removedVertices, s.planSteps, gf, s.planningSeconds,
-                       s.goalVertices, s.frontierVertices, s.bestCost, r.knownCells,
-                       r.atStop ? 1 : 0, r.waitSeconds);
+    out << fmt::format(
+        "{},{:.3f},{},{},{},{},{},{},{},{:.4f},{},{},{:.3f},{},{},{:.4f},{:.4f},{},{},{},{},{}\n",
+        r.step, r.simTime, planning::toString(s.outcome), s.iterations, s.treeSize,
+        s.reusedVertices, s.removedVertices, s.planSteps, gf, s.planningSeconds, s.goalVertices,
+        s.frontierVertices, s.bestCost, r.knownCells, r.atStop ? 1 : 0, r.waitSeconds,
+        s.updateSeconds, s.added, s.rejectedR1, s.rejectedR2, s.rejectedSwing, s.rejectedBody);
   }
   if (!out) throw std::runtime_error("cannot write " + path);
 }
@@ -559,6 +561,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
                      loop.outcome().landings);
   writeWalkPicture(scenario, loop.plan(), loop, (dir / "walk.png").string());
   drawMapPicture(*walk, (dir / "map.png").string());
+  saveElevationMap(walk->map(), (dir / "map.json").string());
   writePlannerCsv((dir / "planner.csv").string(), walk->report().invocations);
   if (report != nullptr) *report = walk->report();
   return summary;

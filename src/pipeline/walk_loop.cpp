@@ -93,11 +93,7 @@ WalkLoop::WalkLoop(const Scenario& scenario, const std::string& robotXml, const 
       throw std::runtime_error("walk loop: robot model lacks the ankle joints");
   }
   estimator_.estimate(estimate_);
-  for (int i = 0; i < 2; ++i) {
-    const Footstep& f = plan.footsteps[static_cast<std::size_t>(i)];
-    anchor_[f.foot == Foot::Left ? 0 : 1] = f;
-  }
-  nextStepStart_ = gait_.firstStepTime() + plan.startTime(1);
+  schedule_ = StepSchedule::atStance(plan, gait_.firstStepTime());
   profiles_.resize(plan_.steps.size());
   if (options.profileAboveApex >= 0.0) {
     const ElevationMap map = buildElevationMap(scenario);
@@ -146,7 +142,7 @@ bool WalkLoop::stepMpc() {
   row.comRef = comRef;
   row.com = estimate_.com;
   row.zmpRef = g.zmp;
-  row.swingRef = swinging_ ? swingRef_ : g.swing.position;
+  row.swingRef = schedule_.swinging ? swingRef_ : g.swing.position;
   row.leftFoot = sitePosition(sim_, control::Frame::LeftSole);
   row.rightFoot = sitePosition(sim_, control::Frame::RightSole);
   row.baseHeight = sim_.baseHeight();
@@ -200,38 +196,12 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     }
   }
   advanceStep(t);
-  const bool singleSupport = swinging_;
-  const Foot swingFoot = swing_.from.foot;
-  control::FootReference* feet[2] = {&ref_.left, &ref_.right};
-  for (int i = 0; i < 2; ++i) {
-    const Foot foot = i == 0 ? Foot::Left : Foot::Right;
-    control::FootReference& f = *feet[i];
-    if (singleSupport && swingFoot == foot) {
-      // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the
-      // foot actually stands and to land on the planned footstep f^(j+2).
-      const SwingSample swing = swing_.at(t - swingStart_);
-      f.inContact = false;
-      f.position = swing.position;
-      f.yaw = swing.theta;
-      f.velocity = swing.velocity;
-      f.yawRate = swing.thetaRate;
-      if (profile_ != nullptr) {
-        const double T = swing_.singleSupportDuration;
-        const double tauSwing = std::clamp((t - swingStart_) / T, 0.0, 1.0);
-        f.position.z() = profile_->height(tauSwing);
-        f.velocity.z() = profile_->rate(tauSwing) / T;
-      }
-      swingRef_ = f.position;
-      continue;
-    }
-    // A foot on the ground holds the pose it was measured at when it touched down.
-    const Footstep& a = anchor_[static_cast<std::size_t>(i)];
-    f.position = a.position;
-    f.yaw = a.theta;
-    f.velocity.setZero();
-    f.yawRate = 0.0;
-    f.inContact = true;
-  }
+  const bool singleSupport = schedule_.swinging;
+  const Foot swingFoot = schedule_.swing.from.foot;
+  // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the foot
+  // actually stands and to land on the planned footstep f^(j+2); a foot on the ground holds the
+  // pose it was measured at when it touched down.
+  if (const control::FootReference* s = schedule_.footReferences(t, ref_)) swingRef_ = s->position;
   ref_.torsoYaw = g.box.yaw;
   ref_.torsoYawRate = 0.0;
   // The kinematic controller integrates its own configuration (q^r); the servos track its joints.
@@ -265,32 +235,21 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
 }
 
 void WalkLoop::advanceStep(double t) {
-  constexpr double kEps = 1e-6;  // [s], well below the control step
-  if (swinging_ && t - swingStart_ >= swing_.singleSupportDuration - kEps) {
-    // Touch-down (end of single support): re-anchor the landed foot to its measured pose.
-    const Foot foot = swing_.from.foot;
-    Footstep& a = anchor_[foot == Foot::Left ? 0 : 1];
-    a = recordTouchdown(foot);
-    a.position.z() = swing_.to.position.z();  // the patch's height: the sole is flat on it
-    swinging_ = false;
-  }
-  if (!swinging_ && nextStep_ < plan_.stepCount() && t >= nextStepStart_ - kEps) {
-    // Lift-off of step j = nextStep_: its trajectory starts from the measured footstep.
-    swing_ = plan_.steps[nextStep_];
-    const Footstep& a = anchor_[swing_.from.foot == Foot::Left ? 0 : 1];
-    swing_.from.position = a.position;
-    swing_.from.theta = a.theta;
-    swingStart_ = nextStepStart_;
-    profile_ = profiles_[nextStep_].z.empty() ? nullptr : &profiles_[nextStep_];
-    ++nextStep_;
-    nextStepStart_ = gait_.firstStepTime() + timeShift_ + plan_.startTime(nextStep_ + 1);
-    swinging_ = true;
-  }
+  // Touch-down (end of single support): the landed foot is re-anchored to its measured pose.
+  // Lift-off: the next step's trajectory starts from the measured footstep.
+  schedule_.advance(t, plan_, profiles_, gait_.firstStepTime(), timeShift_,
+                    [this](const SwingTrajectory& step) { return measuredLanding(step); });
+}
+
+Footstep WalkLoop::measuredLanding(const SwingTrajectory& step) {
+  Footstep a = recordTouchdown(step.from.foot);
+  a.position.z() = step.to.position.z();  // the patch's height: the sole is flat on it
+  return a;
 }
 
 void WalkLoop::replacePlan(const FootstepPlan& next, double startTime, const ElevationMap& map) {
   constexpr double kTol = 1e-3;  // [m]
-  const std::size_t k = nextStep_;
+  const std::size_t k = schedule_.nextStep;
   if (next.footsteps.size() < 2) throw std::invalid_argument("replacePlan: the plan has no stance");
   for (std::size_t i = 0; i < 2; ++i) {
     const Footstep& a = plan_.footsteps[k + i];
@@ -300,7 +259,7 @@ void WalkLoop::replacePlan(const FootstepPlan& next, double startTime, const Ele
           "replacePlan: the new plan does not start from the stance reached by the current step");
     }
   }
-  if (startTime < nextStepStart_ - 1e-9 || startTime < gait_.time() - 1e-9) {
+  if (startTime < schedule_.nextStepStart - 1e-9 || startTime < gait_.time() - 1e-9) {
     throw std::invalid_argument("replacePlan: the new plan would start in the past");
   }
   FootstepPlan tail =
@@ -322,9 +281,9 @@ void WalkLoop::replacePlan(const FootstepPlan& next, double startTime, const Ele
     profiles_.push_back(std::move(p));
   }
   // The step in progress (index k - 1) keeps its profile; the vector may have moved.
-  if (k > 0) profile_ = profiles_[k - 1].z.empty() ? nullptr : &profiles_[k - 1];
+  schedule_.rebindProfile(profiles_);
   timeShift_ = startTime - gait_.firstStepTime() - plan_.startTime(k + 1);
-  nextStepStart_ = startTime;
+  schedule_.nextStepStart = startTime;
   endTime_ = gait_.restTime() + gait_.params().settleDuration + options_.extraTime;
   const std::size_t rows = static_cast<std::size_t>(endTime_ / gait_.params().delta) + 16;
   if (log_.capacity() < rows) log_.reserve(2 * rows);
@@ -357,61 +316,19 @@ void WalkLoop::planZmpCompensation(double horizon) {
     control::WholeBodyIk ik = ik_;
     Eigen::VectorXd q = qModel_, qNext = qModel_;
     Eigen::VectorXd command = qCommand_;
-    std::array<Footstep, 2> anchor = anchor_;
-    std::size_t next = nextStep_;
-    double nextStart = nextStepStart_;
-    bool swinging = swinging_;
-    SwingTrajectory swing = swing_;
-    double swingStart = swingStart_;
-    const SwingHeightProfile* profile = profile_;
+    // The loop's step schedule, executed on the plan: the same events and foot references as
+    // advanceStep() and controlStep(), but each foot lands exactly on its planned footstep.
+    StepSchedule schedule = schedule_;
     control::IkReference ref = ref_;
     for (std::size_t k = 0; k < n; ++k) {
       const gait::GaitSample& g = gait.step();
       const double t = g.t;
-      constexpr double kEps = 1e-6;  // [s]
-      if (swinging && t - swingStart >= swing.singleSupportDuration - kEps) {
-        anchor[swing.from.foot == Foot::Left ? 0 : 1] = swing.to;
-        swinging = false;
-      }
-      if (!swinging && next < plan_.stepCount() && t >= nextStart - kEps) {
-        swing = plan_.steps[next];
-        const Footstep& a = anchor[swing.from.foot == Foot::Left ? 0 : 1];
-        swing.from.position = a.position;
-        swing.from.theta = a.theta;
-        swingStart = nextStart;
-        profile = profiles_[next].z.empty() ? nullptr : &profiles_[next];
-        ++next;
-        nextStart = gait_.firstStepTime() + timeShift_ + plan_.startTime(next + 1);
-        swinging = true;
-      }
+      schedule.advance(t, plan_, profiles_, gait_.firstStepTime(), timeShift_,
+                       StepSchedule::PlannedLanding{});
       ref.comPosition = g.com;
       ref.comVelocity = g.comVel;
       ref.comPosition.head<2>() += comShift_[k];
-      for (int i = 0; i < 2; ++i) {
-        const Foot foot = i == 0 ? Foot::Left : Foot::Right;
-        control::FootReference& f = i == 0 ? ref.left : ref.right;
-        if (swinging && swing.from.foot == foot) {
-          const SwingSample sample = swing.at(t - swingStart);
-          f.inContact = false;
-          f.position = sample.position;
-          f.yaw = sample.theta;
-          f.velocity = sample.velocity;
-          f.yawRate = sample.thetaRate;
-          if (profile != nullptr) {
-            const double T = swing.singleSupportDuration;
-            const double tauSwing = std::clamp((t - swingStart) / T, 0.0, 1.0);
-            f.position.z() = profile->height(tauSwing);
-            f.velocity.z() = profile->rate(tauSwing) / T;
-          }
-        } else {
-          const Footstep& a = anchor[static_cast<std::size_t>(i)];
-          f.position = a.position;
-          f.yaw = a.theta;
-          f.velocity.setZero();
-          f.yawRate = 0.0;
-          f.inContact = true;
-        }
-      }
+      schedule.footReferences(t, ref);
       ref.torsoYaw = g.box.yaw;
       ref.torsoYawRate = 0.0;
       const Eigen::VectorXd& v = ik.solve(kinematics_, q, command, ref, delta);

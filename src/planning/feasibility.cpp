@@ -13,8 +13,8 @@ namespace wos::planning {
 namespace {
 
 constexpr float kInfF = std::numeric_limits<float>::infinity();
+constexpr float kNaNF = std::numeric_limits<float>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kSqrt2 = 1.4142135623730951;
 // Slack on "strictly above the ground" comparisons of the swing check [m].
 constexpr double kSwingEps = 1e-6;
 // Slack on the R2 limits (primitives sit exactly on them) [m or rad].
@@ -79,7 +79,6 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   if (unknown_ == UnknownCells::Ignored)
     for (float& z : obstacle_)
       if (std::isnan(z)) z = -kInfF;
-  flatDistance_ = flatten(computeClearance(*map_, params_.heightTolerance));
   footLength_ = foot_.length + 2 * params_.footprintMargin;
   footWidth_ = foot_.width + 2 * params_.footprintMargin;
   footCircumradius_ = 0.5 * std::hypot(footLength_, footWidth_);
@@ -87,6 +86,27 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   footHalf_ = static_cast<int>(std::ceil((footCircumradius_ + res_) / res_)) + 1;
   bodyHalf_ = static_cast<int>(std::ceil(params_.rB / res_)) + 1;
   maxFoot_ = squareMax(obstacle_, nx_, ny_, footHalf_);
+  {
+    // The fast path of R1 (footstepHeight, surveyFootprint). An exact distance to the nearest cell
+    // at another height would cost one distance transform per height level: a handful on a
+    // rasterised map, but computeClearance bins a fused noisy map into 128 levels, which takes
+    // about a second and is then no longer exact.
+    // flatAround_: every cell of the square of half-width footHalf_ (it contains the disc of
+    // radius R + res sqrt2 about the cell's centre, which holds every cell a footprint centred in
+    // the cell overlaps) is ground, all within height_tolerance of each other. Non-ground cells and
+    // the outside count as +inf in both the max and the negated min.
+    std::vector<float> up(z_.size()), down(z_.size());
+    for (std::size_t i = 0; i < z_.size(); ++i) {
+      const bool ground = ElevationMap::isGround(z_[i]);
+      up[i] = ground ? z_[i] : kNaNF;
+      down[i] = ground ? -z_[i] : kNaNF;
+    }
+    const std::vector<float> hi = squareMax(up, nx_, ny_, footHalf_);
+    const std::vector<float> negLo = squareMax(down, nx_, ny_, footHalf_);
+    flatAround_.resize(z_.size());
+    for (std::size_t i = 0; i < z_.size(); ++i)
+      flatAround_[i] = hi[i] + negLo[i] <= params_.heightTolerance ? 1 : 0;
+  }
   maxBody_ = squareMax(obstacle_, nx_, ny_, bodyHalf_);
   if (params_.weights.clearance != 0) {  // l_3 is used: no lazy computation on the hot path
     clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
@@ -122,12 +142,7 @@ std::optional<double> FeasibilityChecker::footstepHeight(const Vec2& xy, double 
   const CellIndex c0 = map_->index(xy);
   const float z0 = cellZ(c0.ix, c0.iy);
   if (!ElevationMap::isGround(z0)) return std::nullopt;
-  const double flat = gridAt(flatDistance_, c0.ix, c0.iy, 0.0f);
-  // Every overlapped cell's centre lies within R + res/sqrt2 of xy, hence within R + res sqrt2 of
-  // c0's centre: if the nearest differing cell is farther, all overlapped cells are at z0.
-  if (flat > footCircumradius_ + res_ * kSqrt2 + 1e-4) return z0;
-  // A differing cell whose centre lies inside the inscribed disc overlaps the footprint.
-  if (flat + res_ / kSqrt2 < 0.5 * footWidth_ - 1e-4) return std::nullopt;
+  if (flatAt(c0)) return z0;  // every cell the footprint can overlap is ground at z0
   const double tol = params_.heightTolerance;
   const bool ok = map_->forEachCellIn(footprint(xy, yaw), [&](const CellIndex& c) {
     const float z = cellZ(c.ix, c.iy);
@@ -143,8 +158,7 @@ FootprintSurvey FeasibilityChecker::surveyFootprint(const Vec2& xy, double yaw) 
   const float z0 = cellZ(c0.ix, c0.iy);
   // The fast path of footstepHeight: no cell at another height (unknown and holes included)
   // within reach, so every overlapped cell is ground within height_tolerance of z0.
-  if (ElevationMap::isGround(z0) &&
-      gridAt(flatDistance_, c0.ix, c0.iy, 0.0f) > footCircumradius_ + res_ * kSqrt2 + 1e-4) {
+  if (ElevationMap::isGround(z0) && flatAt(c0)) {
     s.known = 1;
     s.mean = s.minZ = s.maxZ = z0;
     return s;

@@ -68,6 +68,13 @@ PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
       return PlannerStatus::InvalidStart;
     }
   }
+  if (!checker.kinematicallyAdmissible(s.support, s.swing)) {  // R2, Eqs. (1)-(3)
+    message_ =
+        "the initial stance violates R2 (Eqs. 1-3): the support foot's pose relative to the "
+        "swing foot (dz " +
+        std::to_string(s.support.position.z() - s.swing.position.z()) + " m) is beyond the limits";
+    return PlannerStatus::InvalidStart;
+  }
   if (!(problem.goal.radius > 0) || !problem.map->bounds().contains(problem.goal.center)) {
     message_ = "the goal region lies off the map or has no positive radius";
     return PlannerStatus::InvalidGoal;

@@ -226,8 +226,13 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
     plan_ = planner_.planTo(best_);
     stats_.planSteps = plan_->steps.size();
   }
-  const PlannerStatistics ps = planner_.statistics();
+  const PlannerStatistics ps = planner_.statistics();  // reset by adopt(): this invocation's
   stats_.goalVertices = ps.goalVertices;
+  stats_.rejectedR1 = ps.rejectedR1;
+  stats_.rejectedR2 = ps.rejectedR2;
+  stats_.rejectedSwing = ps.rejectedSwing;
+  stats_.rejectedBody = ps.rejectedBody;
+  stats_.added = ps.added;
   stats_.treeSize = tree.size();
   stats_.planningSeconds = seconds(t0);
   return stats_.outcome;

@@ -32,6 +32,12 @@ ElevationMap::ElevationMap(const Bounds& b, double resolution, float fill)
   elevation_ = Eigen::MatrixXf::Constant(nx_, ny_, fill);
 }
 
+std::vector<std::string> ElevationMap::layerNames() const {
+  std::vector<std::string> names;
+  for (const auto& [name, layer] : layers_) names.push_back(name);
+  return names;
+}
+
 Bounds ElevationMap::bounds() const {
   return {origin_, origin_ + resolution_ * Vec2(nx_, ny_)};
 }

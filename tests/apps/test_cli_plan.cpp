@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include "wos/terrain/map_io.hpp"
+#include "wos/terrain/scenario.hpp"
 #include "wos_test_cli.hpp"
 #include "wos_test_png.hpp"
 #include "wos_test_temp.hpp"
@@ -62,6 +64,38 @@ TEST(CliPlan, BadArgumentsExitWithOne) {
   EXPECT_EQ(wos("plan /nonexistent.yaml" + out), 1);
   EXPECT_EQ(wos("plan '" + kSpacious + "' --set no_such_key=1" + out), 1);
   EXPECT_EQ(wos("plan '" + kSpacious + "' --set primitive_attempts=0" + out), 1);
+}
+
+TEST(CliPlan, PlansOnASavedMapFromAGivenStart) {
+  // The scenario's own map, saved: the same problem. A band of unknown cells across the room
+  // (unknown counts as infeasible off-line) makes the goal unreachable: exit code 2.
+  const Scenario sc = loadScenario(kSpacious);
+  ElevationMap m = buildElevationMap(sc);
+  const fs::path dir = tempDir();
+  saveElevationMap(m, (dir / "full.json").string());
+  for (int ix = 0; ix < m.cellsX(); ++ix)
+    for (int iy = m.index(Vec2(0, 4.0)).iy; iy < m.index(Vec2(0, 4.3)).iy; ++iy)
+      m.set({ix, iy}, ElevationMap::kUnknown);
+  saveElevationMap(m, (dir / "band.json").string());
+  const std::string base = "plan '" + kSpacious + "' --iterations 20000 --budget 600 --seed 1";
+  const std::string out = " -o '" + (dir / "map_plan.json").string() + "'";
+  EXPECT_EQ(wos(base + " --map '" + (dir / "full.json").string() + "'" + out), 0);
+  EXPECT_EQ(wos(base + " --map '" + (dir / "band.json").string() + "'" + out), 2);
+  // Another start stance (2 m nearer the goal, left foot swinging first) is planned from.
+  EXPECT_EQ(wos(base + " --start 0.1 5.4 -1.571 -0.1 5.4 -1.571 --swing L" + out), 0);
+  std::ifstream in(dir / "map_plan.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("5.4"), std::string::npos);
+  // A start off the map, a foot on top of the 1.2 m wall on the robot's left (R2: dz), NaN, a
+  // malformed map: exit 1.
+  EXPECT_EQ(wos(base + " --start 9.1 5.4 -1.571 8.9 5.4 -1.571" + out), 1);
+  EXPECT_EQ(wos(base + " --start 0.88 7.0 -1.571 0.68 7.0 -1.571" + out), 1);
+  EXPECT_EQ(wos(base + " --start nan 5.4 -1.571 -0.1 5.4 -1.571" + out), 1);
+  {
+    std::ofstream bad(dir / "bad_map.json");
+    bad << "{\"format\": \"wos-elevation-map\", \"version\": 1}";
+  }
+  EXPECT_EQ(wos(base + " --map '" + (dir / "bad_map.json").string() + "'" + out), 1);
 }
 
 }  // namespace

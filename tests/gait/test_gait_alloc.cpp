@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "alloc_counter.hpp"
 #include "plan_builder.hpp"
 #include "wos/gait/gait_generator.hpp"
+#include "wos_test_alloc.hpp"
 
 using namespace wos;
 using namespace wos::gait;

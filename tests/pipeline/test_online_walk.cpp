@@ -232,5 +232,52 @@ TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
   EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
 }
 
+// The paper's on-line Corridor (Fig. 15): the robot starts facing the closed end of a dead-end
+// corridor, with only its stance area and what the camera sees mapped; it must explore out of the
+// corridor, over the staircase and round the crates to the goal. Noise-free depth and an
+// iteration budget per invocation, so the run is the same on every machine.
+TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
+  const char* data = std::getenv("WOS_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  const Scenario s = loadScenario(std::string(data) + "/scenarios/corridor.yaml");
+  OnlineOptions o;
+  o.depthNoise = false;
+  o.iterationsPerStep = 6000;
+  o.planner.rB = 0.32;
+  o.maxSimTime = 300.0;
+  o.stopPlanningCap = 30.0;
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  walk.run();
+  const OnlineReport& r = walk.report();
+  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  EXPECT_TRUE(r.reachedGoal) << r.endReason;
+  // The goal was not in M_z^0: the first plans led to the frontier, the last ones into G.
+  ASSERT_FALSE(r.invocations.empty());
+  EXPECT_EQ(r.invocations.front().stats.outcome, planning::ReplanOutcome::Frontier);
+  EXPECT_EQ(r.invocations.back().stats.outcome, planning::ReplanOutcome::Goal);
+  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+}
+
+// Maze with the structured-light depth noise: the Kalman height fusion must give a map on which the
+// sensor-based planner finds its way (most known cells within 2 cm of the truth).
+TEST(OnlineWalkSlow, MazeWithDepthNoiseIsWalkedToTheGoal) {
+  const char* data = std::getenv("WOS_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  const Scenario s = loadScenario(std::string(data) + "/scenarios/maze.yaml");
+  OnlineOptions o;
+  o.depthNoise = true;
+  o.iterationsPerStep = 6000;
+  o.planner.rB = 0.32;
+  o.maxSimTime = 300.0;
+  o.stopPlanningCap = 30.0;
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  walk.run();
+  const OnlineReport& r = walk.report();
+  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  EXPECT_TRUE(r.reachedGoal) << r.endReason;
+  EXPECT_LT(r.mapErrorAbove2cm, 0.1);
+  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+}
+
 }  // namespace
 }  // namespace wos::pipeline

@@ -8,12 +8,14 @@
 #include "wos/pipeline/walk_loop.hpp"
 #include "wos/sim/mujoco_handles.hpp"
 
-#include "alloc_counter.hpp"
+#include "wos_test_alloc.hpp"
 
 namespace wos::pipeline {
 namespace {
 
-std::string robot() { return sim::readTextFile(sim::defaultRobotPath()); }
+std::string robot() {
+  return sim::readTextFile(sim::defaultRobotPath());
+}
 
 TEST(WalkLoop, StepsInPlace) {
   const Scenario s = testing::floorScenario();
@@ -67,9 +69,9 @@ TEST(WalkLoop, AllocatesNothingAfterStart) {
   const FootstepPlan plan = testing::straightPlan(4, 0.1, 0.05, [](double) { return 0.0; });
   WalkLoop loop(s, robot(), plan);
   for (int k = 0; k < 20; ++k) loop.stepMpc();  // first calls may size buffers
-  const long before = wos::testing::allocationCount();
+  const std::size_t before = wos::test::allocationCount();
   for (int k = 0; k < 300; ++k) loop.stepMpc();  // 3 s: double and single supports, touch-downs
-  EXPECT_EQ(wos::testing::allocationCount() - before, 0);
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
   EXPECT_FALSE(loop.outcome().fell);
 }
 
@@ -110,4 +112,3 @@ TEST(Walk, TouchdownInGoal) {
 
 }  // namespace
 }  // namespace wos::pipeline
-

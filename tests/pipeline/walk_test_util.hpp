@@ -3,29 +3,14 @@
 
 #include "wos/core/footstep_plan.hpp"
 #include "wos/terrain/scenario.hpp"
+#include "wos_test_worlds.hpp"
 
 namespace wos::pipeline::testing {
 
-// A floor at z = 0 with, optionally, a 0.08 m step whose near edge is at x = stepEdge.
+// A floor at z = 0 (x -2..4 m) with, optionally, a 0.08 m step whose near edge is at x = stepEdge.
 inline Scenario floorScenario(double stepEdge = 100.0) {
-  Scenario s;
-  s.name = "floor";
-  s.bounds = {Vec2(-2, -2), Vec2(4, 2)};
-  Patch floor;
-  floor.center = Vec2(1, 0);
-  floor.size = Vec2(6, 4);
-  s.patches.push_back(floor);
-  if (stepEdge < 3.0) {
-    Patch step;
-    step.center = Vec2(stepEdge + 1.0, 0);
-    step.size = Vec2(2.0, 4);
-    step.height = 0.08;
-    s.patches.push_back(step);
-  }
-  s.startLeft = {Vec2(0, 0.1), 0.0};
-  s.startRight = {Vec2(0, -0.1), 0.0};
-  s.goal = {Vec2(1.0, 0), 0.5};
-  return s;
+  return test::floorWithStep("floor", {Vec2(-2, -2), Vec2(4, 2)}, 0.0, stepEdge,
+                             stepEdge < 3.0 ? 2.0 : 0.0, Vec2(1.0, 0));
 }
 
 // Footsteps alternating right/left from the stance (0, +-0.1), advancing `stride` per footstep;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "plan_checker.hpp"
 #include "sensor_walk.hpp"
@@ -131,6 +132,66 @@ TEST(SensedHeight, SurveyOfCraftedFootprints) {
   s = survey(c);
   EXPECT_EQ(s.holes, 1);
   EXPECT_FALSE(determineFootstepHeight(s, 0.1, rule).feasible);
+}
+
+TEST(SensedHeight, FastPathsAgreeWithTheCellByCellSurvey) {
+  // A map with flat patches at several heights, an unknown block, a hole and a noisy (fused-map
+  // like) region: on random footprints, surveyFootprint's and footstepHeight's fast paths (the
+  // window test on-line, the exact flat distance off-line) give what the cell-by-cell loop over an
+  // independent cell list gives.
+  ElevationMap m(Bounds{Vec2(0, 0), Vec2(3, 2)}, 0.02, 0.0f);
+  fillBox(m, Vec2(1.0, 0.0), Vec2(2.0, 1.0), 0.08f);
+  fillBox(m, Vec2(2.0, 0.0), Vec2(3.0, 1.0), 0.16f);
+  fillBox(m, Vec2(0.4, 1.2), Vec2(0.7, 1.5), kNaN);
+  m.set(m.index(Vec2(1.5, 1.5)), ElevationMap::kHole);
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.004f);
+  for (int ix = m.index(Vec2(2.0, 1.2)).ix; ix < m.cellsX(); ++ix)
+    for (int iy = m.index(Vec2(2.0, 1.2)).iy; iy < m.cellsY(); ++iy) m.set({ix, iy}, noise(rng));
+  const auto map = std::make_shared<const ElevationMap>(m);
+  PlannerParameters p;
+  const FootGeometry foot{0.25, 0.13};
+  FeasibilityChecker online(map, p, foot, UnknownCells::Ignored);
+  FeasibilityChecker offline(map, p, foot, UnknownCells::Blocking);
+  std::uniform_real_distribution<double> ux(0.1, 2.9), uy(0.1, 1.9), uth(-kPi, kPi);
+  int flatOnes = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 xy(ux(rng), uy(rng));
+    const double yaw = uth(rng);
+    int known = 0, unknown = 0, holes = 0;
+    double lo = 1e9, hi = -1e9;
+    for (const CellIndex& c : ptest::cellsUnderRect(m, {xy, yaw, foot.length, foot.width})) {
+      const float z = m.at(c);
+      if (std::isnan(z)) {
+        ++unknown;
+      } else if (std::isinf(z)) {
+        ++holes;
+      } else {
+        ++known, lo = std::min(lo, double(z)), hi = std::max(hi, double(z));
+      }
+    }
+    const FootprintSurvey s = online.surveyFootprint(xy, yaw);
+    EXPECT_EQ(s.holes, holes);
+    EXPECT_EQ(s.unknown, unknown);
+    if (s.known != known) {  // the fast path: reports one known cell for a flat footprint
+      ASSERT_EQ(s.known, 1) << xy.transpose();
+      EXPECT_EQ(unknown + holes, 0);
+      EXPECT_LE(hi - lo, p.heightTolerance + 1e-7);
+      ++flatOnes;
+    } else if (known > 0) {
+      EXPECT_NEAR(s.minZ, lo, 1e-6);
+      EXPECT_NEAR(s.maxZ, hi, 1e-6);
+    }
+    const bool level = unknown + holes == 0 && known > 0 && hi - lo <= p.heightTolerance;
+    for (const FeasibilityChecker* ck : {&online, &offline}) {
+      const auto z = ck->footstepHeight(xy, yaw);
+      EXPECT_EQ(z.has_value(), level) << xy.transpose() << " yaw " << yaw;
+      if (z && level) {
+        EXPECT_NEAR(*z, lo, p.heightTolerance + 1e-7);
+      }
+    }
+  }
+  EXPECT_GT(flatOnes, 500);  // the fast path was exercised
 }
 
 TEST(SensedHeight, UnknownCellsInR3) {

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "alloc_counter.hpp"
 #include "wos/qp/dual_active_set.hpp"
+#include "wos_test_alloc.hpp"
 
 using namespace wos::qp;
 

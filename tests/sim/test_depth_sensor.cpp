@@ -11,13 +11,13 @@
 #include <random>
 #include <vector>
 
-#include "alloc_counter.hpp"
 #include "sim_test_util.hpp"
 #include "wos/perception/depth_camera.hpp"
 #include "wos/perception/heightfield_raycast.hpp"
 #include "wos/sim/depth_sensor.hpp"
 #include "wos/sim/scene.hpp"
 #include "wos/sim/simulation.hpp"
+#include "wos_test_alloc.hpp"
 
 namespace wos::sim {
 namespace {
@@ -547,7 +547,7 @@ TEST(DepthSensor, CaptureAndObstacleUpdatesAllocateNothing) {
   std::mt19937_64 rng(7);
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
-  const long before = wos::testing::allocationCount();
+  const std::size_t before = wos::test::allocationCount();
   for (int k = 0; k < 5; ++k) {
     sim.updateMovingObstacles(0.8 * k);
     s.capture(sim, out.data());
@@ -556,7 +556,7 @@ TEST(DepthSensor, CaptureAndObstacleUpdatesAllocateNothing) {
     s.captureReference(sim, img.depth.data());
     perception::applyDepthNoise(img, {}, rng);
   }
-  EXPECT_EQ(wos::testing::allocationCount() - before, 0);
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
   EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](float d) { return std::isfinite(d); }));
 }
 

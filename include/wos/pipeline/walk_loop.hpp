@@ -16,6 +16,7 @@
 #include "wos/control/whole_body_ik.hpp"
 #include "wos/core/footstep_plan.hpp"
 #include "wos/gait/gait_generator.hpp"
+#include "wos/pipeline/step_schedule.hpp"
 #include "wos/pipeline/swing_margin.hpp"
 #include "wos/sim/centroidal_momentum.hpp"
 #include "wos/sim/gravity_compensation.hpp"
@@ -162,17 +163,20 @@ class WalkLoop {
     ref_.neckPitch = pitch;
   }
   /// Steps of plan() whose lift-off has happened.
-  std::size_t stepsBegun() const { return nextStep_; }
+  std::size_t stepsBegun() const { return schedule_.nextStep; }
   /// t_s of the next step of plan() to begin; the end of the last step once all have begun [s].
-  double nextStepStart() const { return nextStepStart_; }
+  double nextStepStart() const { return schedule_.nextStepStart; }
   /// True during a step's single support.
-  bool swinging() const { return swinging_; }
+  bool swinging() const { return schedule_.swinging; }
+  /// The step sequence being executed (anchors at the measured touch-downs, the step in progress).
+  const StepSchedule& schedule() const { return schedule_; }
   /// The simulated world, writable (moving obstacles advance with simulated time).
   sim::Simulation& mutableSimulation() { return sim_; }
 
  private:
   void controlStep(const gait::GaitSample& g, double tau);
   void advanceStep(double t);
+  Footstep measuredLanding(const SwingTrajectory& step);
   void checkContacts();
   Footstep recordTouchdown(Foot foot);
   void dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot);
@@ -200,19 +204,13 @@ class WalkLoop {
   double controlDt_ = 0.0;
   double eta_ = 3.6;
   double stepFriction_ = 0.0, stepFootFriction_ = 0.0;
-  // Re-anchoring: where each foot (0 left, 1 right) stands, as measured at its touch-down (x, y,
-  // yaw; z from the plan, the patch height), and the step in progress with its swing trajectory
-  // re-based to start from the measured footstep.
-  std::array<Footstep, 2> anchor_{};
-  std::size_t nextStep_ = 0;    // index of the next step of plan_ to begin
-  double nextStepStart_ = 0.0;  // when it begins [s]
-  double timeShift_ = 0.0;      // t_s^j - firstStepTime - plan_.startTime(j) (replacePlan) [s]
-  bool swinging_ = false;       // a step's single support is in progress
-  SwingTrajectory swing_;       // the step in progress (from = anchor of the swing foot)
-  std::vector<SwingHeightProfile> profiles_;     // per step of plan_ (empty: the trajectory's z)
-  const SwingHeightProfile* profile_ = nullptr;  // that of the step in progress
-  Vec3 swingRef_ = Vec3::Zero();                 // the swing foot's executed reference [m]
-  double swingStart_ = 0.0;                      // its start [s]
+  // Re-anchoring: where each foot stands, as measured at its touch-down (x, y, yaw; z from the
+  // plan, the patch height), and the step in progress with its swing trajectory re-based to
+  // start from the measured footstep (its profile points into profiles_).
+  StepSchedule schedule_;
+  double timeShift_ = 0.0;  // t_s^j - firstStepTime - plan_.startTime(j) (replacePlan) [s]
+  std::vector<SwingHeightProfile> profiles_;  // per step of plan_ (empty: the trajectory's z)
+  Vec3 swingRef_ = Vec3::Zero();              // the swing foot's executed reference [m]
   sim::ContactReport lastContacts_;
   // Multi-body ZMP compensation: the CoM shift (and its rate) to add to the reference at the MPC
   // samples t = comShiftStart_ + k delta (empty: none).

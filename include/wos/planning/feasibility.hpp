@@ -8,6 +8,7 @@
 /// map and square max-filters of the heights) decides most queries in O(1) with provable bounds;
 /// only the undecided ones iterate over cells. docs/planner.md gives the proofs.
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -146,10 +147,14 @@ class FeasibilityChecker {
   Vec2 origin_ = Vec2::Zero();
   int nx_ = 0, ny_ = 0;
   UnknownCells unknown_ = UnknownCells::Blocking;
-  double supportTolerance_ = 0.0;    // R3 (i) slack over the sole's own footprint [m]
-  std::vector<float> z_;             // elevation, ix + nx * iy
-  std::vector<float> obstacle_;      // z_ with unknown cells set to -inf if ignored (R3)
-  std::vector<float> flatDistance_;  // distance to the nearest cell at another height [m]
+  double supportTolerance_ = 0.0;          // R3 (i) slack over the sole's own footprint [m]
+  std::vector<float> z_;                   // elevation, ix + nx * iy
+  std::vector<float> obstacle_;            // z_ with unknown cells set to -inf if ignored (R3)
+  std::vector<std::uint8_t> flatAround_;   // 1: footHalf_ square around the cell flat ground
+  bool flatAt(const CellIndex& c) const {  // flatAround_ (false outside the map)
+    return c.ix >= 0 && c.iy >= 0 && c.ix < nx_ && c.iy < ny_ &&
+           flatAround_[static_cast<std::size_t>(c.ix + nx_ * c.iy)] != 0;
+  }
   mutable std::once_flag clearanceOnce_;
   bool clearanceReady_ = false;           // clearance_ computed in the constructor
   mutable std::vector<float> clearance_;  // sigma [m], computed on first use

@@ -54,8 +54,13 @@ struct ReplanStatistics {
   double initializeSeconds = 0.0;    ///< InitializeTree + UpdateTree wall time [s]
   /// Wall time of the FeasibilityChecker precomputation on M_z^j, part of initializeSeconds [s].
   double precomputeSeconds = 0.0;
-  double updateSeconds = 0.0;    ///< UpdateTree alone, part of initializeSeconds [s]
-  double planningSeconds = 0.0;  ///< whole invocation wall time [s]
+  double updateSeconds = 0.0;       ///< UpdateTree alone, part of initializeSeconds [s]
+  double planningSeconds = 0.0;     ///< whole invocation wall time [s]
+  std::uint64_t rejectedR1 = 0;     ///< ExpandTree candidates rejected by R1 (Sec. 4.3 rule)
+  std::uint64_t rejectedR2 = 0;     ///< ExpandTree candidates rejected by R2
+  std::uint64_t rejectedSwing = 0;  ///< ExpandTree candidates rejected by R3 (swing trajectory)
+  std::uint64_t rejectedBody = 0;   ///< ExpandTree candidates rejected by R3 (body volume B)
+  std::uint64_t added = 0;          ///< vertices added by ExpandTree
   ReplanOutcome outcome = ReplanOutcome::NoPlan;  ///< what was returned
 };
 

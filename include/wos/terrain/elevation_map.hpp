@@ -21,6 +21,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wos/core/types.hpp"
 
@@ -115,6 +116,8 @@ class ElevationMap {
   Eigen::MatrixXf& elevationLayer() { return elevation_; }
   /// Adds (or resets) a layer filled with `fill` and returns it.
   Eigen::MatrixXf& addLayer(const std::string& name, float fill = 0.0f);
+  /// Names of the layers other than "elevation", in alphabetical order.
+  std::vector<std::string> layerNames() const;
   /// True if the layer exists.
   bool hasLayer(const std::string& name) const;
   /// A named layer (throws std::out_of_range if absent).

@@ -1,4 +1,4 @@
-#include "alloc_counter.hpp"
+#include "wos_test_alloc.hpp"
 
 #include <cstdlib>
 #include <new>

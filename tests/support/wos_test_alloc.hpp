@@ -1,6 +1,6 @@
 #pragma once
-/// @file alloc_counter.hpp
-/// Counts calls of the global operator new (replaced in alloc_counter.cpp) for tests that check
+/// @file wos_test_alloc.hpp
+/// Counts calls of the global operator new (replaced in wos_test_alloc.cpp) for tests that check
 /// that a code path allocates nothing.
 
 #include <atomic>

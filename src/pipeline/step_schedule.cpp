@@ -1,0 +1,79 @@
+#include "wos/pipeline/step_schedule.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace wos::pipeline {
+
+StepSchedule StepSchedule::atStance(const FootstepPlan& plan, double firstStepTime) {
+  if (plan.footsteps.size() < 2) throw std::invalid_argument("step schedule: plan has no stance");
+  StepSchedule s;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Footstep& f = plan.footsteps[i];
+    s.anchor[side(f.foot)] = f;
+  }
+  s.nextStepStart = firstStepTime + plan.startTime(1);
+  return s;
+}
+
+void StepSchedule::touchDown(const Footstep& landed) {
+  anchor[side(swing.from.foot)] = landed;
+  swinging = false;
+}
+
+bool StepSchedule::liftOff(double t, const FootstepPlan& plan,
+                           const std::vector<SwingHeightProfile>& profiles, double firstStepTime,
+                           double timeShift) {
+  if (swinging || nextStep >= plan.stepCount() || !(t >= nextStepStart - kEventTolerance)) {
+    return false;
+  }
+  // Lift-off of step j = nextStep: its trajectory starts from the foot's anchor.
+  swing = plan.steps[nextStep];
+  const Footstep& a = anchor[side(swing.from.foot)];
+  swing.from.position = a.position;
+  swing.from.theta = a.theta;
+  swingStart = nextStepStart;
+  profile = profileOf(profiles, nextStep);
+  ++nextStep;
+  nextStepStart = firstStepTime + timeShift + plan.startTime(nextStep + 1);
+  swinging = true;
+  return true;
+}
+
+const control::FootReference* StepSchedule::footReferences(double t,
+                                                           control::IkReference& ref) const {
+  const control::FootReference* swingReference = nullptr;
+  control::FootReference* feet[2] = {&ref.left, &ref.right};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Foot foot = i == 0 ? Foot::Left : Foot::Right;
+    control::FootReference& f = *feet[i];
+    if (swinging && swing.from.foot == foot) {
+      // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the
+      // foot stands and to land on the planned footstep f^(j+2).
+      const SwingSample sample = swing.at(t - swingStart);
+      f.inContact = false;
+      f.position = sample.position;
+      f.yaw = sample.theta;
+      f.velocity = sample.velocity;
+      f.yawRate = sample.thetaRate;
+      if (profile != nullptr) {
+        const double T = swing.singleSupportDuration;
+        const double tauSwing = std::clamp((t - swingStart) / T, 0.0, 1.0);
+        f.position.z() = profile->height(tauSwing);
+        f.velocity.z() = profile->rate(tauSwing) / T;
+      }
+      swingReference = &f;
+      continue;
+    }
+    // A foot on the ground holds its anchor.
+    const Footstep& a = anchor[i];
+    f.position = a.position;
+    f.yaw = a.theta;
+    f.velocity.setZero();
+    f.yawRate = 0.0;
+    f.inContact = true;
+  }
+  return swingReference;
+}
+
+}  // namespace wos::pipeline
