@@ -73,6 +73,22 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Roll-outs of the multi-body ZMP compensation")
       ->check(CLI::Range(1, 10))
       ->capture_default_str();
+  app.add_option("--eta", req->gait.eta,
+                 "eta of the 3D IS-MPC model [1/s]; g / eta^2 is the CoM height over the ZMP")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--com-height-weight", req->loop.ik.comHeightWeight,
+                 "Level-2 weight of the CoM height in the whole-body IK (0: level 1)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--swing-feedback", req->loop.swingFeedbackGain,
+                 "Gain of the swing-foot feedback (measured sole against its reference; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--swing-feedback-limit", req->loop.swingFeedbackLimit,
+                 "Bound on the swing-foot feedback's target shift [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--foot-damping", req->loop.footDamping,
                "Foot damping control of the ankles (experimental; docs/simulation.md)");
   app.add_option("--roll-damping", req->loop.footDampingSettings.rollDamping,

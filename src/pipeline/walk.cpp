@@ -313,7 +313,7 @@ WalkSummary runWalk(const WalkRequest& request) {
   summary.planned = true;
 
   // 2-3. Gait generation and closed-loop simulation (Sec. 3.3-3.5).
-  WalkLoop loop(scenario, robotXml, *plan, request.loop);
+  WalkLoop loop(scenario, robotXml, *plan, request.loop, request.gait);
   std::unique_ptr<sim::OffscreenRenderer> renderer;
   if (request.snapshots > 0 || request.video) {
     try {

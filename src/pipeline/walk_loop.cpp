@@ -201,7 +201,15 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
   // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the foot
   // actually stands and to land on the planned footstep f^(j+2); a foot on the ground holds the
   // pose it was measured at when it touched down.
-  if (const control::FootReference* s = schedule_.footReferences(t, ref_)) swingRef_ = s->position;
+  if (const control::FootReference* s = schedule_.footReferences(t, ref_)) {
+    swingRef_ = s->position;
+    // Swing-foot feedback: the servos' tracking error of the measured sole, which the
+    // controller's model does not see, shifts the model's swing-foot target.
+    if (options_.swingFeedbackGain > 0.0) {
+      control::FootReference& f = schedule_.swing.from.foot == Foot::Left ? ref_.left : ref_.right;
+      f.position += swingFeedback(schedule_.swing.from.foot, f.position);
+    }
+  }
   ref_.torsoYaw = g.box.yaw;
   ref_.torsoYawRate = 0.0;
   // The kinematic controller integrates its own configuration (q^r); the servos track its joints.
@@ -232,6 +240,14 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     sim_.stepServo(qServo_, qdServo_, feedforward);
     checkContacts();
   }
+}
+
+Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
+  const Vec3 error = reference - sitePosition(sim_, control::soleFrame(foot));
+  Vec3 shift = options_.swingFeedbackGain * error;
+  const double norm = shift.norm();
+  if (norm > options_.swingFeedbackLimit) shift *= options_.swingFeedbackLimit / norm;
+  return shift;
 }
 
 void WalkLoop::advanceStep(double t) {

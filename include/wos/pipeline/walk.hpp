@@ -37,6 +37,7 @@ struct WalkRequest {
   bool video = true;         ///< render an MP4 with ffmpeg
   double videoFps = 25.0;    ///< video frame rate [1/s]
   WalkLoopOptions loop;      ///< loop settings
+  gait::GaitParams gait;     ///< gait generator (3D IS-MPC) parameters
 };
 
 /// What a walk achieved (the content of summary.json).

@@ -42,7 +42,12 @@ struct WalkLoopOptions {
   /// profile (pipeline::clearanceProfile) where it is lower than the apex shape [m]; negative:
   /// never.
   double profileAboveApex = 0.04;
-  double profileAcceleration = 20.0;             ///< a_v of those profiles [m/s^2]
+  double profileAcceleration = 20.0;  ///< a_v of those profiles [m/s^2]
+  /// Swing-foot feedback: the controller's swing-foot target moves by this gain times the error
+  /// of the measured swing sole to its reference (the servos' tracking error, which the model's
+  /// own swing foot does not see) [-]; 0: feed-forward only.
+  double swingFeedbackGain = 1.0;
+  double swingFeedbackLimit = 0.05;              ///< bound on the norm of that target shift [m]
   control::IkSettings ik = defaultIkSettings();  ///< kinematic controller gains
   /// Foot damping control of the ankles' roll and pitch (control/foot_damping.hpp): the CoP of
   /// each loaded foot is kept inside its sole (see copReferenceFromZmp). Off by default: in the
@@ -176,6 +181,8 @@ class WalkLoop {
  private:
   void controlStep(const gait::GaitSample& g, double tau);
   void advanceStep(double t);
+  // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
+  Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
   Footstep measuredLanding(const SwingTrajectory& step);
   void checkContacts();
   Footstep recordTouchdown(Foot foot);
