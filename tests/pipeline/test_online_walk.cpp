@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -200,83 +201,70 @@ TEST(OnlineWalkSlow, ReplansAroundAnObstacleAppearingOnThePlan) {
   EXPECT_TRUE(r.reachedGoal) << r.endReason;
 }
 
-// The paper's dynamic Maze (Fig. 16) on-line, from a map holding only the stance area and what the
-// camera sees at the start: the robot reaches the goal although a crate slides in front of it at
-// 38 s (data/scenarios/maze_dynamic.yaml), which the planner must see and go round. Noise-free
-// depth and an iteration budget per invocation, so the run is the same on every machine.
-TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
+// A bundled scenario walked on-line as the CI walks it: from a map holding only the stance area
+// and what the camera sees at the start, an iteration budget of 6000 per invocation (the same
+// run on every machine), r_b 0.32 m; then the checks every such walk must pass: no fall, the
+// goal reached, the map grown from M_z^0.
+struct ScenarioWalk {
+  Scenario scenario;
+  std::unique_ptr<OnlineWalk> walk;
+  const OnlineReport& report() const { return walk->report(); }
+};
+
+ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
   const char* data = std::getenv("WOS_DATA_DIR");
-  ASSERT_NE(data, nullptr);
-  const Scenario s = loadScenario(std::string(data) + "/scenarios/maze_dynamic.yaml");
-  ASSERT_FALSE(s.movingObstacles.empty());
+  EXPECT_NE(data, nullptr);
+  ScenarioWalk w;
+  w.scenario = loadScenario(std::string(data ? data : ".") + "/scenarios/" + name + ".yaml");
   OnlineOptions o;
-  o.depthNoise = false;
+  o.depthNoise = depthNoise;
   o.iterationsPerStep = 6000;
   o.planner.rB = 0.32;
   o.maxSimTime = 300.0;
   o.stopPlanningCap = 30.0;
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
-  walk.run();
-  const OnlineReport& r = walk.report();
-  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  w.walk = std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotPath()), o);
+  w.walk->run();
+  const OnlineReport& r = w.report();
+  EXPECT_FALSE(w.walk->loop().outcome().fell) << w.walk->loop().outcome().fallReason;
   EXPECT_TRUE(r.reachedGoal) << r.endReason;
-  // The moving obstacles invalidated parts of the tree after they appeared.
-  double latest = 0.0;
-  for (const MovingObstacle& m : s.movingObstacles) latest = std::max(latest, m.appearAt);
-  std::size_t removedAfter = 0;
-  for (const PlannerInvocation& inv : r.invocations)
-    if (inv.simTime > latest) removedAfter += inv.stats.removedVertices;
-  EXPECT_GT(removedAfter, 0u);
-  // The map started small and grew.
-  ASSERT_FALSE(r.invocations.empty());
-  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+  EXPECT_FALSE(r.invocations.empty());
+  if (!r.invocations.empty()) {
+    EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+  }
+  return w;
 }
 
-// The paper's on-line Corridor (Fig. 15): the robot starts facing the closed end of a dead-end
-// corridor, with only its stance area and what the camera sees mapped; it must explore out of the
-// corridor, over the staircase and round the crates to the goal. Noise-free depth and an
-// iteration budget per invocation, so the run is the same on every machine.
+// The paper's dynamic Maze (Fig. 16), noise-free depth: the robot reaches the goal although a
+// crate slides in front of it at 38 s (data/scenarios/maze_dynamic.yaml), which the planner must
+// see and go round.
+TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
+  const ScenarioWalk w = walkScenarioOnline("maze_dynamic", false);
+  ASSERT_FALSE(w.scenario.movingObstacles.empty());
+  // The moving obstacles invalidated parts of the tree after they appeared.
+  double latest = 0.0;
+  for (const MovingObstacle& m : w.scenario.movingObstacles) latest = std::max(latest, m.appearAt);
+  std::size_t removedAfter = 0;
+  for (const PlannerInvocation& inv : w.report().invocations)
+    if (inv.simTime > latest) removedAfter += inv.stats.removedVertices;
+  EXPECT_GT(removedAfter, 0u);
+}
+
+// The paper's on-line Corridor (Fig. 15), noise-free depth: the robot starts facing the closed end
+// of a dead-end corridor; it must explore out of it, over the staircase and round the crates.
 TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
-  const char* data = std::getenv("WOS_DATA_DIR");
-  ASSERT_NE(data, nullptr);
-  const Scenario s = loadScenario(std::string(data) + "/scenarios/corridor.yaml");
-  OnlineOptions o;
-  o.depthNoise = false;
-  o.iterationsPerStep = 6000;
-  o.planner.rB = 0.32;
-  o.maxSimTime = 300.0;
-  o.stopPlanningCap = 30.0;
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
-  walk.run();
-  const OnlineReport& r = walk.report();
-  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
-  EXPECT_TRUE(r.reachedGoal) << r.endReason;
+  const ScenarioWalk w = walkScenarioOnline("corridor", false);
   // The goal was not in M_z^0: the first plans led to the frontier, the last ones into G.
-  ASSERT_FALSE(r.invocations.empty());
-  EXPECT_EQ(r.invocations.front().stats.outcome, planning::ReplanOutcome::Frontier);
-  EXPECT_EQ(r.invocations.back().stats.outcome, planning::ReplanOutcome::Goal);
-  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+  const auto& inv = w.report().invocations;
+  ASSERT_FALSE(inv.empty());
+  EXPECT_EQ(inv.front().stats.outcome, planning::ReplanOutcome::Frontier);
+  EXPECT_EQ(inv.back().stats.outcome, planning::ReplanOutcome::Goal);
 }
 
 // Maze with the structured-light depth noise: the Kalman height fusion must give a map on which the
 // sensor-based planner finds its way (most known cells within 2 cm of the truth).
 TEST(OnlineWalkSlow, MazeWithDepthNoiseIsWalkedToTheGoal) {
-  const char* data = std::getenv("WOS_DATA_DIR");
-  ASSERT_NE(data, nullptr);
-  const Scenario s = loadScenario(std::string(data) + "/scenarios/maze.yaml");
-  OnlineOptions o;
-  o.depthNoise = true;
-  o.iterationsPerStep = 6000;
-  o.planner.rB = 0.32;
-  o.maxSimTime = 300.0;
-  o.stopPlanningCap = 30.0;
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
-  walk.run();
-  const OnlineReport& r = walk.report();
-  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
-  EXPECT_TRUE(r.reachedGoal) << r.endReason;
-  EXPECT_LT(r.mapErrorAbove2cm, 0.1);
-  EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
+  const ScenarioWalk w = walkScenarioOnline("maze", true);
+  EXPECT_LT(w.report().mapErrorAbove2cm, 0.1);
 }
 
 }  // namespace
