@@ -104,14 +104,11 @@ int run(const PlanOptions& o, const CLI::App& app) {
   if (o.map.empty()) {
     problem = PlanningProblem::fromScenario(scn);
   } else {  // a recorded map (e.g. RUN_DIR/map.json of an on-line walk): unknown cells block
-    auto map = std::make_shared<ElevationMap>(loadElevationMap(o.map));
+    auto map = std::make_shared<const ElevationMap>(loadElevationMap(o.map));
     if (std::abs(map->resolution() - scn.resolution) > 1e-9)
       throw InputError(o.map, "resolution", "differs from the scenario's",
                        fmt::format("{} m vs {} m", map->resolution(), scn.resolution));
-    problem.start = initialStance(scn, *map);
-    problem.map = std::move(map);
-    problem.goal = scn.goal;
-    problem.foot = scn.foot;
+    problem = PlanningProblem::fromScenario(scn, std::move(map));
   }
   auto planner = makePlanner(o.planner, params, o.seed);
   PlannerStatus st = planner->setup(problem);

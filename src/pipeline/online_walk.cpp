@@ -434,8 +434,7 @@ void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocatio
 
 namespace {
 
-void drawMapPicture(const OnlineWalk& w, const std::string& path) {
-  const ElevationMap m = w.map();
+void drawMapPicture(const OnlineWalk& w, const ElevationMap& m, const std::string& path) {
   const Scenario& s = w.scenario();
   viz::MapPainter p(m.bounds());
   p.drawElevation(m);
@@ -560,8 +559,9 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   writeFootstepsJson((dir / "footsteps.json").string(), loop.plan().footsteps,
                      loop.outcome().landings);
   writeWalkPicture(scenario, loop.plan(), loop, (dir / "walk.png").string());
-  drawMapPicture(*walk, (dir / "map.png").string());
-  saveElevationMap(walk->map(), (dir / "map.json").string());
+  const ElevationMap finalMap = walk->map();  // one snapshot for the picture and the file
+  drawMapPicture(*walk, finalMap, (dir / "map.png").string());
+  saveElevationMap(finalMap, (dir / "map.json").string());
   writePlannerCsv((dir / "planner.csv").string(), walk->report().invocations);
   if (report != nullptr) *report = walk->report();
   return summary;

@@ -30,8 +30,12 @@ std::string toString(PlannerStatus s) {
 }
 
 PlanningProblem PlanningProblem::fromScenario(const Scenario& s) {
+  return fromScenario(s, std::make_shared<const ElevationMap>(buildElevationMap(s)));
+}
+
+PlanningProblem PlanningProblem::fromScenario(const Scenario& s,
+                                              std::shared_ptr<const ElevationMap> map) {
   PlanningProblem p;
-  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
   p.start = initialStance(s, *map);
   p.map = std::move(map);
   p.goal = s.goal;
@@ -111,6 +115,12 @@ void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
              sensed_ ? sensed_->heightTolerance : 0.0);
   message_.clear();
   tree_ = std::move(tree);
+  collectGoalVertices();
+  ready_ = true;
+}
+
+void FootstepPlanner::collectGoalVertices() {
+  // V_goal: every live vertex of known height whose support foot lies in G.
   goalVertices_.clear();
   for (std::size_t i = 0; i < tree_.idCount(); ++i) {
     const Vertex& x = tree_.vertex(static_cast<VertexId>(i));
@@ -118,7 +128,6 @@ void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
       goalVertices_.push_back(static_cast<VertexId>(i));
   }
   bestDirty_ = true;
-  ready_ = true;
 }
 
 bool FootstepPlanner::landingHeight(Footstep& f, const Footstep& swing, bool& known) const {
@@ -192,13 +201,7 @@ TreeUpdate FootstepPlanner::updateTree(int maxDepth) {
       tree_.setEdge(w, ck.edgeCost(tree_.swingOf(x.parent), x.support), x.apexHeight);
     });
   tree_.propagateCosts(tree_.root());
-  goalVertices_.clear();
-  for (std::size_t i = 0; i < tree_.idCount(); ++i) {
-    const Vertex& x = tree_.vertex(static_cast<VertexId>(i));
-    if (x.alive && x.heightKnown && problem_.goal.contains(x.support.xy()))
-      goalVertices_.push_back(static_cast<VertexId>(i));
-  }
-  bestDirty_ = true;
+  collectGoalVertices();
   stats_.removed += u.removed;
   return u;
 }

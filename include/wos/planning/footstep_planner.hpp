@@ -178,6 +178,7 @@ class FootstepPlanner : public PlannerBase {
   /// to v's support while cand (v^new's support) stands, then reparent v under vNew and
   /// regenerate its children's steps; false if v keeps its parent.
   bool rewire(VertexId v, VertexId vNew, const Footstep& cand, const Footstep& swgNew);
+  void collectGoalVertices();  // rebuilds V_goal from the whole tree (adopt, updateTree)
 
   PlannerParameters params_;
   std::mt19937_64 rng_;

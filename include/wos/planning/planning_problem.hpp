@@ -24,6 +24,9 @@ struct PlanningProblem {
 
   /// The problem of a scenario: its map, initial stance, goal and sole.
   static PlanningProblem fromScenario(const Scenario& s);
+  /// The problem of a scenario on another map of its world (e.g. one built on-line): the initial
+  /// stance's heights are read from `map`.
+  static PlanningProblem fromScenario(const Scenario& s, std::shared_ptr<const ElevationMap> map);
   /// The sampling region: samplingBounds or the map's bounds.
   Bounds sampling() const { return samplingBounds ? *samplingBounds : map->bounds(); }
 };
