@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bench_walk.hpp"
 #include "command.hpp"
 #include "wos/core/error.hpp"
 #include "wos/planning/benchmark.hpp"
@@ -190,7 +191,9 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
 }
 
 std::function<int()> setup(CLI::App& app) {
-  app.description("Benchmarks (the paper's tables). `wos bench plan --help` for the planner's.");
+  app.description(
+      "Benchmarks: `wos bench plan --help` (the paper's planning tables), `wos bench walk --help`\n"
+      "(the walk table: every stored plan walked in MuJoCo).");
   app.require_subcommand(1);
   CLI::App* plan = app.add_subcommand("plan", "Planning campaigns: Tables 1-4 of the paper");
   plan->description(
@@ -232,10 +235,12 @@ std::function<int()> setup(CLI::App& app) {
   plan->add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable)");
   plan->add_option("--from", o->from, "Only aggregate these JSON-lines files into tables")
       ->check(CLI::ExistingFile);
-  return [o, plan]() { return runBench(*o, *plan); };
+  const std::function<int()> walk = wos::cli::addBenchWalk(app);
+  return [o, plan, walk]() { return plan->parsed() ? runBench(*o, *plan) : walk(); };
 }
 
 const wos::cli::Register reg{
-    {"bench", "Benchmark campaigns (`wos bench plan`: Tables 1-4)", setup, 80}};
+    {"bench", "Benchmark campaigns (`wos bench plan`: Tables 1-4; `wos bench walk`: walk table)",
+     setup, 80}};
 
 }  // namespace

@@ -52,6 +52,11 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Planner's body-cylinder radius r_b for this robot [m] (<= 0: the paper's)")
       ->check(finite())
       ->capture_default_str();
+  app.add_option("--footprint-margin", req->footprintMargin,
+                 "Off-line planner's enlarged footprint (R1, R3) for the plan to be walked [m] "
+                 "(< 0: wos plan's default, 0; on-line: --set footprint_margin=...)")
+      ->check(finite())
+      ->capture_default_str();
   app.add_option("--robot", req->robotPath, "Robot MJCF (default: data/robots/hrp4like.xml)");
   app.add_option("--snapshots", req->snapshots, "Number of offscreen snapshots")
       ->check(CLI::Range(0, 100))

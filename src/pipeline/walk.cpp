@@ -36,6 +36,9 @@ void fillFromOutcome(const WalkOutcome& o, const FootstepPlan& plan, const GoalR
   s.simTime = o.simTime;
   s.maxFrictionRatio = o.maxFrictionRatio;
   s.maxFootFrictionRatio = o.maxFootFrictionRatio;
+  s.maxGaitFrictionRatio = o.maxGaitFrictionRatio;
+  s.maxRiserForce = o.maxRiserForce;
+  s.riserContactTime = o.riserContactTime;
   s.maxComTrackingError = o.maxComTrackingError;
   s.qpFailures = o.qpFailures;
   s.maxLandingError = 0.0;
@@ -241,6 +244,7 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["seed"] = r.seed;
   j["plan"] = r.planPath;
   j["body_radius_m"] = r.bodyRadius;
+  j["footprint_margin_m"] = r.footprintMargin;
   j["planned"] = s.planned;
   j["success"] = s.success;
   j["reached_goal"] = s.reachedGoal;
@@ -254,6 +258,9 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["planning_time_s"] = s.planningTime;
   j["max_friction_ratio"] = s.maxFrictionRatio;
   j["max_foot_friction_ratio"] = s.maxFootFrictionRatio;
+  j["max_gait_friction_ratio"] = s.maxGaitFrictionRatio;
+  j["max_riser_force_n"] = s.maxRiserForce;
+  j["riser_contact_time_s"] = s.riserContactTime;
   j["max_com_tracking_error_m"] = s.maxComTrackingError;
   j["max_landing_error_m"] = s.maxLandingError;
   j["qp_failures"] = s.qpFailures;
@@ -293,6 +300,7 @@ WalkSummary runWalk(const WalkRequest& request) {
     planning::PlannerParameters params;
     params.setCriterion(planning::parseCriterion(request.criterion));
     if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
+    if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
     planning::FootstepPlanner planner(params, request.seed);
     const planning::PlanningProblem problem = planning::PlanningProblem::fromScenario(scenario);
     if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||

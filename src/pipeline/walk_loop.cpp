@@ -132,6 +132,9 @@ bool WalkLoop::stepMpc() {
   outcome_.maxQpIterations = std::max(outcome_.maxQpIterations, g.qpIterations);
   stepFriction_ = 0.0;
   stepFootFriction_ = 0.0;
+  stepRiserForce_ = 0.0;
+  const double gaitFriction = g.comAcc.head<2>().norm() / std::max(g.comAcc.z() + kGravity, 1e-9);
+  outcome_.maxGaitFrictionRatio = std::max(outcome_.maxGaitFrictionRatio, gaitFriction);
   const Vec3 comRef = g.com;
   for (int s = 0; s < options_.controlStepsPerMpc && !outcome_.fell; ++s) {
     controlStep(g, s * controlDt_);
@@ -148,6 +151,8 @@ bool WalkLoop::stepMpc() {
   row.baseHeight = sim_.baseHeight();
   row.frictionRatio = stepFriction_;
   row.footFrictionRatio = stepFootFriction_;
+  row.gaitFrictionRatio = gaitFriction;
+  row.riserForce = stepRiserForce_;
   const sim::ContactReport c = sim_.contacts();
   row.leftForce = c.footForce[0].z();
   row.rightForce = c.footForce[1].z();
@@ -434,6 +439,9 @@ void WalkLoop::checkContacts() {
   outcome_.maxFootFrictionRatio = std::max(outcome_.maxFootFrictionRatio, c.footFrictionRatio);
   stepFriction_ = std::max(stepFriction_, c.frictionRatio);
   stepFootFriction_ = std::max(stepFootFriction_, c.footFrictionRatio);
+  stepRiserForce_ = std::max(stepRiserForce_, c.riserForce);
+  outcome_.maxRiserForce = std::max(outcome_.maxRiserForce, c.riserForce);
+  if (c.riserForce > 0.0) outcome_.riserContactTime += options_.physicsStep;
   const double soleLow = std::min(sitePosition(sim_, control::Frame::LeftSole).z(),
                                   sitePosition(sim_, control::Frame::RightSole).z());
   const char* reason = nullptr;

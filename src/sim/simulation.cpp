@@ -177,6 +177,10 @@ ContactReport Simulation::contacts() const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
   ContactReport r;
+  // Per foot, over its support contacts: the tangential forces (world) and the normal forces.
+  std::array<Vec3, 2> tangential{Vec3::Zero(), Vec3::Zero()};
+  std::array<double, 2> normal{0.0, 0.0};
+  Vec3 strike = Vec3::Zero();
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
@@ -194,24 +198,33 @@ ContactReport Simulation::contacts() const {
     mj_contactForce(m, d, i, f);  // contact frame: f[0] normal, f[1], f[2] tangential
     // The contact frame's rows are its axes in world coordinates (first row: the normal, pointing
     // from geom1 to geom2); the force acts on geom2, so flip it when the foot is geom1.
-    Vec3 world = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      world += f[k] * Vec3(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
-    }
-    if (robot1) world = -world;
+    const double sign = robot1 ? -1.0 : 1.0;
+    Vec3 axis[3];
+    for (int k = 0; k < 3; ++k)
+      axis[k] = Vec3(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
+    const Vec3 normalForce = sign * f[0] * axis[0];
+    const Vec3 tangentialForce = sign * (f[1] * axis[1] + f[2] * axis[2]);
+    const Vec3 world = normalForce + tangentialForce;
     const auto k = static_cast<std::size_t>(foot);
     const mjtNum* o = d->site_xpos + 3 * layout_.frameSite[k == 0 ? 0 : 1];
     r.footForce[k] += world;
     r.footMoment[k] += (Vec3(c.pos[0], c.pos[1], c.pos[2]) - Vec3(o[0], o[1], o[2])).cross(world);
     ++r.footContacts;
+    if (normalForce.z() >= options_.supportNormalMinZ * std::abs(f[0])) {
+      tangential[k] += tangentialForce;
+      normal[k] += f[0];
+    } else {
+      strike += world;
+    }
   }
-  const Vec3 total = r.footForce[0] + r.footForce[1];
-  if (total.z() >= options_.minSupportFraction * weight_) {
-    r.frictionRatio = total.head<2>().norm() / total.z();
+  r.riserForce = strike.norm();
+  const double totalNormal = normal[0] + normal[1];
+  if (totalNormal >= options_.minSupportFraction * weight_ && totalNormal > 0.0) {
+    r.frictionRatio = (tangential[0] + tangential[1]).norm() / totalNormal;
   }
-  for (const Vec3& f : r.footForce) {
-    if (f.z() >= options_.minFootLoadFraction * weight_) {
-      r.footFrictionRatio = std::max(r.footFrictionRatio, f.head<2>().norm() / f.z());
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (normal[k] >= options_.minFootLoadFraction * weight_ && normal[k] > 0.0) {
+      r.footFrictionRatio = std::max(r.footFrictionRatio, tangential[k].norm() / normal[k]);
     }
   }
   return r;

@@ -5,3 +5,6 @@ target_compile_definitions(test_cli_gait PRIVATE WOS_BINARY="$<TARGET_FILE:wos>"
 wos_add_test(test_cli_plan SOURCES test_cli_plan.cpp DEPS wos::viz wos_test_support)
 add_dependencies(test_cli_plan wos)
 target_compile_definitions(test_cli_plan PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
+wos_add_test(test_cli_bench SOURCES test_cli_bench.cpp DEPS wos_test_support nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_bench wos)
+target_compile_definitions(test_cli_bench PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")

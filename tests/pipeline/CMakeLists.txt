@@ -13,10 +13,11 @@ if(TARGET wos_pipeline)
                        ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
   # The on-line case (paper Sec. 4): the gait hand-over and planner.csv (fast), and whole on-line
   # walks with the camera, the mapper and the sensor-based planner (tens of seconds: "slow").
-  wos_add_test(test_online SOURCES test_online_replan.cpp DEPS wos::pipeline)
+  wos_add_test(test_online SOURCES test_online_replan.cpp DEPS wos::pipeline wos_test_support)
   add_executable(test_online_slow test_online_walk.cpp)
   target_link_libraries(test_online_slow PRIVATE wos::pipeline GTest::gtest GTest::gtest_main
-                                                 nlohmann_json::nlohmann_json wos_warnings)
+                                                 nlohmann_json::nlohmann_json wos_test_support
+                                                 wos_warnings)
   gtest_discover_tests(test_online_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300
                        ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()

@@ -13,6 +13,7 @@
 #include "wos/gait/gait_generator.hpp"
 #include "wos/perception/heightfield_raycast.hpp"
 #include "wos/pipeline/online_walk.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos::pipeline {
 namespace {
@@ -139,8 +140,7 @@ TEST(OnlineReplan, PlannerCsvHasOneRowPerInvocation) {
   rows[1].step = 1;
   rows[1].stats.iterations = 1234;
   rows[2].stats.outcome = planning::ReplanOutcome::KeptValidPart;
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "wos_test_planner.csv").string();
+  const std::string path = test::tempFile("wos_test_online_replan", "planner.csv").string();
   writePlannerCsv(path, rows);
   std::ifstream in(path);
   std::string line;

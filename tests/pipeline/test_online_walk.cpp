@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "wos/pipeline/online_walk.hpp"
+#include "wos/pipeline/walk.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos::pipeline {
 namespace {
@@ -89,7 +91,7 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path) {
 // pipeline function (run directory included).
 TEST(OnlineWalkSlow, WalksToAGoalBeyondTheInitialMap) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "wos_test_online_walk";
+  const fs::path dir = test::tempDir("wos_test_online_walk");
   fs::remove_all(dir);
   const fs::path scenarioPath = dir / "small.yaml";
   fs::create_directories(dir);
@@ -219,7 +221,7 @@ ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
   OnlineOptions o;
   o.depthNoise = depthNoise;
   o.iterationsPerStep = 6000;
-  o.planner.rB = 0.32;
+  o.planner.rB = WalkRequest{}.bodyRadius;  // what wos walk --online plans with
   o.maxSimTime = 300.0;
   o.stopPlanningCap = 30.0;
   w.walk = std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotPath()), o);

@@ -135,6 +135,7 @@ void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string
   const FootstepPlan plan = loadPlan("walks/" + planName);
   planning::PlannerParameters params;
   params.rB = WalkRequest{}.bodyRadius;
+  params.footprintMargin = WalkRequest{}.footprintMargin;  // the stored plans' enlarged footprint
   const std::vector<std::string> violations =
       planning::ptest::checkPlan(buildElevationMap(s), params, s.foot, plan);
   ASSERT_TRUE(violations.empty()) << violations.front();
@@ -148,11 +149,15 @@ void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string
   EXPECT_LT(w.maxLandingError, landingTolerance);
 }
 
+TEST(WalkScenario, RodFromAStoredPlanReachesTheGoal) {
+  // Rod, the shortest scenario: 17 steps, over the rod, up and down the three treads.
+  walksStoredPlanToTheGoal("rod", "rod_seed1.json");
+}
+
 TEST(WalkScenario, DitchFromAStoredPlanReachesTheGoal) {
-  // Ditch: 20 steps, down into the ditch (0.1 m) and out again. It replaces Rod, whose stored
-  // plans (seed 5 was this test's) all fall with the multi-body ZMP compensation
-  // (docs/benchmarks.md). Landing tolerance 7 cm: the landings are measured at the planned end of
-  // the swing, when a foot stepping down may still be settling (largest error 4.9 cm).
+  // Ditch: 22 steps, down into the ditch (0.1 m) and out again. Landing tolerance 7 cm: the
+  // landings are measured at the planned end of the swing, when a foot stepping down may still be
+  // settling.
   walksStoredPlanToTheGoal("ditch", "ditch_seed2.json", 0.07);
 }
 
@@ -161,7 +166,7 @@ TEST(WalkScenario, SpaciousFromAStoredPlanReachesTheGoal) {
 }
 
 TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {
-  // Corridor: 36 steps along the walls and over its treads (all five stored plans walk).
+  // Corridor: 36 steps along the walls and over its treads.
   walksStoredPlanToTheGoal("corridor", "corridor_seed2.json");
 }
 

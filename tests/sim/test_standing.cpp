@@ -10,7 +10,9 @@
 namespace wos::sim {
 namespace {
 
-TEST(Standing, ComHeightForEta) { EXPECT_NEAR(comHeightForEta(3.6), 0.757, 5e-4); }
+TEST(Standing, ComHeightForEta) {
+  EXPECT_NEAR(comHeightForEta(3.6), 0.757, 5e-4);
+}
 
 TEST(Standing, ConfigurationPutsFeetOnFootstepsAndComOverThem) {
   const Scenario s = testing::flatScenario(0.2);
@@ -50,8 +52,11 @@ TEST(Standing, RobotStandsStillForTwoSecondsUnderJointPd) {
     sim.stepServo(qCmd, qdCmd);
     last = sim.contacts();
     EXPECT_FALSE(last.nonFootContact);
+    // Flat soles on flat ground: every contact is a support contact, none a strike.
+    EXPECT_EQ(last.riserForce, 0.0);
     // The first 0.1 s are the contacts' settling (soles placed exactly at the surface).
-    if (sim.time() > 0.1) maxRatio = std::max({maxRatio, last.frictionRatio, last.footFrictionRatio});
+    if (sim.time() > 0.1)
+      maxRatio = std::max({maxRatio, last.frictionRatio, last.footFrictionRatio});
   }
   EXPECT_NEAR(sim.baseHeight(), base0, 0.01);
   Eigen::VectorXd q, v;

@@ -5,6 +5,7 @@
 
 #include "wos/core/error.hpp"
 #include "wos/terrain/scenario.hpp"
+#include "wos_test_temp.hpp"
 
 using namespace wos;
 
@@ -101,7 +102,7 @@ TEST(Scenario, RoundTripThroughYaml) {
 }
 
 TEST(Scenario, LoadsFromFileAndNamesMissingFile) {
-  const auto path = std::filesystem::temp_directory_path() / "wos_test_scenario.yaml";
+  const auto path = test::tempFile("wos_test_scenario", "scenario.yaml");
   std::ofstream(path) << kBase;
   EXPECT_EQ(loadScenario(path.string()).source, path.string());
   EXPECT_THROW(loadScenario("/nonexistent/s.yaml"), InputError);

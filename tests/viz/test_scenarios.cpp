@@ -12,6 +12,7 @@
 
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/map_painter.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos {
 namespace {
@@ -72,7 +73,7 @@ TEST_P(ScenarioFile, LoadsWithSoundStartAndGoal) {
 TEST_P(ScenarioFile, Renders) {
   const Scenario s = loadScenario(GetParam().string());
   const ElevationMap map = buildElevationMap(s);
-  const fs::path dir = fs::temp_directory_path() / "wos_test_viz";
+  const fs::path dir = test::tempDir("wos_test_viz");
   fs::create_directories(dir);
   for (bool clearance : {false, true}) {
     viz::ScenarioPictureOptions o;

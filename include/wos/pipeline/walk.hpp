@@ -31,6 +31,14 @@ struct WalkRequest {
   /// ~0.1 m over the support foot; walking with 0.25 m, the elbows brush the walls of Corridor
   /// and Maze. <= 0: the planner's default.
   double bodyRadius = 0.32;
+  /// The planner's enlarged footprint (footprint_margin of R1 and R3, paper Sec. 3.2.1: "one
+  /// typically uses an enlarged footprint" against positioning errors) for plans that are to be
+  /// walked [m]: with the exact footprint the planner puts toes and heels within a cell of a riser,
+  /// which the servo-tracked sole then strikes. < 0: the planner's default (0, as in wos plan).
+  /// Off-line only: the on-line planner keeps its own (OnlineOptions::planner), the exact
+  /// footprint, because its fused map already grows every vertical face by up to a cell and with
+  /// 0.01 m the on-line Corridor found no way off its staircase (docs/online.md).
+  double footprintMargin = 0.01;
   std::string runDirectory;  ///< where the outputs go
   std::string robotPath;     ///< robot MJCF ("" : data/robots/hrp4like.xml)
   int snapshots = 6;         ///< offscreen snapshots spread over the run (0: none)
@@ -55,6 +63,9 @@ struct WalkSummary {
   double planningTime = 0.0;          ///< [s]
   double maxFrictionRatio = 0.0;      ///< see WalkOutcome (total ground reaction)
   double maxFootFrictionRatio = 0.0;  ///< see WalkOutcome (loaded feet one by one)
+  double maxGaitFrictionRatio = 0.0;  ///< see WalkOutcome (the generated trajectory's, Sec. 3.5)
+  double maxRiserForce = 0.0;         ///< see WalkOutcome (foot strikes on risers) [N]
+  double riserContactTime = 0.0;      ///< see WalkOutcome [s]
   double maxComTrackingError = 0.0;   ///< see WalkOutcome [m]
   double maxLandingError = 0.0;       ///< largest distance touch-down vs planned footstep [m]
   int qpFailures = 0;                 ///< MPC steps without an optimal QP

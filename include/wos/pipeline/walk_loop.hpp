@@ -88,10 +88,14 @@ struct WalkLogRow {
   double baseHeight = 0.0;         ///< waist height [m]
   double frictionRatio = 0.0;      ///< peak over this MPC step of the total reaction's |F_xy|/F_z
   double footFrictionRatio = 0.0;  ///< peak over this MPC step of the loaded feet's |F_xy|/F_z
-  double leftForce = 0.0;          ///< vertical ground reaction on the left foot [N]
-  double rightForce = 0.0;         ///< vertical ground reaction on the right foot [N]
-  int singleSupport = 0;           ///< 1 in single support
-  int qpIterations = 0;            ///< active-set changes of the MPC's QP
+  /// The ratio of the ground reaction the generated trajectory implies, |a_xy| / (a_z + g), with a
+  /// IS-MPC's CoM acceleration (Eq. 10): A4 as the paper computes it (Sec. 3.5) [-].
+  double gaitFrictionRatio = 0.0;
+  double riserForce = 0.0;  ///< peak over this MPC step of sim::ContactReport::riserForce [N]
+  double leftForce = 0.0;   ///< vertical ground reaction on the left foot [N]
+  double rightForce = 0.0;  ///< vertical ground reaction on the right foot [N]
+  int singleSupport = 0;    ///< 1 in single support
+  int qpIterations = 0;     ///< active-set changes of the MPC's QP
   /// Tilt of each sole (left, right): angle between its normal and the vertical [rad].
   std::array<double, 2> soleTilt{0.0, 0.0};
   /// Measured CoP of each foot in its sole frame (x forward, y left) [m] (0 if unloaded).
@@ -115,6 +119,11 @@ struct WalkOutcome {
   double maxFrictionRatio = 0.0;
   /// Peak of the same ratio foot by foot, over the feet carrying >= 20 % of the weight.
   double maxFootFrictionRatio = 0.0;
+  /// Peak of WalkLogRow::gaitFrictionRatio: the paper's own check of A4 (Sec. 3.5), on the
+  /// generated CoM trajectory.
+  double maxGaitFrictionRatio = 0.0;
+  double maxRiserForce = 0.0;        ///< peak of sim::ContactReport::riserForce (foot strikes) [N]
+  double riserContactTime = 0.0;     ///< simulated time with a foot pushed by a riser or edge [s]
   double maxComTrackingError = 0.0;  ///< peak |p_c^r - p_c_hat| [m]
   int maxQpIterations = 0;           ///< largest QP active-set changes
   int qpFailures = 0;                ///< MPC steps whose QP was not solved to optimality
@@ -210,7 +219,7 @@ class WalkLoop {
   double bottom_ = 0.0;  // lowest z of the world's solids [m]
   double controlDt_ = 0.0;
   double eta_ = 3.6;
-  double stepFriction_ = 0.0, stepFootFriction_ = 0.0;
+  double stepFriction_ = 0.0, stepFootFriction_ = 0.0, stepRiserForce_ = 0.0;
   // Re-anchoring: where each foot stands, as measured at its touch-down (x, y, yaw; z from the
   // plan, the patch height), and the step in progress with its swing trajectory re-based to
   // start from the measured footstep (its profile points into profiles_).

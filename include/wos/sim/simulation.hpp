@@ -48,13 +48,18 @@ struct ContactReport {
   /// Moment of the ground reaction on left/right foot about its sole centre (site
   /// l_sole_center / r_sole_center), world frame [N m].
   std::array<Vec3, 2> footMoment{Vec3::Zero(), Vec3::Zero()};
-  /// Assumption A4's ratio as the paper checks it (Sec. 3.5): |F_xy| / F_z of the total ground
-  /// reaction F = F_left + F_right, if F_z carries at least SimulationOptions::
-  /// minSupportFraction of the robot's weight (else 0: an instant of impact recoil, no support).
+  /// Assumption A4's ratio, measured: |sum of the tangential forces| / sum of the normal forces
+  /// (each contact's own frame) over the support contacts of both feet (the contacts on faces
+  /// within SimulationOptions::supportNormalMinZ of horizontal), if that normal force carries at
+  /// least SimulationOptions::minSupportFraction of the robot's weight (else 0: an instant of
+  /// impact recoil, no support). A riser pushing a foot is a strike, not friction: riserForce.
   double frictionRatio = 0.0;
-  /// The same ratio foot by foot, the largest over the feet whose vertical force is at least
-  /// SimulationOptions::minFootLoadFraction of the weight (0 if none).
+  /// The same ratio foot by foot, the largest over the feet whose support normal force is at
+  /// least SimulationOptions::minFootLoadFraction of the weight (0 if none).
   double footFrictionRatio = 0.0;
+  /// Magnitude of the total force of the foot contacts that are not support contacts: a sole's
+  /// edge or toe striking or leaning on a riser or an edge [N].
+  double riserForce = 0.0;
   bool nonFootContact = false;  ///< any contact between the world and a non-foot robot geom
   int footContacts = 0;         ///< number of foot contact points
 };
@@ -65,6 +70,9 @@ struct SimulationOptions {
   SceneOptions scene;                ///< world generation
   double minSupportFraction = 0.5;   ///< see ContactReport::frictionRatio
   double minFootLoadFraction = 0.2;  ///< see ContactReport::footFrictionRatio
+  /// A foot contact is a support contact if the z of its normal is at least this (cos 25.8 deg);
+  /// see ContactReport::frictionRatio [-].
+  double supportNormalMinZ = 0.9;
 };
 
 /// A scenario's world with the robot, stepped by MuJoCo.

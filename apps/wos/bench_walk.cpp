@@ -1,0 +1,248 @@
+// `wos bench walk`: walks every stored plan of a directory (NAME_seedN.json, NAME a scenario) in
+// MuJoCo, one JSON line per walk and a Markdown table in the layout of docs/benchmarks.md.
+#include "bench_walk.hpp"
+
+#include "command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "wos/core/error.hpp"
+#include "wos/pipeline/walk.hpp"
+#include "wos/planning/plan_io.hpp"
+#include "wos/planning/planner_factory.hpp"
+#include "wos/sim/mujoco_handles.hpp"
+#include "wos/terrain/scenario.hpp"
+
+namespace wos::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StoredPlan {
+  std::string scenario;  // scenario name (the file name's prefix)
+  int seed = 0;          // the file name's seed
+  std::string path;      // plan.json
+};
+
+std::vector<StoredPlan> listPlans(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir, "--plans", "not a directory");
+  std::vector<StoredPlan> plans;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    // NAME_seedN.json: NAME non-empty, N one or more digits.
+    const std::string file = e.path().filename().string();
+    const std::string suffix = ".json";
+    const std::size_t at = file.rfind("_seed");
+    if (!e.is_regular_file() || at == std::string::npos || at == 0 ||
+        file.size() <= suffix.size() ||
+        file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string digits = file.substr(at + 5, file.size() - suffix.size() - at - 5);
+    if (digits.empty() || digits.size() > 9 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    plans.push_back({file.substr(0, at), std::stoi(digits), e.path().string()});
+  }
+  if (plans.empty()) throw InputError(dir, "--plans", "no NAME_seedN.json plan in the directory");
+  // The order of docs/benchmarks.md: the paper's scenarios in the paper's order, then the rest.
+  const std::vector<std::string> order{"rod", "ditch", "corridor", "maze", "spacious"};
+  const auto rank = [&](const std::string& s) {
+    return static_cast<std::size_t>(std::find(order.begin(), order.end(), s) - order.begin());
+  };
+  std::sort(plans.begin(), plans.end(), [&](const StoredPlan& a, const StoredPlan& b) {
+    if (rank(a.scenario) != rank(b.scenario)) return rank(a.scenario) < rank(b.scenario);
+    if (a.scenario != b.scenario) return a.scenario < b.scenario;
+    return a.seed < b.seed;
+  });
+  return plans;
+}
+
+// The q-quantile of the measured friction ratio over the MPC steps of a walk (each row's peak
+// over its 10 ms), the instants without support (ratio 0) included.
+double frictionQuantile(const std::vector<pipeline::WalkLogRow>& log, double q) {
+  if (log.empty()) return 0.0;
+  std::vector<double> r;
+  r.reserve(log.size());
+  for (const pipeline::WalkLogRow& row : log) r.push_back(row.frictionRatio);
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(r.size() - 1));
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(k), r.end());
+  return r[k];
+}
+
+nlohmann::json record(const StoredPlan& p, const pipeline::WalkSummary& s,
+                      const std::vector<pipeline::WalkLogRow>& log) {
+  nlohmann::json j;
+  j["scenario"] = p.scenario;
+  j["seed"] = p.seed;
+  j["plan"] = p.path;
+  j["success"] = s.success;
+  j["reached_goal"] = s.reachedGoal;
+  j["fell"] = s.fell;
+  j["fall_reason"] = s.fallReason;
+  j["steps_planned"] = s.stepsPlanned;
+  j["steps_taken"] = s.stepsTaken;
+  j["sim_time_s"] = s.simTime;
+  j["wall_time_s"] = s.wallTime;
+  j["real_time_factor"] = s.realTimeFactor;
+  j["max_friction_ratio"] = s.maxFrictionRatio;
+  j["max_foot_friction_ratio"] = s.maxFootFrictionRatio;
+  j["friction_ratio_p99"] = frictionQuantile(log, 0.99);
+  j["friction_ratio_median"] = frictionQuantile(log, 0.5);
+  j["max_gait_friction_ratio"] = s.maxGaitFrictionRatio;
+  j["max_riser_force_n"] = s.maxRiserForce;
+  j["riser_contact_time_s"] = s.riserContactTime;
+  j["max_com_tracking_error_m"] = s.maxComTrackingError;
+  j["max_landing_error_m"] = s.maxLandingError;
+  j["qp_failures"] = s.qpFailures;
+  return j;
+}
+
+std::string capitalised(std::string s) {
+  if (!s.empty()) s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+std::string markdownTable(const std::vector<nlohmann::json>& rows) {
+  std::string t =
+      "| scenario | seed | plan steps | reached goal | fell | steps walked | RTF | friction peak "
+      "(total / foot) | friction p99 / median | gait friction peak | riser strikes: peak [N] / "
+      "time [s] | max landing "
+      "error [m] | max CoM error [m] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  int reached = 0;
+  for (const nlohmann::json& r : rows) {
+    const bool ok = r["success"].get<bool>();
+    reached += ok ? 1 : 0;
+    const std::string fell =
+        r["fell"].get<bool>() ? "yes (" + r["fall_reason"].get<std::string>() + ")" : "no";
+    t += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {:.1f} | {:.2f} / {:.2f} | {:.2f} / {:.2f} | {:.3f} | "
+        "{:.0f} / {:.3f} | "
+        "{:.3f} | {:.3f} |\n",
+        capitalised(r["scenario"].get<std::string>()), r["seed"].get<int>(),
+        r["steps_planned"].get<int>(), ok ? "**yes**" : "no", fell, r["steps_taken"].get<int>(),
+        r["real_time_factor"].get<double>(), r["max_friction_ratio"].get<double>(),
+        r["max_foot_friction_ratio"].get<double>(), r["friction_ratio_p99"].get<double>(),
+        r["friction_ratio_median"].get<double>(), r["max_gait_friction_ratio"].get<double>(),
+        r["max_riser_force_n"].get<double>(), r["riser_contact_time_s"].get<double>(),
+        r["max_landing_error_m"].get<double>(), r["max_com_tracking_error_m"].get<double>());
+  }
+  t += fmt::format("\n{} of {} walks reach the goal with no fall.\n", reached, rows.size());
+  return t;
+}
+
+}  // namespace
+
+std::function<int()> addBenchWalk(CLI::App& bench) {
+  struct Options {
+    std::string plans, output = "walks.jsonl", table, robot;
+    int jobs = 1;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* walk = bench.add_subcommand("walk", "Walk campaigns: every stored plan of a directory");
+  walk->description(
+      "Walks every plan NAME_seedN.json of --plans (NAME: a scenario, found as wos plan finds it)\n"
+      "in MuJoCo with the default controller, writes one JSON line per walk to -o (summary.json's\n"
+      "fields) and the walk table of docs/benchmarks.md to --table. Nothing is written per run.\n"
+      "Example: wos bench walk --plans data/plans/walks --jobs 2 -o walks.jsonl --table walks.md");
+  walk->add_option("--plans", o->plans,
+                   "Directory of stored plans (default: data/plans/walks, or "
+                   "$WOS_DATA_DIR/plans/walks)");
+  walk->add_option("-o,--output", o->output, "JSON lines output")->capture_default_str();
+  walk->add_option("--table", o->table, "Markdown table output");
+  walk->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  walk->add_option("--jobs", o->jobs, "Parallel walks")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  return [o]() {
+    std::string dir = o->plans;
+    if (dir.empty()) {
+      const char* data = std::getenv("WOS_DATA_DIR");
+      dir = data != nullptr ? std::string(data) + "/plans/walks" : "data/plans/walks";
+    }
+    const std::vector<StoredPlan> plans = listPlans(dir);
+    // Everything is read before the first walk: a bad file stops the campaign at once.
+    std::vector<Scenario> scenarios;
+    std::vector<FootstepPlan> footsteps;
+    for (const StoredPlan& p : plans) {
+      scenarios.push_back(loadScenario(planning::resolveScenario(p.scenario)));
+      std::ifstream in(p.path);
+      nlohmann::json j;
+      try {
+        in >> j;
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(p.path, "", std::string("not JSON: ") + e.what());
+      }
+      footsteps.push_back(planning::planFromJson(j, p.path));
+    }
+    const std::string robotXml =
+        sim::readTextFile(o->robot.empty() ? sim::defaultRobotPath() : o->robot);
+    std::ofstream out(o->output);
+    if (!out) throw InputError(o->output, "--output", "cannot write the file");
+
+    std::vector<nlohmann::json> rows(plans.size());
+    std::atomic<std::size_t> next{0}, done{0}, ok{0};
+    std::mutex io;
+    std::string failure;
+    const auto worker = [&]() {
+      for (std::size_t k = next++; k < plans.size(); k = next++) {
+        try {
+          std::vector<pipeline::WalkLogRow> log;
+          const pipeline::WalkSummary s =
+              pipeline::walkPlan(scenarios[k], robotXml, footsteps[k], {}, &log);
+          rows[k] = record(plans[k], s, log);
+          ok += s.success ? 1 : 0;
+          std::lock_guard<std::mutex> lock(io);
+          out << rows[k].dump() << "\n";
+          out.flush();
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(io);
+          if (failure.empty()) failure = plans[k].path + ": " + e.what();
+        }
+        ++done;
+      }
+    };
+    const int n = std::max(1, std::min<int>(o->jobs, static_cast<int>(plans.size())));
+    std::vector<std::thread> pool;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) pool.emplace_back(worker);
+    while (done.load() < plans.size()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const std::size_t d = done.load();
+      const int width = 30;
+      const int fill = static_cast<int>(width * d / plans.size());
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << fmt::format("\r[{}{}] {}/{} walks, {} at the goal, {:.0f} s",
+                               std::string(fill, '='), std::string(width - fill, ' '), d,
+                               plans.size(), ok.load(), el)
+                << std::flush;
+    }
+    for (std::thread& t : pool) t.join();
+    std::cerr << "\n";
+    if (!failure.empty()) throw std::runtime_error("a walk failed to run: " + failure);
+    const std::string table = markdownTable(rows);
+    if (o->table.empty()) {
+      std::cout << table;
+    } else {
+      std::ofstream t(o->table);
+      if (!t) throw InputError(o->table, "--table", "cannot write the file");
+      t << table;
+    }
+    std::cerr << fmt::format("{} walks, {} at the goal with no fall -> {}{}\n", plans.size(),
+                             ok.load(), o->output, o->table.empty() ? "" : ", " + o->table);
+    return kOk;
+  };
+}
+
+}  // namespace wos::cli
