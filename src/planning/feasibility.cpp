@@ -111,6 +111,11 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   if (params_.weights.clearance != 0) {  // l_3 is used: no lazy computation on the hot path
     clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
     clearanceReady_ = true;
+    // landingTerm() is w3 / max(c, min_clearance) with c one of these floats, or 0 off the map.
+    float cMax = 0.0f;
+    for (float c : clearance_) cMax = std::max(cMax, c);
+    minLandingTerm_ =
+        params_.weights.clearance / std::max(static_cast<double>(cMax), params_.minClearance);
   }
   // Column range maxima (transposed: iy + ny * ix) over runs of 1, 2, 4, 8 cells; unknown cells
   // (NaN) count as +inf, as they collide.

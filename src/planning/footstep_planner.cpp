@@ -223,6 +223,21 @@ Vec2 FootstepPlanner::samplePoint() {
     const double a = 2 * kPi * uniform01();
     return problem_.goal.center + r * Vec2(std::cos(a), std::sin(a));
   }
+  // Path bias draws nothing before a plan exists: until then the samples are the paper's.
+  if (params_.pathBias > 0 && bestGoalVertex() != kNoVertex && uniform01() < params_.pathBias) {
+    const VertexId best = bestGoalVertex();
+    {
+      // A vertex of the branch to v*, uniformly: its depth, then that many parents up.
+      const int d = tree_.depth(best);
+      const auto up = std::min(d, static_cast<int>(uniform01() * (d + 1)));
+      VertexId u = best;
+      for (int i = 0; i < up; ++i) u = tree_.vertex(u).parent;
+      // Box-Muller: two independent N(0, sigma^2) offsets.
+      const double r = params_.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
+      const double a = 2 * kPi * uniform01();
+      return tree_.vertex(u).support.xy() + r * Vec2(std::cos(a), std::sin(a));
+    }
+  }
   const Bounds b = problem_.sampling();
   return {b.min.x() + (b.max.x() - b.min.x()) * uniform01(),
           b.min.y() + (b.max.y() - b.min.y()) * uniform01()};
@@ -305,7 +320,19 @@ VertexId FootstepPlanner::iterate() {
   const double cNear = tree_.vertex(near).cost + lNear;
   candidates_.clear();
   const double candTerm = ck.landingTerm(cand);  // l_3 of cand: the same for every neighbour
+  // l >= lLow for every neighbour, so c(v) + lLow >= c^near rejects v from the compact cost
+  // array alone (the same verdict as the full test; most neighbours fail it).
+  const double lLow = ck.edgeCostLowerBound(candTerm);
+  // Without the height term l = lLow for every parent, bit for bit, and off-line every vertex
+  // has a known height: the test needs the compact costs only.
+  const bool flatCost = params_.weights.height == 0 && tree_.unknownHeightCount() == 0;
   for (VertexId v : neighbours_) {
+    const double cv = tree_.costOf(v);
+    if (cv + lLow >= cNear) continue;
+    if (flatCost) {
+      if (v != near) candidates_.push_back({cv + lLow, lLow, v});
+      continue;
+    }
     const Vertex& x = tree_.vertex(v);
     if (v == near || !x.heightKnown) continue;
     const double l = ck.edgeCost(tree_.swingOf(v), cand, candTerm);
@@ -321,8 +348,11 @@ VertexId FootstepPlanner::iterate() {
     std::pop_heap(candidates_.begin(), candidates_.end(), later);
     const Candidate c = candidates_.back();
     candidates_.pop_back();
-    const auto h = stepApex(tree_.swingOf(c.v), tree_.vertex(c.v).support, cand);
-    if (!h) continue;
+    // stepApex with R2 first: most candidates fail it, and it needs no read of c.v's parent.
+    const Footstep& sup = tree_.vertex(c.v).support;
+    if (!ck.kinematicallyAdmissible(cand, sup)) continue;   // R2
+    const auto h = ck.swingApex(tree_.swingOf(c.v), cand);  // R3 (i)
+    if (!h || !ck.bodyCollisionFree(sup, cand)) continue;   // R3 (ii)
     vMin = c.v;
     lMin = c.edge;
     hMin = *h;
@@ -343,15 +373,22 @@ VertexId FootstepPlanner::iterate() {
   // tested again in full: the same sequence of tests as a loop over the id-sorted N.
   const Footstep swgNew = tree_.swingOf(vNew);
   const double cNew = tree_.vertex(vNew).cost;
+  const double cNewLow = cNew + ck.minEdgeCost();  // c^new + l <= c(v) needs c^new + min l < c(v)
   const auto passesCost = [&](VertexId v) {
+    if (!(cNewLow < tree_.costOf(v))) return false;
     const Vertex& x = tree_.vertex(v);
     // A vertex of unspecified height keeps its parent: its conjectured z is its parent's.
     if (!x.alive || v == tree_.root() || !x.heightKnown) return false;
     return cNew + ck.edgeCost(swgNew, x.support) < x.cost;
   };
   rewireCandidates_.clear();
+  // Every vertex of N is alive before the first rewire; with the steps criterion alone l is
+  // min l for every v and (off-line) every height is known: the compact costs decide.
+  const bool stepsOnly = params_.weights.height == 0 && params_.weights.clearance == 0 &&
+                         tree_.unknownHeightCount() == 0;
   for (VertexId v : neighbours_)
-    if (passesCost(v)) rewireCandidates_.push_back(v);
+    if (stepsOnly ? v != tree_.root() && cNewLow < tree_.costOf(v) : passesCost(v))
+      rewireCandidates_.push_back(v);
   if (rewireCandidates_.empty()) return vNew;
   std::sort(rewireCandidates_.begin(), rewireCandidates_.end());
   bool rewired = false;

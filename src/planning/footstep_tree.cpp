@@ -162,11 +162,13 @@ FootstepTree& FootstepTree::operator=(FootstepTree&&) noexcept = default;
 
 VertexId FootstepTree::reset(const Stance& root) {
   vertices_.clear();
+  costs_.clear();
   idx_ = std::make_unique<Indices>(kMu_, kGamma_);
   rootSwing_ = root.swing;
   Vertex v;
   v.support = root.support;
   vertices_.push_back(v);
+  costs_.push_back(v.cost);
   alive_ = 1;
   unknown_ = 0;
   indexVertex(0);
@@ -213,6 +215,7 @@ VertexId FootstepTree::addVertex(VertexId parent, const Footstep& support, doubl
   v.heightKnown = heightKnown;
   v.nextSibling = vertex(parent).firstChild;
   vertices_.push_back(v);
+  costs_.push_back(v.cost);
   vertices_[static_cast<std::size_t>(parent)].firstChild = id;
   ++alive_;
   if (!heightKnown) ++unknown_;
@@ -242,6 +245,7 @@ void FootstepTree::reparent(VertexId v, VertexId newParent, double edgeCost, dou
   x.edgeCost = edgeCost;
   x.apexHeight = apexHeight;
   x.cost = vertex(newParent).cost + edgeCost;
+  costs_[static_cast<std::size_t>(v)] = x.cost;
   if (x.heightKnown) {  // the swing foot moved: the midpoint and sagittal yaw changed
     double yaw = 0;
     const auto key = selectionKey(swingOf(v), x.support, yaw);
@@ -255,6 +259,7 @@ void FootstepTree::setEdge(VertexId v, double edgeCost, double apexHeight) {
   x.edgeCost = edgeCost;
   x.apexHeight = apexHeight;
   x.cost = (x.parent == kNoVertex ? 0.0 : vertex(x.parent).cost) + edgeCost;
+  costs_[static_cast<std::size_t>(v)] = x.cost;
 }
 
 void FootstepTree::propagateCosts(VertexId v) {
@@ -263,6 +268,7 @@ void FootstepTree::propagateCosts(VertexId v) {
     for (VertexId ch = vertex(u).firstChild; ch != kNoVertex; ch = vertex(ch).nextSibling) {
       Vertex& x = vertices_[static_cast<std::size_t>(ch)];
       x.cost = c + x.edgeCost;
+      costs_[static_cast<std::size_t>(ch)] = x.cost;
     }
   });
 }
@@ -457,6 +463,7 @@ std::string FootstepTree::validate(double costTol, int probes) const {
         return at(i) + "cost " + std::to_string(x.cost) + " != parent cost + edge cost " +
                std::to_string(expect);
       if (!(x.edgeCost >= 0)) return at(i) + "negative edge cost";
+      if (costs_[i] != x.cost) return at(i) + "compact cost copy differs from the vertex's cost";
       if (x.support.foot == vertex(x.parent).support.foot)
         return at(i) + "identity does not alternate with the parent";
       if (!x.heightKnown && x.firstChild != kNoVertex)
@@ -526,7 +533,7 @@ std::string FootstepTree::validate(double costTol, int probes) const {
 
 TreeMemory FootstepTree::memory() const {
   TreeMemory m;
-  m.vertexBytes = vertices_.capacity() * sizeof(Vertex);
+  m.vertexBytes = vertices_.capacity() * sizeof(Vertex) + costs_.capacity() * sizeof(double);
   m.indexBytes =
       idx_->selection.bytes() + idx_->neighbours[0].bytes() + idx_->neighbours[1].bytes();
   m.aliveVertices = alive_;

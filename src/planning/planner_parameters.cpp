@@ -24,6 +24,8 @@ const std::vector<Key>& keys() {
       {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }},
       {"primitive_greedy", [](PlannerParameters& p) -> double& { return p.primitiveGreedy; }},
       {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; }},
+      {"path_bias", [](PlannerParameters& p) -> double& { return p.pathBias; }},
+      {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }},
       {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
       {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
       {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
@@ -114,6 +116,8 @@ void PlannerParameters::validate(const std::string& source) const {
   need(primitiveAttempts >= 1 && primitiveAttempts <= 1000 &&
            primitiveAttempts == std::floor(primitiveAttempts),
        "primitive_attempts", "must be an integer in [1, 1000]", primitiveAttempts);
+  need(pathBias >= 0 && pathBias <= 1, "path_bias", "must lie in [0, 1]", pathBias);
+  positive(pathBiasSigma, "path_bias_sigma");
   nonNegative(hMin, "h_min");
   need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
   positive(dh, "dh");

@@ -449,6 +449,50 @@ TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
   }
 }
 
+TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
+  // path_bias draws p_rand about the best branch once a plan exists: the tree stays sound after
+  // every iteration, the plan passes the independent checker, and before the first plan the run
+  // is the paper's (same seed: same tree as with path_bias = 0).
+  for (Criterion crit : {Criterion::Steps, Criterion::Clearance}) {
+    const Scenario s = ptest::stairsScenario();
+    const PlanningProblem prob = problemOf(s);
+    PlannerParameters paper;
+    paper.setCriterion(crit);
+    PlannerParameters p = paper;
+    p.pathBias = 0.6;
+    p.pathBiasSigma = 0.2;
+    FootstepPlanner reference(paper, 7), planner(p, 7);
+    ASSERT_EQ(reference.setup(prob), PlannerStatus::Timeout);
+    ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+    ASSERT_EQ(reference.solve(solutionFound() || iterationBudget(200000)),
+              PlannerStatus::ExactSolution);
+    ASSERT_EQ(planner.solve(solutionFound() || iterationBudget(200000)),
+              PlannerStatus::ExactSolution);
+    EXPECT_EQ(planner.statistics().iterations, reference.statistics().iterations);
+    EXPECT_EQ(planner.statistics().treeSize, reference.statistics().treeSize);
+    EXPECT_EQ(planner.statistics().bestCost, reference.statistics().bestCost);
+    std::uint64_t n = 0;
+    std::string problem;
+    planner.setIterationCallback([&](const FootstepPlanner& pl) {
+      if (!problem.empty()) return;
+      ++n;
+      problem = pl.validate(n % 250 == 0);
+      if (!problem.empty()) problem = "iteration " + std::to_string(n) + ": " + problem;
+    });
+    const double before = planner.statistics().bestCost;
+    planner.solve(iterationBudget(3000));
+    ASSERT_EQ(problem, "");
+    ASSERT_EQ(planner.validate(true), "");
+    EXPECT_LE(planner.statistics().bestCost, before);
+    const auto plan = planner.bestPlan();
+    ASSERT_TRUE(plan);
+    const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
+    EXPECT_TRUE(bad.empty()) << bad.front();
+    EXPECT_TRUE(s.goal.contains(plan->footsteps.back().xy()));
+    EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
+  }
+}
+
 TEST(FootstepPlanner, SameSeedSamePlan) {
   const PlanningProblem prob = problemOf(ptest::stairsScenario());
   const auto run = [&](std::uint64_t seed) {

@@ -104,6 +104,16 @@ class FeasibilityChecker {
   /// edgeCost(swingFrom, landing) given landingTerm(landing) (the same value, bit for bit).
   double edgeCost(const Footstep& swingFrom, const Footstep& landing, double landingTerm) const;
 
+  /// A lower bound of edgeCost(swingFrom, landing, landingTerm) over every swingFrom: the cost
+  /// without its height term (exact in floating point: the dropped term is non-negative).
+  double edgeCostLowerBound(double landingTerm) const {
+    return params_.weights.clearance != 0 ? params_.weights.steps + landingTerm
+                                          : params_.weights.steps;
+  }
+  /// A lower bound of edgeCost() over every step of this map: w1 + w3 / max(max sigma,
+  /// min_clearance) (w1 if w3 = 0).
+  double minEdgeCost() const { return edgeCostLowerBound(minLandingTerm_); }
+
   /// The (enlarged) footprint rectangle used by R1 and R3 at (xy, yaw), grown by `extra` per side.
   OrientedRect footprint(const Vec2& xy, double yaw, double extra = 0.0) const;
   /// The map checked against.
@@ -167,6 +177,7 @@ class FeasibilityChecker {
   double footLength_ = 0, footWidth_ = 0;  // enlarged sole [m]
   double footCircumradius_ = 0;            // of the enlarged sole [m]
   double precomputeSeconds_ = 0;
+  double minLandingTerm_ = 0;  // w3 / max(max sigma, min_clearance): the least l_3 term [m]
 };
 
 }  // namespace wos::planning

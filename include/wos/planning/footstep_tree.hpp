@@ -100,6 +100,9 @@ class FootstepTree {
 
   /// A vertex.
   const Vertex& vertex(VertexId v) const { return vertices_[static_cast<std::size_t>(v)]; }
+  /// c(v), the same value as vertex(v).cost, from a compact array (8 B per vertex): scans over
+  /// many neighbours read it without touching the whole Vertex.
+  double costOf(VertexId v) const { return costs_[static_cast<std::size_t>(v)]; }
   /// f_swg of v: its parent's support foot (the root's own swing foot at the root).
   const Footstep& swingOf(VertexId v) const {
     const Vertex& x = vertex(v);
@@ -165,6 +168,7 @@ class FootstepTree {
   double kMu_, kGamma_;
   Footstep rootSwing_;
   std::vector<Vertex> vertices_;
+  std::vector<double> costs_;  // costs_[v] == vertices_[v].cost, kept in step by every writer
   std::size_t alive_ = 0;
   std::size_t unknown_ = 0;  // alive vertices with heightKnown == false
   std::unique_ptr<Indices> idx_;

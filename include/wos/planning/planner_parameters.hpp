@@ -51,6 +51,12 @@ struct PlannerParameters {
   /// Primitives tried per iteration until one passes R1-R3: in order of mu to p_rand (greedy) or
   /// in random order without repetition (the paper: 1).
   double primitiveAttempts = 1.0;
+  /// Probability that p_rand is drawn about the current best plan instead of uniformly once a
+  /// plan exists (path-biased sampling as in RRT*-Smart; not in the paper: 0): a vertex of the
+  /// branch to v* is picked uniformly and p_rand = its support's (x, y) plus isotropic Gaussian
+  /// noise of standard deviation path_bias_sigma.
+  double pathBias = 0.0;
+  double pathBiasSigma = 0.3;  ///< standard deviation of path_bias's noise per axis [m]
 
   // Swing trajectory engine (Procedure 2).
   double hMin = 0.02;  ///< h_min: first apex height tried [m]
