@@ -416,6 +416,23 @@ bool FootstepPlanner::rewire(VertexId v, VertexId vNew, const Footstep& cand,
   if (!h) return false;
   // Ancestors of v^new cost no more than v^new (Sec. 3.2.3); this guards rounding only.
   if (tree_.isAncestorOrSelf(v, vNew)) return false;
+  if (params_.rewireKeepsSubtrees != 0) {
+    // Every child's step from the relocated swing foot (cand) must stay feasible, else no rewire.
+    childApex_.clear();
+    for (VertexId c = x.firstChild; c != kNoVertex; c = tree_.vertex(c).nextSibling) {
+      const auto hc = ck.swingApex(cand, tree_.vertex(c).support);
+      if (!hc) return false;
+      childApex_.push_back(*hc);
+    }
+    tree_.reparent(v, vNew, l, *h);
+    ++stats_.rewires;
+    bestDirty_ = true;
+    std::size_t k = 0;  // reparent keeps the child list and its order
+    for (VertexId c = tree_.vertex(v).firstChild; c != kNoVertex; c = tree_.vertex(c).nextSibling)
+      tree_.setEdge(c, ck.edgeCost(cand, tree_.vertex(c).support), childApex_[k++]);
+    tree_.propagateCosts(v);
+    return true;
+  }
   tree_.reparent(v, vNew, l, *h);  // relocates v's swing foot to f_sup^new
   ++stats_.rewires;
   bestDirty_ = true;

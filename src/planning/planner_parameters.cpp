@@ -26,6 +26,8 @@ const std::vector<Key>& keys() {
       {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; }},
       {"path_bias", [](PlannerParameters& p) -> double& { return p.pathBias; }},
       {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }},
+      {"rewire_keeps_subtrees",
+       [](PlannerParameters& p) -> double& { return p.rewireKeepsSubtrees; }},
       {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
       {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
       {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
@@ -118,6 +120,8 @@ void PlannerParameters::validate(const std::string& source) const {
        "primitive_attempts", "must be an integer in [1, 1000]", primitiveAttempts);
   need(pathBias >= 0 && pathBias <= 1, "path_bias", "must lie in [0, 1]", pathBias);
   positive(pathBiasSigma, "path_bias_sigma");
+  need(rewireKeepsSubtrees == 0 || rewireKeepsSubtrees == 1, "rewire_keeps_subtrees",
+       "must be 0 or 1", rewireKeepsSubtrees);
   nonNegative(hMin, "h_min");
   need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
   positive(dh, "dh");

@@ -461,6 +461,7 @@ TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
     PlannerParameters p = paper;
     p.pathBias = 0.6;
     p.pathBiasSigma = 0.2;
+    p.rewireKeepsSubtrees = 1;
     FootstepPlanner reference(paper, 7), planner(p, 7);
     ASSERT_EQ(reference.setup(prob), PlannerStatus::Timeout);
     ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
@@ -483,7 +484,8 @@ TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
     planner.solve(iterationBudget(3000));
     ASSERT_EQ(problem, "");
     ASSERT_EQ(planner.validate(true), "");
-    EXPECT_LE(planner.statistics().bestCost, before);
+    EXPECT_LE(planner.statistics().bestCost, before);  // no rewire removes a vertex
+    EXPECT_EQ(planner.statistics().removed, 0u);
     const auto plan = planner.bestPlan();
     ASSERT_TRUE(plan);
     const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);

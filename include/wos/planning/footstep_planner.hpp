@@ -198,6 +198,7 @@ class FootstepPlanner : public PlannerBase {
   std::vector<Candidate> candidates_;
   std::vector<std::size_t> order_;  // primitives in the order they are tried
   std::vector<double> scores_;      // mu of each primitive's stance to p_rand
+  std::vector<double> childApex_;   // rewire_keeps_subtrees: the children's regenerated apexes
 };
 
 }  // namespace wos::planning

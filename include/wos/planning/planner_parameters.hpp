@@ -57,6 +57,10 @@ struct PlannerParameters {
   /// noise of standard deviation path_bias_sigma.
   double pathBias = 0.0;
   double pathBiasSigma = 0.3;  ///< standard deviation of path_bias's noise per axis [m]
+  /// 0 (the paper, footnote 8): a rewire whose relocated swing foot breaks a child's step removes
+  /// that child's subtree; 1: such a rewire is not made (the tree keeps every vertex; with
+  /// path_bias the rewires cluster on the best branch, whose goal vertices would otherwise go).
+  double rewireKeepsSubtrees = 0.0;
 
   // Swing trajectory engine (Procedure 2).
   double hMin = 0.02;  ///< h_min: first apex height tried [m]
