@@ -79,31 +79,23 @@ double frictionQuantile(const std::vector<pipeline::WalkLogRow>& log, double q) 
   return r[k];
 }
 
-nlohmann::json record(const StoredPlan& p, const pipeline::WalkSummary& s,
+// summary.json's fields (one list: pipeline::summaryJson), the scenario's name in "scenario" (its
+// file in "scenario_file"), and the friction percentiles of the log.
+nlohmann::json record(const StoredPlan& p, const std::string& scenarioFile,
+                      const pipeline::WalkSummary& s,
                       const std::vector<pipeline::WalkLogRow>& log) {
-  nlohmann::json j;
+  pipeline::WalkRequest request;
+  request.scenarioPath = scenarioFile;
+  request.planPath = p.path;
+  request.seed = static_cast<std::uint64_t>(p.seed);
+  nlohmann::json j = nlohmann::json::parse(pipeline::summaryJson(s, request));
+  // The planner fields of a request describe a walk that plans; these walks take stored plans.
+  for (const char* key : {"criterion", "budget_s", "body_radius_m", "footprint_margin_m"})
+    j.erase(key);
   j["scenario"] = p.scenario;
-  j["seed"] = p.seed;
-  j["plan"] = p.path;
-  j["success"] = s.success;
-  j["reached_goal"] = s.reachedGoal;
-  j["fell"] = s.fell;
-  j["fall_reason"] = s.fallReason;
-  j["steps_planned"] = s.stepsPlanned;
-  j["steps_taken"] = s.stepsTaken;
-  j["sim_time_s"] = s.simTime;
-  j["wall_time_s"] = s.wallTime;
-  j["real_time_factor"] = s.realTimeFactor;
-  j["max_friction_ratio"] = s.maxFrictionRatio;
-  j["max_foot_friction_ratio"] = s.maxFootFrictionRatio;
+  j["scenario_file"] = scenarioFile;
   j["friction_ratio_p99"] = frictionQuantile(log, 0.99);
   j["friction_ratio_median"] = frictionQuantile(log, 0.5);
-  j["max_gait_friction_ratio"] = s.maxGaitFrictionRatio;
-  j["max_riser_force_n"] = s.maxRiserForce;
-  j["riser_contact_time_s"] = s.riserContactTime;
-  j["max_com_tracking_error_m"] = s.maxComTrackingError;
-  j["max_landing_error_m"] = s.maxLandingError;
-  j["qp_failures"] = s.qpFailures;
   return j;
 }
 
@@ -173,9 +165,11 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     const std::vector<StoredPlan> plans = listPlans(dir);
     // Everything is read before the first walk: a bad file stops the campaign at once.
     std::vector<Scenario> scenarios;
+    std::vector<std::string> scenarioFiles;
     std::vector<FootstepPlan> footsteps;
     for (const StoredPlan& p : plans) {
-      scenarios.push_back(loadScenario(planning::resolveScenario(p.scenario)));
+      scenarioFiles.push_back(planning::resolveScenario(p.scenario));
+      scenarios.push_back(loadScenario(scenarioFiles.back()));
       std::ifstream in(p.path);
       nlohmann::json j;
       try {
@@ -200,7 +194,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
           std::vector<pipeline::WalkLogRow> log;
           const pipeline::WalkSummary s =
               pipeline::walkPlan(scenarios[k], robotXml, footsteps[k], {}, &log);
-          rows[k] = record(plans[k], s, log);
+          rows[k] = record(plans[k], scenarioFiles[k], s, log);
           ok += s.success ? 1 : 0;
           std::lock_guard<std::mutex> lock(io);
           out << rows[k].dump() << "\n";
