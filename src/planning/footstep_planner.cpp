@@ -145,11 +145,12 @@ bool FootstepPlanner::landingHeight(Footstep& f, const Footstep& swing, bool& kn
   return h.feasible;
 }
 
-std::optional<double> FootstepPlanner::stepApex(const Footstep& from, const Footstep& support,
-                                                const Footstep& to) const {
+std::optional<double> FootstepPlanner::stepApex(VertexId parent, const Footstep& to) const {
   const FeasibilityChecker& ck = *checker_;
+  const Footstep& support = tree_.vertex(parent).support;
   if (!ck.kinematicallyAdmissible(to, support)) return std::nullopt;  // R2
-  const auto h = ck.swingApex(from, to);                              // R3 (i)
+  // f_swg of parent is read only now: most steps fail R2, and it is another vertex's record.
+  const auto h = ck.swingApex(tree_.swingOf(parent), to);             // R3 (i)
   if (!h || !ck.bodyCollisionFree(support, to)) return std::nullopt;  // R3 (ii)
   return h;
 }
@@ -172,7 +173,7 @@ TreeUpdate FootstepPlanner::updateTree(int maxDepth) {
     Footstep f = tree_.vertex(v).support;
     bool known = true;
     std::optional<double> h;
-    if (landingHeight(f, supParent, known)) h = stepApex(swgParent, supParent, f);
+    if (landingHeight(f, supParent, known)) h = stepApex(p, f);
     if (!h) {  // R1, R2 or R3 violated: RemoveSubtree
       u.removed += tree_.removeSubtree(v);
       continue;
@@ -224,19 +225,17 @@ Vec2 FootstepPlanner::samplePoint() {
     return problem_.goal.center + r * Vec2(std::cos(a), std::sin(a));
   }
   // Path bias draws nothing before a plan exists: until then the samples are the paper's.
-  if (params_.pathBias > 0 && bestGoalVertex() != kNoVertex && uniform01() < params_.pathBias) {
-    const VertexId best = bestGoalVertex();
-    {
-      // A vertex of the branch to v*, uniformly: its depth, then that many parents up.
-      const int d = tree_.depth(best);
-      const auto up = std::min(d, static_cast<int>(uniform01() * (d + 1)));
-      VertexId u = best;
-      for (int i = 0; i < up; ++i) u = tree_.vertex(u).parent;
-      // Box-Muller: two independent N(0, sigma^2) offsets.
-      const double r = params_.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
-      const double a = 2 * kPi * uniform01();
-      return tree_.vertex(u).support.xy() + r * Vec2(std::cos(a), std::sin(a));
-    }
+  const VertexId best = params_.pathBias > 0 ? bestGoalVertex() : kNoVertex;
+  if (best != kNoVertex && uniform01() < params_.pathBias) {
+    // A vertex of the branch to v*, uniformly: its depth, then that many parents up.
+    const int d = tree_.depth(best);
+    const auto up = std::min(d, static_cast<int>(uniform01() * (d + 1)));
+    VertexId u = best;
+    for (int i = 0; i < up; ++i) u = tree_.vertex(u).parent;
+    // Box-Muller: two independent N(0, sigma^2) offsets.
+    const double r = params_.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
+    const double a = 2 * kPi * uniform01();
+    return tree_.vertex(u).support.xy() + r * Vec2(std::cos(a), std::sin(a));
   }
   const Bounds b = problem_.sampling();
   return {b.min.x() + (b.max.x() - b.min.x()) * uniform01(),
@@ -348,11 +347,8 @@ VertexId FootstepPlanner::iterate() {
     std::pop_heap(candidates_.begin(), candidates_.end(), later);
     const Candidate c = candidates_.back();
     candidates_.pop_back();
-    // stepApex with R2 first: most candidates fail it, and it needs no read of c.v's parent.
-    const Footstep& sup = tree_.vertex(c.v).support;
-    if (!ck.kinematicallyAdmissible(cand, sup)) continue;   // R2
-    const auto h = ck.swingApex(tree_.swingOf(c.v), cand);  // R3 (i)
-    if (!h || !ck.bodyCollisionFree(sup, cand)) continue;   // R3 (ii)
+    const auto h = stepApex(c.v, cand);
+    if (!h) continue;
     vMin = c.v;
     lMin = c.edge;
     hMin = *h;
@@ -412,7 +408,7 @@ bool FootstepPlanner::rewire(VertexId v, VertexId vNew, const Footstep& cand,
   const FeasibilityChecker& ck = *checker_;
   const Vertex& x = tree_.vertex(v);
   const double l = ck.edgeCost(swgNew, x.support);
-  const auto h = stepApex(swgNew, cand, x.support);
+  const auto h = stepApex(vNew, x.support);  // cand is v^new's support, swgNew its f_swg
   if (!h) return false;
   // Ancestors of v^new cost no more than v^new (Sec. 3.2.3); this guards rounding only.
   if (tree_.isAncestorOrSelf(v, vNew)) return false;

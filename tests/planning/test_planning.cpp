@@ -409,6 +409,40 @@ TEST(FootstepTree, RandomMutationsKeepInvariants) {
 
 // ---------------------------------------------------------------- RRT* planner
 
+namespace {
+
+// Runs `iterations` more iterations of `planner`, validating the tree after every one (the k-d
+// trees every 250th); "" or the first violation, with its iteration.
+std::string solveValidatingEachIteration(FootstepPlanner& planner, std::uint64_t iterations) {
+  std::uint64_t n = 0;
+  std::string problem;
+  planner.setIterationCallback([&](const FootstepPlanner& pl) {
+    if (!problem.empty()) return;
+    ++n;
+    problem = pl.validate(n % 250 == 0);
+    if (!problem.empty()) problem = "iteration " + std::to_string(n) + ": " + problem;
+  });
+  planner.solve(iterationBudget(iterations));
+  planner.setIterationCallback({});
+  return problem;
+}
+
+// The planner's best plan passes the independent R1-R3 checker, ends in G, and costs what the
+// planner reports.
+void expectCheckedPlan(const FootstepPlanner& planner, const Scenario& s,
+                       const PlanningProblem& prob, const PlannerParameters& p) {
+  const auto plan = planner.bestPlan();
+  ASSERT_TRUE(plan);
+  const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
+  EXPECT_TRUE(bad.empty()) << bad.front();
+  EXPECT_TRUE(s.goal.contains(plan->footsteps.back().xy()));
+  EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
+  EXPECT_EQ(plan->footsteps[0].position, prob.start.swing.position);
+  EXPECT_EQ(plan->footsteps[1].position, prob.start.support.position);
+}
+
+}  // namespace
+
 TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
   for (Criterion crit : {Criterion::Steps, Criterion::Height, Criterion::Clearance}) {
     const Scenario s = ptest::stairsScenario();
@@ -417,16 +451,7 @@ TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
     p.setCriterion(crit);
     FootstepPlanner planner(p, 5);
     ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
-    std::uint64_t n = 0;
-    std::string problem;
-    planner.setIterationCallback([&](const FootstepPlanner& pl) {
-      if (!problem.empty()) return;
-      ++n;
-      problem = pl.validate(n % 250 == 0);
-      if (!problem.empty()) problem = "iteration " + std::to_string(n) + ": " + problem;
-    });
-    planner.solve(iterationBudget(3000));
-    ASSERT_EQ(problem, "");
+    ASSERT_EQ(solveValidatingEachIteration(planner, 3000), "");
     ASSERT_EQ(planner.validate(true), "");
     const auto st = planner.statistics();
     if (crit != Criterion::Height) {  // on flat ground every l_2 is 0: nothing to improve
@@ -434,18 +459,10 @@ TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
       EXPECT_GT(st.betterParents, 0u);
     }
     // Run on until a plan exists, then check every footstep independently.
-    planner.setIterationCallback({});
     const auto status = planner.solve(solutionFound() || iterationBudget(200000));
     ASSERT_EQ(status, PlannerStatus::ExactSolution) << toString(crit);
     planner.solve(iterationBudget(5000));
-    const auto plan = planner.bestPlan();
-    ASSERT_TRUE(plan);
-    const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
-    EXPECT_TRUE(bad.empty()) << bad.front();
-    EXPECT_TRUE(s.goal.contains(plan->footsteps.back().xy()));
-    EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
-    EXPECT_EQ(plan->footsteps[0].position, prob.start.swing.position);
-    EXPECT_EQ(plan->footsteps[1].position, prob.start.support.position);
+    expectCheckedPlan(planner, s, prob, p);
   }
 }
 
@@ -472,26 +489,12 @@ TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
     EXPECT_EQ(planner.statistics().iterations, reference.statistics().iterations);
     EXPECT_EQ(planner.statistics().treeSize, reference.statistics().treeSize);
     EXPECT_EQ(planner.statistics().bestCost, reference.statistics().bestCost);
-    std::uint64_t n = 0;
-    std::string problem;
-    planner.setIterationCallback([&](const FootstepPlanner& pl) {
-      if (!problem.empty()) return;
-      ++n;
-      problem = pl.validate(n % 250 == 0);
-      if (!problem.empty()) problem = "iteration " + std::to_string(n) + ": " + problem;
-    });
     const double before = planner.statistics().bestCost;
-    planner.solve(iterationBudget(3000));
-    ASSERT_EQ(problem, "");
+    ASSERT_EQ(solveValidatingEachIteration(planner, 3000), "");
     ASSERT_EQ(planner.validate(true), "");
     EXPECT_LE(planner.statistics().bestCost, before);  // no rewire removes a vertex
     EXPECT_EQ(planner.statistics().removed, 0u);
-    const auto plan = planner.bestPlan();
-    ASSERT_TRUE(plan);
-    const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
-    EXPECT_TRUE(bad.empty()) << bad.front();
-    EXPECT_TRUE(s.goal.contains(plan->footsteps.back().xy()));
-    EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
+    expectCheckedPlan(planner, s, prob, p);
   }
 }
 

@@ -171,9 +171,9 @@ class FootstepPlanner : public PlannerBase {
   /// DetermineFootstepHeight with the conjecture z of `swing`, the stance's f_swg) and whether it
   /// is known; false if R1 fails.
   bool landingHeight(Footstep& f, const Footstep& swing, bool& known) const;
-  /// R2 and R3 of the step moving `from` to `to` while `support` stands: the apex, or nullopt.
-  std::optional<double> stepApex(const Footstep& from, const Footstep& support,
-                                 const Footstep& to) const;
+  /// R2 and R3 of a child of `parent` landing at `to` (the step from parent's f_swg while its
+  /// support stands): the apex, or nullopt.
+  std::optional<double> stepApex(VertexId parent, const Footstep& to) const;
   /// ReWire of one neighbour v whose cost test passed: R2, R3 from swgNew (v^new's swing foot)
   /// to v's support while cand (v^new's support) stands, then reparent v under vNew and
   /// regenerate its children's steps; false if v keeps its parent.
