@@ -99,8 +99,13 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
   std::vector<std::string> sets = o.sets;
   if (app.count("--weight")) sets.push_back(fmt::format("astar_weight={}", o.weight));
   std::vector<PlannerParameters> params;
-  for (const std::string& c : o.criteria)
+  std::vector<std::string> labels;  // the parameters that differ from the paper's
+  for (const std::string& c : o.criteria) {
     params.push_back(makeParameters(parseCriterion(c), o.params, sets));
+    PlannerParameters q = params.back();
+    q.astarWeight = PlannerParameters{}.astarWeight;  // w has its own field
+    labels.push_back(nonDefaultParameters(q));
+  }
   std::map<std::pair<std::size_t, std::size_t>, std::shared_ptr<const FeasibilityChecker>> checkers;
   for (std::size_t s = 0; s < problems.size(); ++s)
     for (std::size_t c = 0; c < params.size(); ++c)
@@ -149,6 +154,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
         r.treeSize = st.treeSize;
         r.planningSeconds = st.planningSeconds;
         r.bytesPerVertex = st.memory.bytesPerVertex();
+        r.parameters = labels[jb.criterion];
         nlohmann::json line = r.toJson();
         line["process_peak_rss_mb"] = peakRssMb();
         std::lock_guard<std::mutex> lock(io);
@@ -231,7 +237,9 @@ std::function<int()> setup(CLI::App& app) {
       ->check(cli::finite() & CLI::Range(1.0, 1e6));
   plan->add_option("--seed", o->seed, "First seed")->capture_default_str();
   plan->add_option("--iterations", o->iterations, "Also stop each run after N iterations");
-  plan->add_option("--params", o->params, "Planner parameters YAML")->check(CLI::ExistingFile);
+  plan->add_option("--params", o->params,
+                   "Planner parameters: a YAML file or a set of data/planner ('paper', "
+                   "'recommended')");
   plan->add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable)");
   plan->add_option("--from", o->from, "Only aggregate these JSON-lines files into tables")
       ->check(CLI::ExistingFile);

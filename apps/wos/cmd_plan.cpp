@@ -149,9 +149,11 @@ std::function<int()> setup(CLI::App& app) {
   app.description(
       "Plan footsteps from the scenario's start stance to its goal region.\n"
       "The RRT*-like planner of the paper (Sec. 3.2) by default, or the weighted A* baseline.\n"
-      "Exit codes: 0 plan found, 1 bad input, 2 no plan within the budget (success: false).\n"
+      "Exit codes: 0 plan found, 1 bad input, 2 no plan within the budget, or a goal the\n"
+      "reachability analysis proves unreachable (at once); plan.json has success: false.\n"
       "Example: wos plan data/scenarios/rod.yaml --criterion steps --budget 5 --seed 3 -o "
-      "plan.json");
+      "plan.json\n"
+      "Our measured extensions of the paper's algorithm: --params recommended");
   app.add_option("scenario", o->scenario, "Scenario file, or a name in data/scenarios (rod, ...)")
       ->required();
   app.add_option("--criterion", o->criterion, "Optimality criterion (Sec. 3.2.2)")
@@ -173,8 +175,10 @@ std::function<int()> setup(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--weight", o->weight, "Weight w of the A* heuristic (Table 4: 5)")
       ->check(cli::finite() & CLI::Range(1.0, 1e6));
-  app.add_option("--params", o->params, "Planner parameters YAML (docs/planner.md)")
-      ->check(CLI::ExistingFile);
+  app.add_option("--params", o->params,
+                 "Planner parameters: a YAML file, or the name of a set in data/planner: "
+                 "'paper' (the defaults) or 'recommended' (our measured extensions; "
+                 "docs/planner.md)");
   app.add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable), e.g. r_b=0.3");
   app.add_option("--map", o->map,
                  "Plan on this saved elevation map instead of the scenario's (a map.json written "

@@ -21,7 +21,8 @@ nlohmann::json BenchmarkRecord::toJson() const {
           {"iterations", iterations},
           {"tree_size", treeSize},
           {"planning_time_s", planningSeconds},
-          {"bytes_per_vertex", bytesPerVertex}};
+          {"bytes_per_vertex", bytesPerVertex},
+          {"parameters", parameters}};
 }
 
 BenchmarkRecord BenchmarkRecord::fromJson(const nlohmann::json& j) {
@@ -38,17 +39,19 @@ BenchmarkRecord BenchmarkRecord::fromJson(const nlohmann::json& j) {
   r.treeSize = j.at("tree_size").get<std::uint64_t>();
   r.planningSeconds = j.at("planning_time_s").get<double>();
   r.bytesPerVertex = j.value("bytes_per_vertex", 0.0);
+  r.parameters = j.value("parameters", std::string());
   return r;
 }
 
 std::string markdownTables(const std::vector<BenchmarkRecord>& records) {
-  using TableKey = std::tuple<std::string, std::string, double>;  // planner, criterion, weight
-  using RowKey = std::pair<std::string, double>;                  // scenario, budget
+  // planner, criterion, weight, parameters
+  using TableKey = std::tuple<std::string, std::string, double, std::string>;
+  using RowKey = std::pair<std::string, double>;  // scenario, budget
   std::vector<TableKey> tables;
   std::map<TableKey, std::vector<RowKey>> rows;
   std::map<std::pair<TableKey, RowKey>, std::vector<const BenchmarkRecord*>> cells;
   for (const BenchmarkRecord& r : records) {
-    const TableKey t{r.planner, r.criterion, r.planner == "astar" ? r.weight : 0.0};
+    const TableKey t{r.planner, r.criterion, r.planner == "astar" ? r.weight : 0.0, r.parameters};
     const RowKey k{r.scenario, r.budgetSeconds};
     if (std::find(tables.begin(), tables.end(), t) == tables.end()) tables.push_back(t);
     auto& rs = rows[t];
@@ -57,10 +60,11 @@ std::string markdownTables(const std::vector<BenchmarkRecord>& records) {
   }
   std::string out;
   for (const TableKey& t : tables) {
-    const auto& [planner, criterion, weight] = t;
+    const auto& [planner, criterion, weight, parameters] = t;
     out += planner == "astar"
-               ? fmt::format("\n**Weighted A\\*, w = {}, criterion: {}**\n\n", weight, criterion)
-               : fmt::format("\n**RRT\\* planner, criterion: {}**\n\n", criterion);
+               ? fmt::format("\n**Weighted A\\*, w = {}, criterion: {}**", weight, criterion)
+               : fmt::format("\n**RRT\\* planner, criterion: {}**", criterion);
+    out += parameters.empty() ? "\n\n" : fmt::format(" (parameters: {})\n\n", parameters);
     out +=
         "| Scenario | Time budget [s] | Avg cost | Min cost | Max cost | Iters | Tree size | "
         "Successes | Iters/s | B/vertex |\n"

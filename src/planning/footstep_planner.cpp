@@ -104,6 +104,12 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
   tree_ = FootstepTree(params_.kMu, params_.kGamma);
   tree_.reset(problem.start);  // Algorithm 1, lines 1-2
   if (problem.goal.contains(problem.start.support.xy())) goalVertices_.push_back(tree_.root());
+  region_ = sensed_ ? ReachableRegion() : ReachableRegion(*checker_, problem.start);
+  stats_.precomputeSeconds += region_.seconds();
+  sampleCells_.clear();
+  if (params_.sampleReachable != 0 && region_.valid())
+    sampleCells_ = region_.cellsIn(problem.sampling());
+  goalUnreachable_ = goalVertices_.empty() && !region_.mayReach(problem.goal);
   ready_ = true;
   return goalVertices_.empty() ? PlannerStatus::Timeout : PlannerStatus::ExactSolution;
 }
@@ -115,6 +121,9 @@ void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
              sensed_ ? sensed_->heightTolerance : 0.0);
   message_.clear();
   tree_ = std::move(tree);
+  region_ = ReachableRegion();
+  sampleCells_.clear();
+  goalUnreachable_ = false;
   collectGoalVertices();
   ready_ = true;
 }
@@ -236,6 +245,13 @@ Vec2 FootstepPlanner::samplePoint() {
     const double r = params_.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
     const double a = 2 * kPi * uniform01();
     return tree_.vertex(u).support.xy() + r * Vec2(std::cos(a), std::sin(a));
+  }
+  if (!sampleCells_.empty()) {  // sample_reachable: uniform over the reachable cells
+    const auto n = sampleCells_.size();
+    const auto i = std::min(n - 1, static_cast<std::size_t>(uniform01() * static_cast<double>(n)));
+    const Vec2 lo = region_.cellCorner(sampleCells_[i]);
+    const double r = region_.resolution();
+    return {lo.x() + r * uniform01(), lo.y() + r * uniform01()};
   }
   const Bounds b = problem_.sampling();
   return {b.min.x() + (b.max.x() - b.min.x()) * uniform01(),
@@ -456,6 +472,15 @@ PlannerStatus FootstepPlanner::solve(const PlannerTerminationCondition& ptc,
   if (!ready_) {
     if (message_.empty()) message_ = "solve() before a successful setup()";
     return PlannerStatus::NotSetUp;
+  }
+  if (goalUnreachable_) {
+    message_ =
+        "the goal region is unreachable: no cell of G can hold a foot reachable from the start "
+        "(reachability analysis: " +
+        std::to_string(region_.reachedComponentCount()) + " of " +
+        std::to_string(region_.componentCount()) +
+        " patches of standable cells reachable; docs/planner.md)";
+    return PlannerStatus::Exhausted;
   }
   const auto t0 = std::chrono::steady_clock::now();
   PlannerProgress progress;

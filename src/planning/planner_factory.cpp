@@ -11,7 +11,7 @@ namespace wos::planning {
 PlannerParameters makeParameters(Criterion criterion, const std::string& paramsFile,
                                  const std::vector<std::string>& overrides) {
   PlannerParameters p;
-  if (!paramsFile.empty()) p = loadPlannerParameters(paramsFile);
+  if (!paramsFile.empty()) p = loadPlannerParameters(resolvePlannerParameters(paramsFile));
   p.setCriterion(criterion);
   for (const std::string& kv : overrides) {
     const auto eq = kv.find('=');
@@ -29,17 +29,32 @@ std::unique_ptr<PlannerBase> makePlanner(const std::string& name, const PlannerP
   throw InputError("", "planner", "must be rrt or astar", name);
 }
 
-std::string resolveScenario(const std::string& nameOrPath) {
+namespace {
+
+// `nameOrPath` itself if it is a file, else $WOS_DATA_DIR/SUBDIR/NAME.yaml or
+// data/SUBDIR/NAME.yaml.
+std::string resolveData(const std::string& nameOrPath, const std::string& subdir,
+                        const std::string& field, const std::string& what) {
   namespace fs = std::filesystem;
   if (fs::is_regular_file(nameOrPath)) return nameOrPath;
   std::vector<std::string> tried;
   if (const char* d = std::getenv("WOS_DATA_DIR"))
-    tried.push_back(std::string(d) + "/scenarios/" + nameOrPath + ".yaml");
-  tried.push_back("data/scenarios/" + nameOrPath + ".yaml");
+    tried.push_back(std::string(d) + "/" + subdir + "/" + nameOrPath + ".yaml");
+  tried.push_back("data/" + subdir + "/" + nameOrPath + ".yaml");
   for (const std::string& t : tried)
     if (fs::is_regular_file(t)) return t;
-  throw InputError(nameOrPath, "scenario",
-                   "no such file or scenario name (looked in " + tried.back() + ")");
+  throw InputError(nameOrPath, field,
+                   "no such file or " + what + " name (looked in " + tried.back() + ")");
+}
+
+}  // namespace
+
+std::string resolveScenario(const std::string& nameOrPath) {
+  return resolveData(nameOrPath, "scenarios", "scenario", "scenario");
+}
+
+std::string resolvePlannerParameters(const std::string& nameOrPath) {
+  return resolveData(nameOrPath, "planner", "--params", "parameter set");
 }
 
 }  // namespace wos::planning

@@ -1,5 +1,7 @@
 #include "wos/planning/planner_parameters.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -28,6 +30,7 @@ const std::vector<Key>& keys() {
       {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }},
       {"rewire_keeps_subtrees",
        [](PlannerParameters& p) -> double& { return p.rewireKeepsSubtrees; }},
+      {"sample_reachable", [](PlannerParameters& p) -> double& { return p.sampleReachable; }},
       {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
       {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
       {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
@@ -122,6 +125,8 @@ void PlannerParameters::validate(const std::string& source) const {
   positive(pathBiasSigma, "path_bias_sigma");
   need(rewireKeepsSubtrees == 0 || rewireKeepsSubtrees == 1, "rewire_keeps_subtrees",
        "must be 0 or 1", rewireKeepsSubtrees);
+  need(sampleReachable == 0 || sampleReachable == 1, "sample_reachable", "must be 0 or 1",
+       sampleReachable);
   nonNegative(hMin, "h_min");
   need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
   positive(dh, "dh");
@@ -203,6 +208,21 @@ PlannerParameters parsePlannerParameters(const std::string& yamlText, const std:
 
 PlannerParameters loadPlannerParameters(const std::string& path, PlannerParameters base) {
   return parsePlannerParameters(readTextFile(path), path, std::move(base));
+}
+
+std::string nonDefaultParameters(const PlannerParameters& p) {
+  PlannerParameters ref;
+  ref.weights = p.weights;
+  const auto mine = p.scalars(), paper = ref.scalars();
+  std::string out;
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    if (mine[i].second != paper[i].second)
+      out += (out.empty() ? "" : ", ") + mine[i].first + "=" + fmt::format("{}", mine[i].second);
+  if (p.catalogue.forwardValues() != ref.catalogue.forwardValues() ||
+      p.catalogue.lateralValues() != ref.catalogue.lateralValues() ||
+      p.catalogue.yawValues() != ref.catalogue.yawValues())
+    out += std::string(out.empty() ? "" : ", ") + "catalogue=custom";
+  return out;
 }
 
 }  // namespace wos::planning

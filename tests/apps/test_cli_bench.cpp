@@ -1,11 +1,14 @@
-// `wos bench walk --plans DIR -o walks.jsonl --table walks.md` end to end: one JSON line per
-// stored plan, the Markdown table, bad input.
+// `wos bench plan` and `wos bench walk --plans DIR -o walks.jsonl --table walks.md` end to end:
+// one JSON line per run or stored plan, the Markdown tables, shards and merging, bad input.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "wos_test_cli.hpp"
 #include "wos_test_temp.hpp"
@@ -29,6 +32,70 @@ void writeShortRodPlan(const fs::path& path, std::size_t steps) {
   j["footsteps"].erase(j["footsteps"].begin() + static_cast<std::ptrdiff_t>(steps + 2),
                        j["footsteps"].end());
   std::ofstream(path) << j.dump();
+}
+
+std::vector<nlohmann::json> readLines(const fs::path& p) {
+  std::vector<nlohmann::json> out;
+  std::istringstream in(readText(p));
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+TEST(CliBench, PlanCampaignShardsMergeIntoTheTable) {
+  // Iteration budgets (the time budget is far larger): the outcomes are deterministic.
+  const fs::path dir = test::tempDir("wos_test_cli_bench_plan");
+  const std::string base =
+      "bench plan --scenarios spacious --criteria steps --budgets 600 --iterations 20000 --runs 3 "
+      "--set sample_reachable=1";
+  const auto out = [&](const std::string& name) {
+    return " -o '" + (dir / (name + ".jsonl")).string() + "' --table '" +
+           (dir / (name + ".md")).string() + "'";
+  };
+  ASSERT_EQ(test::runWos(base + " --jobs 2" + out("all")), 0);
+  const auto all = readLines(dir / "all.jsonl");
+  ASSERT_EQ(all.size(), 3u);
+  std::set<int> seeds;
+  for (const auto& r : all) {
+    EXPECT_EQ(r["scenario"], "spacious");
+    EXPECT_EQ(r["criterion"], "steps");
+    EXPECT_EQ(r["iterations"], 20000);
+    EXPECT_EQ(r["parameters"], "sample_reachable=1");
+    EXPECT_TRUE(r["success"].get<bool>());
+    EXPECT_GT(r["tree_size"].get<int>(), 1000);
+    seeds.insert(r["seed"].get<int>());
+  }
+  EXPECT_EQ(seeds, (std::set<int>{1, 2, 3}));
+  const std::string md = readText(dir / "all.md");
+  EXPECT_NE(md.find("criterion: steps** (parameters: sample_reachable=1)"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 3/3 |"), std::string::npos) << md;
+  // Two shards hold the runs once each; merged with --from they give the same table.
+  ASSERT_EQ(test::runWos(base + " --shard 0/2" + out("s0")), 0);
+  ASSERT_EQ(test::runWos(base + " --shard 1/2" + out("s1")), 0);
+  EXPECT_EQ(readLines(dir / "s0.jsonl").size() + readLines(dir / "s1.jsonl").size(), 3u);
+  ASSERT_EQ(test::runWos("bench plan --from '" + (dir / "s0.jsonl").string() + "' '" +
+                         (dir / "s1.jsonl").string() + "' --table '" +
+                         (dir / "merged.md").string() + "'"),
+            0);
+  const std::string merged = readText(dir / "merged.md");
+  // The row up to the successes (the rate depends on wall time).
+  const auto row = [](const std::string& t) {
+    const auto a = t.find("| *spacious*");
+    if (a == std::string::npos) return std::string("no row");
+    std::size_t at = a;
+    for (int col = 0; col < 8 && at != std::string::npos; ++col) at = t.find('|', at + 1);
+    return t.substr(a, at - a);
+  };
+  EXPECT_EQ(row(merged), row(md)) << merged;
+  EXPECT_NE(row(md), "no row") << md;
+  // Bad input: exit 1.
+  EXPECT_EQ(test::runWos(base + " --shard 2/2" + out("bad")), 1);
+  EXPECT_EQ(test::runWos("bench plan --scenarios nowhere --budgets 1" + out("bad")), 1);
+  EXPECT_EQ(test::runWos("bench plan --criteria fastest --budgets 1" + out("bad")), 1);
+  EXPECT_EQ(test::runWos("bench plan --scenarios rod --set sample_reachable=2" + out("bad")), 1);
+  EXPECT_EQ(test::runWos("bench plan --from /nonexistent.jsonl" + out("bad")), 1);
 }
 
 TEST(CliBench, WalkCampaignWritesOneLinePerPlanAndTheTable) {

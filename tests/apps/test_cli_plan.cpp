@@ -58,6 +58,37 @@ TEST(CliPlan, WeightedAStarPicture) {
   EXPECT_GT(pngSize(png).first, 400);
 }
 
+TEST(CliPlan, UnreachableGoalAtOnceAndNamedParameterSets) {
+  // A band of unknown cells (infeasible off-line) across Spacious cuts the goal off: the
+  // reachability analysis proves it before any iteration, under the whole 600 s budget.
+  const Scenario sc = loadScenario(kSpacious);
+  ElevationMap m = buildElevationMap(sc);
+  for (int ix = 0; ix < m.cellsX(); ++ix)
+    for (int iy = m.index(Vec2(0, 4.0)).iy; iy < m.index(Vec2(0, 4.3)).iy; ++iy)
+      m.set({ix, iy}, ElevationMap::kUnknown);
+  const fs::path dir = tempDir();
+  saveElevationMap(m, (dir / "cut.json").string());
+  const fs::path json = dir / "cut_plan.json";
+  ASSERT_EQ(wos("plan '" + kSpacious + "' --budget 600 --map '" + (dir / "cut.json").string() +
+                "' -o '" + json.string() + "'"),
+            2);
+  std::ifstream in(json);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"status\": \"exhausted\""), std::string::npos);
+  EXPECT_NE(text.find("\"iterations\": 0,"), std::string::npos);
+  EXPECT_NE(text.find("unreachable"), std::string::npos);
+  // --params takes a file or the name of a set of data/planner.
+  const std::string base = "plan '" + kSpacious +
+                           "' --iterations 20000 --budget 600 --seed 2 -o '" +
+                           (dir / "named.json").string() + "'";
+  EXPECT_EQ(wos(base + " --params recommended"), 0);
+  EXPECT_EQ(wos(base + " --params paper"), 0);
+  EXPECT_EQ(
+      wos(base + " --params '" + std::string(WOS_SOURCE_DIR) + "/data/planner/recommended.yaml'"),
+      0);
+  EXPECT_EQ(wos(base + " --params no_such_set"), 1);
+}
+
 TEST(CliPlan, BadArgumentsExitWithOne) {
   const std::string out = " -o '" + (tempDir() / "bad.json").string() + "'";
   EXPECT_EQ(wos("plan '" + kSpacious + "' --criterion fastest" + out), 1);

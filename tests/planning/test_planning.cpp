@@ -11,9 +11,11 @@
 #include "wos/core/angles.hpp"
 #include "wos/core/error.hpp"
 #include "wos/planning/astar_planner.hpp"
+#include "wos/planning/benchmark.hpp"
 #include "wos/planning/feasibility.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
+#include "wos/planning/reachable_region.hpp"
 #include "wos/planning/selection_index.hpp"
 
 using namespace wos;
@@ -515,9 +517,9 @@ TEST(FootstepPlanner, SameSeedSamePlan) {
   EXPECT_NE(run(42), run(43));
 }
 
-TEST(FootstepPlanner, UnreachableGoalTimesOut) {
+TEST(FootstepPlanner, UnreachableGoalIsReportedAtOnce) {
   // The robot stands on a 0.5 m x 0.42 m island surrounded by holes; the goal lies on another
-  // island 2 m away: no step reaches it.
+  // island 1.85 m away, beyond any step: the reachability analysis proves it at setup.
   Scenario s = ptest::flatScenario(4, 3, 3.2);
   s.patches.clear();
   s.patches.push_back({Vec2(0.5, 1.5), Vec2(0.5, 0.42), 0.0, 0.0, "island"});
@@ -525,6 +527,27 @@ TEST(FootstepPlanner, UnreachableGoalTimesOut) {
   const PlanningProblem prob = problemOf(s);
   FootstepPlanner p({}, 1);
   ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout);
+  ASSERT_TRUE(p.reachableRegion().valid());
+  EXPECT_FALSE(p.reachableRegion().mayReach(prob.goal));
+  EXPECT_EQ(p.solve(iterationBudget(3000)), PlannerStatus::Exhausted);
+  EXPECT_EQ(p.statistics().iterations, 0u);
+  EXPECT_FALSE(p.bestPlan());
+  EXPECT_NE(p.message().find("unreachable"), std::string::npos) << p.message();
+}
+
+TEST(FootstepPlanner, UnreachableGoalBeyondTheAnalysisTimesOut) {
+  // The same islands 0.6 m apart: one foot could span the gap, but the other would have to stand
+  // in it, so no plan exists; the (single-foot) analysis cannot prove it and the planner runs
+  // out its budget, while A* expands every stance and proves it.
+  Scenario s = ptest::flatScenario(4, 3, 3.2);
+  s.patches.clear();
+  s.patches.push_back({Vec2(0.5, 1.5), Vec2(0.5, 0.42), 0.0, 0.0, "island"});
+  s.patches.push_back({Vec2(1.95, 1.5), Vec2(1.2, 1.2), 0.0, 0.0, "goal island"});
+  s.goal = {Vec2(2.2, 1.5), 0.5};
+  const PlanningProblem prob = problemOf(s);
+  FootstepPlanner p({}, 1);
+  ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout);
+  EXPECT_TRUE(p.reachableRegion().mayReach(prob.goal));
   EXPECT_EQ(p.solve(iterationBudget(3000)), PlannerStatus::Timeout);
   EXPECT_FALSE(p.bestPlan());
   EXPECT_FALSE(p.message().empty());
@@ -534,6 +557,135 @@ TEST(FootstepPlanner, UnreachableGoalTimesOut) {
   EXPECT_EQ(a.solve(iterationBudget(2000000)), PlannerStatus::Exhausted);
   EXPECT_GT(a.statistics().iterations, 100000u);
   EXPECT_FALSE(a.bestPlan());
+}
+
+// ---------------------------------------------------------------- reachable region
+
+namespace {
+
+// Every live vertex's support foot (and the root's swing foot) lies in the planner's region.
+std::string verticesOutsideRegion(const FootstepPlanner& p) {
+  const ReachableRegion& r = p.reachableRegion();
+  if (!r.mayReach(p.tree().swingOf(p.tree().root()).xy())) return "the root's swing foot";
+  for (std::size_t i = 0; i < p.tree().idCount(); ++i) {
+    const Vertex& v = p.tree().vertex(static_cast<VertexId>(i));
+    if (v.alive && !r.mayReach(v.support.xy()))
+      return "vertex " + std::to_string(i) + " at (" + std::to_string(v.support.position.x()) +
+             ", " + std::to_string(v.support.position.y()) + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ReachableRegion, HoldsEveryVertexThePaperSamplingCreates) {
+  // Soundness: the planner with the paper's sampling (over the whole map) never creates a footstep
+  // outside the region, on the scenario files (exact and enlarged sole) and on random boxes of
+  // 0.04-1 m (low ones are stepped over, high ones are not).
+  for (const char* name : {"rod", "ditch", "corridor", "maze", "spacious"})
+    for (double margin : {0.0, 0.01}) {
+      const Scenario s = loadScenario(ptest::scenarioPath(name));
+      const PlanningProblem prob = problemOf(s);
+      PlannerParameters par;
+      par.footprintMargin = margin;
+      FootstepPlanner p(par, 3);
+      ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout) << name;
+      ASSERT_TRUE(p.reachableRegion().valid()) << name;
+      EXPECT_TRUE(p.reachableRegion().mayReach(prob.goal)) << name;
+      p.solve(iterationBudget(6000));
+      EXPECT_EQ(verticesOutsideRegion(p), "") << name << ", margin " << margin;
+    }
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario s = randomBoxes(seed);
+    const PlanningProblem prob = problemOf(s);
+    FootstepPlanner p({}, seed);
+    if (p.setup(prob) != PlannerStatus::Timeout) continue;  // the start stands on a box
+    if (!p.reachableRegion().mayReach(prob.goal)) {
+      EXPECT_EQ(p.solve(iterationBudget(10)), PlannerStatus::Exhausted);
+      continue;
+    }
+    p.solve(iterationBudget(8000));
+    EXPECT_EQ(verticesOutsideRegion(p), "") << "random boxes " << seed;
+  }
+}
+
+TEST(ReachableRegion, SeparatesWhatStepsCanAndCannotCross) {
+  const auto regionOf = [](const Scenario& s) {
+    const PlanningProblem prob = PlanningProblem::fromScenario(s);
+    const FeasibilityChecker ck(prob.map, PlannerParameters{}, prob.foot);
+    return ReachableRegion(ck, prob.start);
+  };
+  const Vec2 far(3.2, 1.5);  // beyond the obstacle at x = 2
+  Scenario s = ptest::flatScenario(4, 3, 3.2);
+  EXPECT_TRUE(regionOf(s).mayReach(far));
+  const auto across = [&](double thickness, double height) {
+    Scenario t = s;
+    t.patches.push_back({Vec2(2.0, 1.5), Vec2(thickness, 3.0), 0.0, height, "obstacle"});
+    return regionOf(t).mayReach(far);
+  };
+  EXPECT_TRUE(across(0.04, 0.05));  // a rod: stepped over
+  EXPECT_TRUE(across(0.3, 0.16));   // a tread: stepped onto
+  EXPECT_FALSE(across(0.04, 0.5));  // a thin wall above z + h_max: never swung over
+  EXPECT_FALSE(across(0.04, 1.2));  // a wall
+  const auto overDitch = [&](double width) {
+    Scenario t = s;
+    t.ground.reset();
+    t.patches.clear();  // two floors with a ditch (holes) between them
+    const double w = 2.0 - width / 2;
+    t.patches.push_back({Vec2(w / 2, 1.5), Vec2(w, 3.0), 0.0, 0.0, "west floor"});
+    t.patches.push_back({Vec2(4.0 - w / 2, 1.5), Vec2(w, 3.0), 0.0, 0.0, "east floor"});
+    return regionOf(t).mayReach(far);
+  };
+  EXPECT_TRUE(overDitch(0.3));     // stepped over
+  EXPECT_FALSE(overDitch(1.0));    // beyond two R2 reaches
+  EXPECT_FALSE(across(0.5, 0.4));  // a 0.4 m block: beyond two Delta_z^+ (R2, Eq. 2)
+  // A gap narrower than the sole in a wall: no foot fits through.
+  Scenario g = s;
+  g.patches.push_back({Vec2(2.0, 0.74), Vec2(0.2, 1.48), 0.0, 1.2, "wall south"});
+  g.patches.push_back({Vec2(2.0, 2.26), Vec2(0.2, 1.48), 0.0, 1.2, "wall north"});
+  EXPECT_FALSE(regionOf(g).mayReach(far));  // a 4 cm gap
+  g.patches.back().center.y() += 0.2;
+  EXPECT_TRUE(regionOf(g).mayReach(far));  // a 24 cm gap
+}
+
+TEST(ReachableRegion, CorridorsClosedRoomsAreOutside) {
+  const Scenario s = loadScenario(ptest::scenarioPath("corridor"));
+  const PlanningProblem prob = problemOf(s);
+  const FeasibilityChecker ck(prob.map, PlannerParameters{}, prob.foot);
+  const ReachableRegion r(ck, prob.start);
+  ASSERT_TRUE(r.valid());
+  EXPECT_TRUE(r.mayReach(prob.start.support.xy()));
+  EXPECT_TRUE(r.mayReach(prob.goal));
+  EXPECT_TRUE(r.mayReach(Vec2(4.0, 2.45)));  // the staircase's top tread
+  EXPECT_FALSE(r.mayReach(Vec2(1.0, 4.5)));  // the room west of the long wall
+  EXPECT_FALSE(r.mayReach(Vec2(5.5, 8.0)));  // the dark room behind the crates
+  EXPECT_FALSE(r.mayReach(Vec2(3.6, 6.5)));  // on a crate
+  const double area = static_cast<double>(r.cells().size()) * 0.02 * 0.02;
+  EXPECT_GT(area, 25.0);
+  EXPECT_LT(area, 40.0);  // of the 68 m^2 map
+}
+
+TEST(FootstepPlanner, SampleReachableKeepsInvariantsAndCheckedPlans) {
+  const Scenario s = ptest::stairsScenario();
+  const PlanningProblem prob = problemOf(s);
+  PlannerParameters p;
+  p.sampleReachable = 1;
+  const auto run = [&](std::uint64_t seed, std::uint64_t its) {
+    FootstepPlanner pl(p, seed);
+    EXPECT_EQ(pl.setup(prob), PlannerStatus::Timeout);
+    pl.solve(iterationBudget(its));
+    return pl.statistics();
+  };
+  EXPECT_EQ(run(9, 4000).treeSize, run(9, 4000).treeSize);
+  EXPECT_EQ(run(9, 4000).rewires, run(9, 4000).rewires);
+  FootstepPlanner planner(p, 9);
+  ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(solveValidatingEachIteration(planner, 3000), "");
+  ASSERT_EQ(planner.solve(solutionFound() || iterationBudget(200000)),
+            PlannerStatus::ExactSolution);
+  ASSERT_EQ(planner.validate(true), "");
+  expectCheckedPlan(planner, s, prob, p);
+  EXPECT_EQ(verticesOutsideRegion(planner), "");
 }
 
 TEST(FootstepPlanner, InvalidStartAndGoal) {
@@ -613,6 +765,51 @@ TEST(AStar, StairsPlanPassesTheChecker) {
 }
 
 // ---------------------------------------------------------------- JSON
+
+TEST(Benchmark, TablesAggregateRunsPerCellAndParameterSet) {
+  const auto rec = [](const std::string& scn, bool ok, double cost, std::uint64_t its,
+                      const std::string& params) {
+    BenchmarkRecord r;
+    r.scenario = scn;
+    r.budgetSeconds = 1;
+    r.success = ok;
+    r.cost = cost;
+    r.iterations = its;
+    r.treeSize = its / 2;
+    r.planningSeconds = 1.0;
+    r.bytesPerVertex = 300;
+    r.parameters = params;
+    return r;
+  };
+  std::vector<BenchmarkRecord> rs = {rec("rod", true, 20, 1000, ""), rec("rod", true, 16, 3000, ""),
+                                     rec("rod", false, 0, 500, ""), rec("maze", false, 0, 800, ""),
+                                     rec("rod", true, 15, 2000, "sample_reachable=1")};
+  // JSON round trip.
+  for (const auto& r : rs) {
+    const BenchmarkRecord b = BenchmarkRecord::fromJson(r.toJson());
+    EXPECT_EQ(b.parameters, r.parameters);
+    EXPECT_EQ(b.success, r.success);
+    EXPECT_EQ(b.iterations, r.iterations);
+  }
+  const std::string md = markdownTables(rs);
+  // Costs and iterations over the successes, the rate over all runs (4500 iterations in 3 s).
+  EXPECT_NE(
+      md.find("| *rod* | 1 | 18.000 | 16.000 | 20.000 | 2000.0 | 1000.0 | 2/3 | 1500 | 300 |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| *maze* | 1 | Fail | - | - | (800.0) | - | 0/1 |"), std::string::npos) << md;
+  // Another parameter set: a table of its own, named.
+  EXPECT_NE(md.find("criterion: steps** (parameters: sample_reachable=1)"), std::string::npos);
+  EXPECT_NE(md.find("| *rod* | 1 | 15.000 | 15.000 | 15.000 | 2000.0 | 1000.0 | 1/1 |"),
+            std::string::npos);
+  PlannerParameters p;
+  EXPECT_EQ(nonDefaultParameters(p), "");
+  p.setCriterion(Criterion::Clearance);
+  EXPECT_EQ(nonDefaultParameters(p), "");  // the criterion's weights are not listed
+  p.sampleReachable = 1;
+  p.pathBias = 0.6;
+  EXPECT_EQ(nonDefaultParameters(p), "path_bias=0.6, sample_reachable=1");
+}
 
 TEST(PlanIo, JsonHasTheDocumentedFields) {
   const Scenario s = ptest::stairsScenario();

@@ -24,6 +24,9 @@ struct BenchmarkRecord {
   std::uint64_t treeSize = 0;       ///< vertices (A*: nodes)
   double planningSeconds = 0;       ///< wall time of solve() [s]
   double bytesPerVertex = 0;        ///< tree memory per vertex [B]
+  /// The parameters that differ from the paper's (nonDefaultParameters, A*'s w left out);
+  /// "" for the paper's.
+  std::string parameters;
 
   /// The JSON line of this record.
   nlohmann::json toJson() const;
@@ -31,9 +34,9 @@ struct BenchmarkRecord {
   static BenchmarkRecord fromJson(const nlohmann::json& j);
 };
 
-/// Markdown tables: one per (planner, criterion), rows per (scenario, budget) in the order first
-/// seen, with avg / min / max cost, iterations and tree size averaged over the successful runs (as
-/// in the paper), iterations per second and successes / runs.
+/// Markdown tables: one per (planner, criterion, parameters), rows per (scenario, budget) in the
+/// order first seen, with avg / min / max cost, iterations and tree size averaged over the
+/// successful runs (as in the paper), iterations per second and successes / runs.
 std::string markdownTables(const std::vector<BenchmarkRecord>& records);
 
 }  // namespace wos::planning

@@ -20,6 +20,7 @@
 #include "wos/planning/footstep_tree.hpp"
 #include "wos/planning/planner_parameters.hpp"
 #include "wos/planning/planning_problem.hpp"
+#include "wos/planning/reachable_region.hpp"
 #include "wos/planning/termination.hpp"
 
 namespace wos::planning {
@@ -28,11 +29,12 @@ namespace wos::planning {
 enum class PlannerStatus {
   ExactSolution,  ///< a plan reaching G exists
   Timeout,        ///< stopped by the termination condition with no plan reaching G
-  Exhausted,      ///< (A*) every reachable state was expanded: G is unreachable
-  MemoryLimit,    ///< (A*) the node cap was reached with no plan
-  InvalidStart,   ///< the initial stance violates R1 or its feet are the same foot
-  InvalidGoal,    ///< the goal region lies off the map or has no positive radius
-  NotSetUp,       ///< solve() before a successful setup()
+  Exhausted,     ///< G is unreachable: A* expanded every reachable state, or RRT*'s ReachableRegion
+                 ///< proved it
+  MemoryLimit,   ///< (A*) the node cap was reached with no plan
+  InvalidStart,  ///< the initial stance violates R1 or its feet are the same foot
+  InvalidGoal,   ///< the goal region lies off the map or has no positive radius
+  NotSetUp,      ///< solve() before a successful setup()
 };
 /// "exact_solution", "timeout", ...
 std::string toString(PlannerStatus s);
@@ -155,6 +157,9 @@ class FootstepPlanner : public PlannerBase {
   const FeasibilityChecker& checker() const { return *checker_; }
   /// The parameters in use.
   const PlannerParameters& parameters() const { return params_; }
+  /// The foot-centre cells reachable from the start (off-line setup(); invalid on-line or after
+  /// adopt()).
+  const ReachableRegion& reachableRegion() const { return region_; }
   /// Re-seeds the random number generator.
   void setSeed(std::uint64_t seed) { rng_.seed(seed); }
   /// Installs a callback run after every iteration.
@@ -184,6 +189,9 @@ class FootstepPlanner : public PlannerBase {
   std::mt19937_64 rng_;
   std::optional<SensedHeightRule> sensed_;
   FootstepTree tree_;
+  ReachableRegion region_;                 // off-line: where a foot can be (setup())
+  std::vector<std::int32_t> sampleCells_;  // sample_reachable: the region's cells to sample in
+  bool goalUnreachable_ = false;           // no reachable cell overlaps G: solve() stops at once
   mutable std::vector<VertexId> goalVertices_;  // V_goal (may hold dead ids until pruned)
   mutable VertexId bestCache_ = kNoVertex;
   mutable bool bestDirty_ = true;

@@ -11,7 +11,8 @@
 
 namespace wos::planning {
 
-/// Parameters: defaults, then `paramsFile` (if not empty), then the criterion's weights, then
+/// Parameters: defaults, then `paramsFile` (if not empty; a path or a name of data/planner, see
+/// resolvePlannerParameters), then the criterion's weights, then
 /// each "key=value" of `overrides` (in order). Validated; throws InputError.
 PlannerParameters makeParameters(Criterion criterion, const std::string& paramsFile,
                                  const std::vector<std::string>& overrides);
@@ -21,5 +22,9 @@ std::unique_ptr<PlannerBase> makePlanner(const std::string& name, const PlannerP
 /// A scenario path: `nameOrPath` itself if it is a file, else
 /// $WOS_DATA_DIR/scenarios/NAME.yaml or data/scenarios/NAME.yaml; throws InputError.
 std::string resolveScenario(const std::string& nameOrPath);
+/// A planner parameter file: `nameOrPath` itself if it is a file, else
+/// $WOS_DATA_DIR/planner/NAME.yaml or data/planner/NAME.yaml ("paper", "recommended"); throws
+/// InputError.
+std::string resolvePlannerParameters(const std::string& nameOrPath);
 
 }  // namespace wos::planning

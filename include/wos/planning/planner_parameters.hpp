@@ -61,6 +61,10 @@ struct PlannerParameters {
   /// that child's subtree; 1: such a rewire is not made (the tree keeps every vertex; with
   /// path_bias the rewires cluster on the best branch, whose goal vertices would otherwise go).
   double rewireKeepsSubtrees = 0.0;
+  /// 0 (the paper): p_rand uniform over the sampling region; 1: uniform over the cells of it a
+  /// foot can possibly reach from the start (ReachableRegion; off-line maps only), so no sample
+  /// falls in a closed room or on a wall's far side, where it only pulls the tree against the wall.
+  double sampleReachable = 0.0;
 
   // Swing trajectory engine (Procedure 2).
   double hMin = 0.02;  ///< h_min: first apex height tried [m]
@@ -115,6 +119,11 @@ struct PlannerParameters {
   /// Every scalar key with its current value, in a fixed order (for JSON output and docs).
   std::vector<std::pair<std::string, double>> scalars() const;
 };
+
+/// The parameters of `p` that differ from the defaults (the paper's), as "key=value, ..." in the
+/// order of scalars(); the criterion's weights are left out (a benchmark names its criterion), a
+/// catalogue other than the paper's is "catalogue=custom". "" for the paper's parameters.
+std::string nonDefaultParameters(const PlannerParameters& p);
 
 /// Reads parameters from YAML text: a mapping of the keys of PlannerParameters::scalars() plus
 /// `catalogue: {forward: [...], lateral: [...], yaw: [...]}`; an unknown key is an error. Keys
