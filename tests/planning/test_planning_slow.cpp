@@ -2,6 +2,9 @@
 // outcome does not depend on the machine. CTest label "slow".
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "plan_checker.hpp"
 #include "test_helpers.hpp"
 #include "wos/planning/astar_planner.hpp"
@@ -15,16 +18,18 @@ namespace {
 struct Outcome {
   int successes = 0;
   int runs = 0;
+  double averageCost = 0.0;  // over the successes
 };
 
 // Runs RRT* with seeds 1..runs, checks every returned plan independently.
-Outcome runScenario(const std::string& name, Criterion c, std::uint64_t iterations, int runs) {
+Outcome runScenario(const std::string& name, Criterion c, std::uint64_t iterations, int runs,
+                    PlannerParameters p = {}) {
   const Scenario sc = loadScenario(ptest::scenarioPath(name));
   const PlanningProblem prob = PlanningProblem::fromScenario(sc);
-  PlannerParameters p;
   p.setCriterion(c);
   auto checker = std::make_shared<FeasibilityChecker>(prob.map, p, prob.foot);
   Outcome o;
+  double costs = 0;
   for (int seed = 1; seed <= runs; ++seed) {
     FootstepPlanner planner(p, static_cast<std::uint64_t>(seed));
     EXPECT_EQ(planner.setup(prob, checker), PlannerStatus::Timeout) << planner.message();
@@ -33,14 +38,16 @@ Outcome runScenario(const std::string& name, Criterion c, std::uint64_t iteratio
     EXPECT_EQ(planner.validate(false), "") << name << " seed " << seed;
     if (st != PlannerStatus::ExactSolution) continue;
     ++o.successes;
+    costs += planner.statistics().bestCost;
     const auto plan = planner.bestPlan();
     const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *plan);
     EXPECT_TRUE(bad.empty()) << name << " seed " << seed << ": " << bad.front();
     EXPECT_TRUE(sc.goal.contains(plan->footsteps.back().xy()));
     EXPECT_NEAR(ptest::planCost(*prob.map, p, *plan), planner.statistics().bestCost, 1e-6);
   }
+  o.averageCost = o.successes > 0 ? costs / o.successes : 0.0;
   std::cout << name << " " << toString(c) << ": " << o.successes << "/" << o.runs << " at "
-            << iterations << " iterations\n";
+            << iterations << " iterations, average cost " << o.averageCost << "\n";
   return o;
 }
 
@@ -83,6 +90,33 @@ TEST_P(SuccessRate, Clearance) {
             e.clearance);
 }
 INSTANTIATE_TEST_SUITE_P(Scenarios, SuccessRate, ::testing::ValuesIn(kExpected),
+                         [](const auto& p) { return std::string(p.param.scenario); });
+
+// `--params recommended` (data/planner/recommended.yaml) with 30,000 iterations (what it runs in
+// about 0.8 s on the benchmark machine): every run of seeds 1..10 finds a plan, and the average
+// cost is below the paper's average at 25 s (Table 1). Measured over seeds 1..10: 15.8 / 20.5 /
+// 33.6 / 41.1 / 26.9 steps against 16.6 / 30.94 / 49.7 / 58.24 / 36.57.
+struct PaperAverage {
+  const char* scenario;
+  double steps25;  // the paper's average number of steps at 25 s (Table 1)
+};
+constexpr PaperAverage kPaperSteps[] = {
+    {"rod", 16.6}, {"ditch", 30.94}, {"corridor", 49.7}, {"maze", 58.24}, {"spacious", 36.57}};
+
+class RecommendedParameters : public ::testing::TestWithParam<PaperAverage> {};
+
+TEST_P(RecommendedParameters, EveryRunSucceedsAndBeatsThePapersAverageAt25s) {
+  const PaperAverage& e = GetParam();
+  const PlannerParameters p =
+      loadPlannerParameters(std::string(std::getenv("WOS_DATA_DIR") ? std::getenv("WOS_DATA_DIR")
+                                                                    : WOS_SOURCE_DIR "/data") +
+                            "/planner/recommended.yaml");
+  ASSERT_EQ(p.sampleReachable, 1);
+  const Outcome o = runScenario(e.scenario, Criterion::Steps, 30000, 10, p);
+  EXPECT_EQ(o.successes, 10);
+  EXPECT_LT(o.averageCost, e.steps25);
+}
+INSTANTIATE_TEST_SUITE_P(Scenarios, RecommendedParameters, ::testing::ValuesIn(kPaperSteps),
                          [](const auto& p) { return std::string(p.param.scenario); });
 
 TEST(Scenarios, WeightedAStarPlansPassTheChecker) {
