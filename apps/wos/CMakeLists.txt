@@ -1,6 +1,6 @@
 # The `wos` command line. Each cmd_*.cpp registers one subcommand.
 file(GLOB WOS_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(wos main.cpp bench_walk.cpp ${WOS_CMD_SOURCES})
+add_executable(wos main.cpp bench_walk.cpp parallel_runs.cpp ${WOS_CMD_SOURCES})
 target_include_directories(wos PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wos PRIVATE wos_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt)
 foreach(module IN LISTS WOS_MODULES)

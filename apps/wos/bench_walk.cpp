@@ -3,19 +3,17 @@
 #include "bench_walk.hpp"
 
 #include "command.hpp"
+#include "parallel_runs.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk.hpp"
@@ -185,46 +183,21 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     if (!out) throw InputError(o->output, "--output", "cannot write the file");
 
     std::vector<nlohmann::json> rows(plans.size());
-    std::atomic<std::size_t> next{0}, done{0}, ok{0};
     std::mutex io;
-    std::string failure;
-    const auto worker = [&]() {
-      for (std::size_t k = next++; k < plans.size(); k = next++) {
-        try {
+    const ParallelOutcome done = runInParallel(
+        plans.size(), o->jobs, "walks", "at the goal",
+        [&](std::size_t k) {
           std::vector<pipeline::WalkLogRow> log;
           const pipeline::WalkSummary s =
               pipeline::walkPlan(scenarios[k], robotXml, footsteps[k], {}, &log);
           rows[k] = record(plans[k], scenarioFiles[k], s, log);
-          ok += s.success ? 1 : 0;
           std::lock_guard<std::mutex> lock(io);
           out << rows[k].dump() << "\n";
           out.flush();
-        } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> lock(io);
-          if (failure.empty()) failure = plans[k].path + ": " + e.what();
-        }
-        ++done;
-      }
-    };
-    const int n = std::max(1, std::min<int>(o->jobs, static_cast<int>(plans.size())));
-    std::vector<std::thread> pool;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) pool.emplace_back(worker);
-    while (done.load() < plans.size()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      const std::size_t d = done.load();
-      const int width = 30;
-      const int fill = static_cast<int>(width * d / plans.size());
-      const double el =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cerr << fmt::format("\r[{}{}] {}/{} walks, {} at the goal, {:.0f} s",
-                               std::string(fill, '='), std::string(width - fill, ' '), d,
-                               plans.size(), ok.load(), el)
-                << std::flush;
-    }
-    for (std::thread& t : pool) t.join();
-    std::cerr << "\n";
-    if (!failure.empty()) throw std::runtime_error("a walk failed to run: " + failure);
+          return s.success;
+        },
+        [&](std::size_t k) { return plans[k].path; });
+    if (!done.failure.empty()) throw std::runtime_error("a walk failed to run: " + done.failure);
     const std::string table = markdownTable(rows);
     if (o->table.empty()) {
       std::cout << table;
@@ -234,7 +207,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       t << table;
     }
     std::cerr << fmt::format("{} walks, {} at the goal with no fall -> {}{}\n", plans.size(),
-                             ok.load(), o->output, o->table.empty() ? "" : ", " + o->table);
+                             done.successes, o->output, o->table.empty() ? "" : ", " + o->table);
     return kOk;
   };
 }

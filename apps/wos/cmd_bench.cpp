@@ -3,18 +3,16 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 
-#include <atomic>
-#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "bench_walk.hpp"
 #include "command.hpp"
+#include "parallel_runs.hpp"
 #include "wos/core/error.hpp"
 #include "wos/planning/benchmark.hpp"
 #include "wos/planning/plan_io.hpp"
@@ -124,16 +122,10 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
   std::ofstream out(o.output);
   if (!out) throw InputError(o.output, "-o", "cannot write the output file");
   std::vector<BenchmarkRecord> records(jobs.size());
-  std::vector<bool> doneJob(jobs.size(), false);
-  std::atomic<std::size_t> next{0}, done{0}, ok{0};
   std::mutex io;
-  std::string failure;
-  const auto worker = [&]() {
-    while (true) {
-      const std::size_t k = next++;
-      if (k >= jobs.size()) return;
-      const Job& jb = jobs[k];
-      try {
+  const cli::ParallelOutcome done =
+      cli::runInParallel(jobs.size(), o.jobs, "runs", "successes", [&](std::size_t k) {
+        const Job& jb = jobs[k];
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(jb.run);
         auto planner = makePlanner(o.planner, params[jb.criterion], seed);
         planner->setup(problems[jb.scenario], checkers.at({jb.scenario, jb.criterion}));
@@ -161,38 +153,13 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
         out << line.dump() << "\n";
         out.flush();
         records[k] = r;
-        doneJob[k] = true;
-        ok += r.success;
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(io);
-        if (failure.empty()) failure = e.what();
-      }
-      ++done;
-    }
-  };
-  const int nThreads = std::max(1, std::min<int>(o.jobs, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < nThreads; ++i) pool.emplace_back(worker);
-  while (done.load() < jobs.size()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    const std::size_t d = done.load();
-    const int width = 30;
-    const int fill = jobs.empty() ? width : static_cast<int>(width * d / jobs.size());
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << fmt::format("\r[{}{}] {}/{} runs, {} successes, {:.0f} s", std::string(fill, '='),
-                             std::string(width - fill, ' '), d, jobs.size(), ok.load(), el)
-              << std::flush;
-  }
-  for (auto& t : pool) t.join();
-  std::cerr << "\n";
-  if (!failure.empty()) throw std::runtime_error("a benchmark run failed: " + failure);
-  std::vector<BenchmarkRecord> finished;
-  for (std::size_t k = 0; k < jobs.size(); ++k)
-    if (doneJob[k]) finished.push_back(records[k]);
-  if (!o.table.empty()) writeTable(o.table, finished);
+        return r.success;
+      });
+  if (!done.failure.empty()) throw std::runtime_error("a benchmark run failed: " + done.failure);
+  if (!o.table.empty()) writeTable(o.table, records);  // every run ended (no failure above)
   std::cerr << fmt::format("{} runs, {} successes -> {}{}; peak RSS {:.0f} MB\n", jobs.size(),
-                           ok.load(), o.output, o.table.empty() ? "" : ", " + o.table, peakRssMb());
+                           done.successes, o.output, o.table.empty() ? "" : ", " + o.table,
+                           peakRssMb());
   return cli::kOk;
 }
 

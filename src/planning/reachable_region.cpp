@@ -151,6 +151,10 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
   const auto dzOk = [&](std::size_t a, std::size_t b) {
     return compLo[b] - compHi[a] <= stepDz && compLo[a] - compHi[b] <= stepDz;
   };
+  // The highest the sole gets on a step between components a and b (SwingTrajectory) [m].
+  const auto ceilingOf = [&](std::size_t a, std::size_t b) {
+    return std::max(compHi[a], compHi[b]) + static_cast<float>(p.hMax);
+  };
 
   std::vector<std::uint8_t> reached(components_, 0);
   std::deque<std::int32_t> queue;
@@ -165,7 +169,7 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
   // sole can overlap an obstacle from (blockZ <= ceiling), at most maxMoves moves; a standable
   // cell of another component B met on the way joins B if Eq. (2) allows and the ceiling is B's.
   // One search per ceiling max(z_A, z_B) + h_max among A's candidate components B.
-  std::vector<std::int16_t> moves(n, -1);
+  std::vector<std::uint8_t> visited(n, 0);  // by the current search
   std::vector<std::int32_t> frontier, next, touched;
   std::vector<float> ceilings;
   while (!queue.empty()) {
@@ -173,16 +177,15 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
     queue.pop_front();
     ceilings.clear();
     for (std::size_t ub = 0; ub < components_; ++ub)
-      if (!reached[ub] && dzOk(ua, ub))
-        ceilings.push_back(std::max(compHi[ua], compHi[ub]) + static_cast<float>(p.hMax));
+      if (!reached[ub] && dzOk(ua, ub)) ceilings.push_back(ceilingOf(ua, ub));
     std::sort(ceilings.begin(), ceilings.end());
     ceilings.erase(std::unique(ceilings.begin(), ceilings.end()), ceilings.end());
     for (const float ceiling : ceilings) {
-      for (const std::int32_t c : touched) moves[static_cast<std::size_t>(c)] = -1;
+      for (const std::int32_t c : touched) visited[static_cast<std::size_t>(c)] = 0;
       touched.clear();
       frontier = boundary[ua];
       for (const std::int32_t c : frontier) {
-        moves[static_cast<std::size_t>(c)] = 0;
+        visited[static_cast<std::size_t>(c)] = 1;
         touched.push_back(c);
       }
       for (int m = 1; m <= maxMoves && !frontier.empty(); ++m) {
@@ -194,13 +197,12 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
               const int jx = cx + dx, jy = cy + dy;
               if ((dx == 0 && dy == 0) || !inside(jx, jy)) continue;
               const std::size_t j = at(jx, jy);
-              if (moves[j] >= 0 || comp[j] == static_cast<std::int32_t>(ua)) continue;
-              moves[j] = static_cast<std::int16_t>(m);
+              if (visited[j] || comp[j] == static_cast<std::int32_t>(ua)) continue;
+              visited[j] = 1;
               touched.push_back(static_cast<std::int32_t>(j));
               if (comp[j] != kNone) {  // a landing on B
                 const auto ub = static_cast<std::size_t>(comp[j]);
-                if (!reached[ub] && dzOk(ua, ub) &&
-                    std::max(compHi[ua], compHi[ub]) + static_cast<float>(p.hMax) >= ceiling) {
+                if (!reached[ub] && dzOk(ua, ub) && ceilingOf(ua, ub) >= ceiling) {
                   reached[ub] = 1;
                   queue.push_back(static_cast<std::int32_t>(ub));
                 }

@@ -31,6 +31,14 @@ int wos(const std::string& args) {
 
 using test::pngSize;
 
+// A band of unknown cells (infeasible off-line) across Spacious' room, y in [4.0, 4.3) m: it cuts
+// the start off from the goal.
+void cutAcrossSpacious(ElevationMap& m) {
+  for (int ix = 0; ix < m.cellsX(); ++ix)
+    for (int iy = m.index(Vec2(0, 4.0)).iy; iy < m.index(Vec2(0, 4.3)).iy; ++iy)
+      m.set({ix, iy}, ElevationMap::kUnknown);
+}
+
 TEST(CliPlan, WritesThePlanAndItsPictureWithTheTree) {
   const fs::path json = tempDir() / "plan.json", png = tempDir() / "plan.png";
   fs::remove(json);
@@ -63,9 +71,7 @@ TEST(CliPlan, UnreachableGoalAtOnceAndNamedParameterSets) {
   // reachability analysis proves it before any iteration, under the whole 600 s budget.
   const Scenario sc = loadScenario(kSpacious);
   ElevationMap m = buildElevationMap(sc);
-  for (int ix = 0; ix < m.cellsX(); ++ix)
-    for (int iy = m.index(Vec2(0, 4.0)).iy; iy < m.index(Vec2(0, 4.3)).iy; ++iy)
-      m.set({ix, iy}, ElevationMap::kUnknown);
+  cutAcrossSpacious(m);
   const fs::path dir = tempDir();
   saveElevationMap(m, (dir / "cut.json").string());
   const fs::path json = dir / "cut_plan.json";
@@ -104,9 +110,7 @@ TEST(CliPlan, PlansOnASavedMapFromAGivenStart) {
   ElevationMap m = buildElevationMap(sc);
   const fs::path dir = tempDir();
   saveElevationMap(m, (dir / "full.json").string());
-  for (int ix = 0; ix < m.cellsX(); ++ix)
-    for (int iy = m.index(Vec2(0, 4.0)).iy; iy < m.index(Vec2(0, 4.3)).iy; ++iy)
-      m.set({ix, iy}, ElevationMap::kUnknown);
+  cutAcrossSpacious(m);
   saveElevationMap(m, (dir / "band.json").string());
   const std::string base = "plan '" + kSpacious + "' --iterations 20000 --budget 600 --seed 1";
   const std::string out = " -o '" + (dir / "map_plan.json").string() + "'";

@@ -1,0 +1,56 @@
+#include "parallel_runs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <iostream>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace wos::cli {
+
+ParallelOutcome runInParallel(std::size_t count, int jobs, const std::string& what,
+                              const std::string& successLabel,
+                              const std::function<bool(std::size_t)>& run,
+                              const std::function<std::string(std::size_t)>& describe) {
+  std::atomic<std::size_t> next{0}, done{0}, ok{0};
+  std::mutex failureMutex;
+  ParallelOutcome outcome;
+  const auto worker = [&]() {
+    for (std::size_t k = next++; k < count; k = next++) {
+      try {
+        if (run(k)) ++ok;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(failureMutex);
+        if (outcome.failure.empty())
+          outcome.failure = (describe ? describe(k) + ": " : std::string()) + e.what();
+      }
+      ++done;
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(count)));
+  std::vector<std::thread> pool;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) pool.emplace_back(worker);
+  while (done.load() < count) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const std::size_t d = done.load();
+    const int width = 30;
+    const int fill = static_cast<int>(width * d / count);
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << fmt::format("\r[{}{}] {}/{} {}, {} {}, {:.0f} s", std::string(fill, '='),
+                             std::string(width - fill, ' '), d, count, what, ok.load(),
+                             successLabel, el)
+              << std::flush;
+  }
+  for (std::thread& t : pool) t.join();
+  std::cerr << "\n";
+  outcome.successes = ok.load();
+  return outcome;
+}
+
+}  // namespace wos::cli
