@@ -20,9 +20,8 @@ namespace {
 // The robot (straight legs) with its base at (x, y) facing yaw [rad], chest and neck pitched
 // down [rad]: the head camera looks about 1-3 m ahead.
 void placeRobot(sim::Simulation& s, double x, double y, double yaw, double chest, double neck) {
-  const mjModel* m = s.model();
-  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m->qpos0, m->nq);
-  const Eigen::VectorXd v = Eigen::VectorXd::Zero(m->nv);
+  Eigen::VectorXd q = s.referenceConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(s.nv());
   q(0) = x;
   q(1) = y;
   q(2) = 0.8;
@@ -65,7 +64,7 @@ void depthCapture(benchmark::State& state, bool reference) {
   int hits = 0;
   for (float d : image) hits += std::isfinite(d) ? 1 : 0;
   state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(w * h);
-  state.counters["geoms"] = s.model()->ngeom;
+  state.counters["geoms"] = s.geomCount();
   state.counters["us_per_ray"] =
       benchmark::Counter(static_cast<double>(w * h), benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);

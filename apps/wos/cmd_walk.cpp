@@ -79,6 +79,15 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-budget", req->maxBudget,
+                 "Without a plan at the budget, plan on until the first one, up to this long [s]")
+      ->check(finite())
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--params", req->plannerParams,
+                 "Planner parameters: 'recommended' (our measured extensions), 'paper' (Sec. "
+                 "3.2.4) or a YAML file")
+      ->capture_default_str();
   app.add_option("--iterations", req->iterations,
                  "Planner iteration budget instead of time (deterministic plans)");
   app.add_option("--seed", req->seed, "Planner random seed")->capture_default_str();
@@ -108,6 +117,19 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "1 cm) with this seed; the controller keeps the nominal model (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_flag("!--estimated-state", req->loop.groundTruthState,
+               "The controller sees what a robot sees: noisy IMU, encoders and foot force/torque "
+               "sensors, contact detection, a kinematic-inertial floating-base estimator "
+               "(default: the simulator's exact state; docs/sensing.md, \"In the loop\")");
+  app.add_option("--sensor-seed", req->loop.sensors.seed,
+                 "Seed of the simulated sensors' noise and biases")
+      ->capture_default_str();
+  app.add_flag_callback(
+      "--no-sensor-noise", [req] { req->loop.sensors.noise = sim::SensorNoise::none(); },
+      "The estimator's sensors without noise, bias or quantisation (isolates the estimator)");
+  app.add_flag("!--clock-switch", req->loop.contactSwitch,
+               "Touch-down and lift-off follow the clock only (default: an early touch-down "
+               "detected from the foot forces ends the step, a late one is waited for)");
   auto pushes = std::make_shared<std::vector<std::string>>();
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "

@@ -1,7 +1,6 @@
 #include "wos/pipeline/online_walk.hpp"
 
 #include <fmt/format.h>
-#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
@@ -36,15 +35,6 @@ std::size_t knownCells(const ElevationMap& m) {
   for (Eigen::Index i = 0; i < e.size(); ++i)
     if (!std::isnan(e(i))) ++n;
   return n;
-}
-
-// The range [lo, hi] of a hinge joint of the model, shrunk by `margin` [rad]; false if absent.
-bool jointRange(const mjModel* m, const char* name, double margin, double& lo, double& hi) {
-  const int id = mj_name2id(m, mjOBJ_JOINT, name);
-  if (id < 0 || !m->jnt_limited[id]) return false;
-  lo = m->jnt_range[2 * id] + margin;
-  hi = m->jnt_range[2 * id + 1] - margin;
-  return lo < hi;
 }
 
 // A plan made only of the stance `s`: the gait comes to rest over it.
@@ -88,10 +78,10 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
   } else {
     localization_ = std::make_unique<perception::GroundTruthLocalization>();
   }
-  const mjModel* m = loop_->simulation().model();
+  const sim::Simulation& sim = loop_->simulation();
   double lo = 0, hi = 0;
-  if (jointRange(m, "NECK_Y", 0.02, lo, hi)) neckYawLimit_ = std::min(-lo, hi);
-  if (jointRange(m, "NECK_P", 0.02, lo, hi)) neckPitchLow_ = lo, neckPitchHigh_ = hi;
+  if (sim.jointRange("NECK_Y", 0.02, lo, hi) && lo < hi) neckYawLimit_ = std::min(-lo, hi);
+  if (sim.jointRange("NECK_P", 0.02, lo, hi) && lo < hi) neckPitchLow_ = lo, neckPitchHigh_ = hi;
 
   // M_z^0: what the camera sees at the start, and the cells around the initial stance.
   mapper_ = std::make_unique<perception::ElevationMapper>(scenario_.bounds, scenario_.resolution,

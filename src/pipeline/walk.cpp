@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
+#include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
 #include "wos/sim/offscreen_renderer.hpp"
 #include "wos/viz/map_painter.hpp"
@@ -42,6 +45,10 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.riserContactTime = o.riserContactTime;
   s.maxComTrackingError = o.maxComTrackingError;
   s.qpFailures = o.qpFailures;
+  s.earlyTouchdowns = o.earlyTouchdowns;
+  s.lateTouchdowns = o.lateTouchdowns;
+  s.maxTouchdownAdvance = o.maxTouchdownAdvance;
+  s.maxTouchdownDelay = o.maxTouchdownDelay;
   s.maxLandingError = 0.0;
   for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
     s.maxLandingError = std::max(s.maxLandingError,
@@ -116,8 +123,7 @@ class VideoWriter {
 
 sim::CameraView followView(const WalkLoop& loop) {
   sim::CameraView v;
-  const mjData* d = loop.simulation().data();
-  v.lookAt = Vec3(d->qpos[0], d->qpos[1], d->qpos[2] - 0.1);
+  v.lookAt = loop.simulation().basePosition() - Vec3(0.0, 0.0, 0.1);
   v.distance = 3.2;
   v.azimuth = 120.0;
   v.elevation = -22.0;
@@ -266,6 +272,8 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["scenario"] = r.scenarioPath;
   j["criterion"] = r.criterion;
   j["budget_s"] = r.budget;
+  j["max_budget_s"] = r.maxBudget;
+  j["planner_params"] = r.plannerParams;
   j["seed"] = r.seed;
   j["plan"] = r.planPath;
   j["body_radius_m"] = r.bodyRadius;
@@ -289,10 +297,18 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["max_com_tracking_error_m"] = s.maxComTrackingError;
   j["max_landing_error_m"] = s.maxLandingError;
   j["qp_failures"] = s.qpFailures;
+  j["touchdowns"] = {{"early", s.earlyTouchdowns},
+                     {"late", s.lateTouchdowns},
+                     {"max_advance_s", s.maxTouchdownAdvance},
+                     {"max_delay_s", s.maxTouchdownDelay},
+                     {"contact_switch", r.loop.contactSwitch}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;
   j["physics_step_s"] = r.loop.physicsStep;
   j["control_step_s"] = r.loop.physicsStep * r.loop.physicsStepsPerControl;
+  j["state"] = r.loop.groundTruthState ? "ground truth" : "estimated";
+  j["sensor_seed"] = r.loop.sensors.seed;
+  j["stabilizer"] = r.loop.stabilizer;
   return j.dump(2) + "\n";
 }
 
@@ -324,17 +340,23 @@ WalkSummary runWalk(const WalkRequest& request) {
     plan = planning::planFromJson(j, request.planPath);
     if (plan->stepCount() == 0) throw InputError(request.planPath, "steps", "the plan is empty");
   } else {
-    planning::PlannerParameters params;
-    params.setCriterion(planning::parseCriterion(request.criterion));
+    planning::PlannerParameters params = planning::makeParameters(
+        planning::parseCriterion(request.criterion), request.plannerParams, {});
     if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
+    params.validate("--body-radius/--footprint-margin");
     planning::FootstepPlanner planner(params, request.seed);
     const planning::PlanningProblem problem = planning::PlanningProblem::fromScenario(scenario);
     if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||
         planner.statistics().treeSize > 0) {
+      // The budget, then on until a first plan (a newcomer's walk should walk), up to maxBudget.
+      const planning::PlannerTerminationCondition solved(
+          [](const planning::PlannerProgress& p) { return std::isfinite(p.bestCost()); });
       const planning::PlannerTerminationCondition ptc =
-          request.iterations > 0 ? planning::iterationBudget(request.iterations)
-                                 : planning::timeBudget(request.budget);
+          request.iterations > 0
+              ? planning::iterationBudget(request.iterations)
+              : (planning::timeBudget(request.budget) && solved) ||
+                    planning::timeBudget(std::max(request.budget, request.maxBudget));
       planner.solve(ptc);
     }
     summary.planningTime = planner.statistics().planningSeconds;

@@ -35,11 +35,6 @@ Mat3 soleRotation(const sim::Simulation& sim, control::Frame f) {
   return sim.frameRotation(f);
 }
 
-double siteYaw(const sim::Simulation& sim, control::Frame f) {
-  const Mat3 r = sim.frameRotation(f);
-  return std::atan2(r(1, 0), r(0, 0));
-}
-
 // The CoM reference tau [s] after the MPC sample g: Eq. (10) integrated with the sample's
 // acceleration (p + v tau + a tau^2 / 2), and its velocity.
 Vec3 comReferenceAt(const gait::GaitSample& g, double tau) {
@@ -51,6 +46,14 @@ Vec3 comReferenceVelocityAt(const gait::GaitSample& g, double tau) {
 
 // A foot bearing less vertical force than this is not a support [N].
 constexpr double kLoadedForce = 30.0;
+
+// The contact detector's settings for this robot: the given thresholds, its weight and sole.
+control::ContactDetectorSettings detectorSettings(control::ContactDetectorSettings s, double weight,
+                                                  const FootGeometry& sole) {
+  s.weight = weight;
+  s.sole = sole;
+  return s;
+}
 
 }  // namespace
 
@@ -66,6 +69,10 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
       sim_(scenario, robotXml, simulationOptions(options, scenario)),
       kinematics_(sim_.controllerModel(), sim_.layout()),
       estimator_(sim_),
+      estimatorKinematics_(sim_.controllerModel(), sim_.layout()),
+      sensors_(sim_, options.sensors),
+      contactDetector_(detectorSettings(options.contactDetection, sim_.weight(), scenario.foot)),
+      baseEstimator_(estimatorKinematics_, options.baseEstimator),
       gravity_(sim_.controllerModel(), sim_.layout()),
       ik_(kinematics_, sim::nominalPosture(kinematics_), options.ik),
       gait_(plan_, gaitParams),
@@ -107,7 +114,19 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
   // The kinematic controller keeps every joint within a fraction of its speed limit, leaving the
   // servos the rest for their tracking error.
   ik_.setJointRateLimits(options.jointRateFraction * sim_.speedLimits());
-  estimator_.estimate(estimate_);
+  // The robot starts standing on both feet, its configuration known (as after a calibration).
+  contactDetector_.reset(true, true);
+  baseEstimator_.reset(sim_.time(), standing.q, {true, true});
+  for (std::size_t i = 0; i < 2; ++i) {
+    // The stance's soles rest on their patches: the leg odometry's anchors at the plan's heights.
+    const Footstep& f = plan.footsteps[i];
+    Vec3 anchor = baseEstimator_.footAnchor(f.foot);
+    anchor.z() = f.position.z();
+    baseEstimator_.setFootAnchor(f.foot, anchor);
+    footYaw_[StepSchedule::side(f.foot)] = f.theta;
+  }
+  sense();
+  estimator_.estimate(truth_);  // sized here: the loop allocates nothing
   schedule_ = StepSchedule::atStance(plan, gait_.firstStepTime());
   bottom_ = sim::sceneBottom(scenario);
   endTime_ = gait_.restTime() + gaitParams.settleDuration + options.extraTime;
@@ -153,6 +172,12 @@ bool WalkLoop::stepMpc() {
   row.t = g.t;
   row.comRef = comRef;
   row.com = estimate_.com;
+  if (options_.groundTruthState) {
+    row.comTrue = estimate_.com;
+  } else {
+    estimator_.estimate(truth_);
+    row.comTrue = truth_.com;
+  }
   row.zmpRef = g.zmp;
   row.swingRef = schedule_.swinging ? swingRef_ : g.swing.position;
   row.leftFoot = sitePosition(sim_, control::Frame::LeftSole);
@@ -188,9 +213,107 @@ bool WalkLoop::stepMpc() {
   return true;
 }
 
+void WalkLoop::sense() {
+  if (options_.groundTruthState) {
+    estimator_.estimate(estimate_);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+      SoleView& s = soles_[i];
+      s.position = sitePosition(sim_, frame);
+      s.rotation = soleRotation(sim_, frame);
+      s.force = s.rotation.transpose() * lastContacts_.footForce[i];
+      s.moment = s.rotation.transpose() * lastContacts_.footMoment[i];
+      truthWrenches_[i].force = s.force;
+      truthWrenches_[i].moment = s.moment;
+    }
+    // The contact detector on the exact wrenches (the support switch follows it).
+    contactDetector_.update(sim_.time(), truthWrenches_);
+    return;
+  }
+  // The sensors of the last physics step, the contact flags from the measured normal forces,
+  // the floating base from the IMU, the encoders and the leg odometry of the feet in contact.
+  sensors_.read(readings_);
+  const int events = contactDetector_.update(readings_.time, readings_.feet);
+  const std::array<bool, 2> contact = contactDetector_.contacts();
+  baseEstimator_.update(readings_, contact);
+  for (int e = 0; e < events; ++e) {
+    const control::ContactEvent& ev = contactDetector_.events()[static_cast<std::size_t>(e)];
+    if (ev.type != control::ContactEvent::Type::TouchDown) continue;
+    // Leg odometry from foot to foot: a touched-down sole is latched where the kinematics put it
+    // relative to the other foot, if that one stands (its latched pose), not where the filtered
+    // base puts it (the filter's lag would add to every step). It is flat on a patch of the
+    // known world: the one its step lands on (or the one it stands on), whose height replaces z.
+    const std::size_t side = StepSchedule::side(ev.foot), other = 1 - side;
+    const Foot otherFoot = other == 0 ? Foot::Left : Foot::Right;
+    const control::Frame frame = control::soleFrame(ev.foot);
+    const control::Frame otherFrame = control::soleFrame(otherFoot);
+    const control::Pose pose = estimatorKinematics_.framePose(frame);
+    Vec3 anchor = baseEstimator_.footAnchor(ev.foot);
+    double yaw = std::atan2(pose.rotation(1, 0), pose.rotation(0, 0));
+    if (contact[other] && baseEstimator_.anchored(otherFoot)) {
+      const control::Pose o = estimatorKinematics_.framePose(otherFrame);
+      const double otherYaw = std::atan2(o.rotation(1, 0), o.rotation(0, 0));
+      // The offset between the soles, turned by the other foot's latched-yaw error.
+      const double dyaw = footYaw_[other] - otherYaw;
+      const Eigen::Matrix2d turn = Eigen::Rotation2Dd(dyaw).toRotationMatrix();
+      const Vec3 latched = baseEstimator_.footAnchor(otherFoot);
+      anchor.head<2>() = latched.head<2>() + turn * (pose.position - o.position).head<2>();
+      yaw += dyaw;
+    }
+    anchor.z() = schedule_.swinging && schedule_.swing.from.foot == ev.foot
+                     ? schedule_.swing.to.position.z()
+                     : schedule_.anchor[side].position.z();
+    baseEstimator_.setFootAnchor(ev.foot, anchor);
+    footYaw_[side] = yaw;
+  }
+  if (options_.flatFootTiltGain > 0.0) flatFootTilt();
+  estimate_ = baseEstimator_.state();
+  estimatorKinematics_.setConfiguration(estimate_.q);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+    const control::Pose pose = estimatorKinematics_.framePose(frame);
+    SoleView& s = soles_[i];
+    s.position = pose.position;
+    s.rotation = pose.rotation;
+    s.force = readings_.feet[i].force;
+    s.moment = readings_.feet[i].moment;
+  }
+}
+
+void WalkLoop::flatFootTilt() {
+  // The most loaded foot, if it carries over a third of the weight with its CoP inside the sole
+  // shrunk by copMargin: flat on its patch, so its estimated tilt is the base's attitude error.
+  const double hx = std::max(0.0, 0.5 * foot_.length - options_.copMargin);
+  const double hy = std::max(0.0, 0.5 * foot_.width - options_.copMargin);
+  int best = -1;
+  double load = sim_.weight() / 3.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const control::FootWrench& w = readings_.feet[i];
+    Vec2 cop;
+    if (!contactDetector_.contacts()[i] || w.normalForce() <= load || !w.centerOfPressure(cop) ||
+        std::abs(cop.x()) > hx || std::abs(cop.y()) > hy)
+      continue;
+    best = static_cast<int>(i);
+    load = w.normalForce();
+  }
+  if (best < 0) return;
+  // The estimator's model holds the estimated attitude and the encoders' joint angles.
+  const Mat3 r = estimatorKinematics_
+                     .framePose(best == 0 ? control::Frame::LeftSole : control::Frame::RightSole)
+                     .rotation;
+  // Flat, with the yaw latched at its touch-down: corrects the gyro's yaw drift as well.
+  const Mat3 flat =
+      Eigen::AngleAxisd(footYaw_[static_cast<std::size_t>(best)], Vec3::UnitZ()).toRotationMatrix();
+  const Eigen::AngleAxisd error(Mat3(flat * r.transpose()));
+  const double fraction = std::min(1.0, options_.flatFootTiltGain * controlDt_);
+  baseEstimator_.setOrientation(
+      Mat3(Eigen::AngleAxisd(fraction * error.angle(), error.axis()).toRotationMatrix() *
+           baseEstimator_.orientation()));
+}
+
 void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
   const double t = g.t + tau;
-  estimator_.estimate(estimate_);
+  sense();
   // The CoM reference between MPC samples: Eq. (10) integrated with the sample's acceleration.
   ref_.comPosition = comReferenceAt(g, tau);
   ref_.comVelocity = comReferenceVelocityAt(g, tau);
@@ -221,6 +344,14 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
   // actually stands and to land on the planned footstep f^(j+2); a foot on the ground holds the
   // pose it was measured at when it touched down.
   if (const control::FootReference* s = schedule_.footReferences(t, ref_)) {
+    if (lateBy_ > 0.0) {
+      // A late touch-down: the foot goes on down at the touch-down speed until it lands.
+      control::FootReference& f = schedule_.swing.from.foot == Foot::Left ? ref_.left : ref_.right;
+      f.position.z() -= options_.swingLimits.touchdownSpeed * lateBy_;
+      f.velocity.setZero();
+      f.velocity.z() = -options_.swingLimits.touchdownSpeed;
+      f.yawRate = 0.0;
+    }
     swingRef_ = s->position;
     // Swing-foot feedback: the servos' tracking error of the measured sole, which the
     // controller's model does not see, shifts the model's swing-foot target.
@@ -291,7 +422,8 @@ FootstepPlan WalkLoop::prepareSteps(const FootstepPlan& plan, const ElevationMap
 }
 
 Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
-  const Vec3 error = reference - sitePosition(sim_, control::soleFrame(foot));
+  const Vec3 error = reference - soles_[StepSchedule::side(foot)].position;
+
   Vec3 shift = options_.swingFeedbackGain * error;
   const double norm = shift.norm();
   if (norm > options_.swingFeedbackLimit) shift *= options_.swingFeedbackLimit / norm;
@@ -299,15 +431,51 @@ Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
 }
 
 void WalkLoop::advanceStep(double t) {
+  lateBy_ = 0.0;
+  if (options_.contactSwitch && schedule_.swinging) {
+    // The support switch follows the detected contact: an early touch-down ends the step where
+    // the foot landed, a late one keeps the foot descending until it lands (up to a bound).
+    const Foot foot = schedule_.swing.from.foot;
+    const double T = schedule_.swing.singleSupportDuration, s = t - schedule_.swingStart;
+    // In contact: detected, or above the detector's touch-down force (its debounce pending).
+    const std::size_t side = StepSchedule::side(foot);
+    const control::ContactDetectorSettings& cd = contactDetector_.settings();
+    const bool contact =
+        contactDetector_.inContact(foot) || soles_[side].force.z() >= cd.onFraction * cd.weight;
+    if (contact && s >= (1.0 - options_.earlyTouchdownWindow) * T &&
+        s < T - StepSchedule::kEventTolerance && contactDetector_.inContact(foot)) {
+      landedOffSchedule_ = true;
+      schedule_.touchDown(measuredLanding(schedule_.swing));
+      ++outcome_.earlyTouchdowns;
+      outcome_.maxTouchdownAdvance = std::max(outcome_.maxTouchdownAdvance, T - s);
+    } else if (!contact && schedule_.touchdownDue(t) && s < T + options_.maxLateTouchdown) {
+      // The servos' lag is waited out with the foot held at its landing pose; then it goes on down.
+      lateBy_ = std::max(0.0, s - T - options_.lateTouchdownGrace);
+      if (!lateStep_) ++outcome_.lateTouchdowns;
+      lateStep_ = true;
+      outcome_.maxTouchdownDelay = std::max(outcome_.maxTouchdownDelay, s - T);
+      return;  // no touch-down yet, so no lift-off either
+    }
+  }
+  const bool wasSwinging = schedule_.swinging;
+  // A touch-down after a wait that lowered the foot is off schedule.
+  landedOffSchedule_ = lateStep_ && options_.contactSwitch &&
+                       t - schedule_.swingStart >
+                           schedule_.swing.singleSupportDuration + options_.lateTouchdownGrace;
   // Touch-down (end of single support): the landed foot is re-anchored to its measured pose.
   // Lift-off: the next step's trajectory starts from the measured footstep.
   schedule_.advance(t, plan_, profiles_, gait_.firstStepTime(), timeShift_,
                     [this](const SwingTrajectory& step) { return measuredLanding(step); });
+  if (wasSwinging && !schedule_.swinging) lateStep_ = false;
+  landedOffSchedule_ = false;
 }
 
 Footstep WalkLoop::measuredLanding(const SwingTrajectory& step) {
   Footstep a = recordTouchdown(step.from.foot);
-  a.position.z() = step.to.position.z();  // the patch's height: the sole is flat on it
+  // On time, the patch's height: the sole is flat on it. Early or late (contactSwitch), the
+  // ground is not where the plan has it: the sole's measured height.
+  if (!landedOffSchedule_) a.position.z() = step.to.position.z();
+  landedOffSchedule_ = false;
   return a;
 }
 
@@ -503,10 +671,9 @@ void WalkLoop::dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swin
   const double hx = std::max(0.0, 0.5 * foot_.length - options_.copMargin);
   const double hy = std::max(0.0, 0.5 * foot_.width - options_.copMargin);
   for (std::size_t i = 0; i < 2; ++i) {
-    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
-    const Mat3 r = soleRotation(sim_, frame);
-    const Vec3 f = r.transpose() * lastContacts_.footForce[i];
-    const Vec3 m = r.transpose() * lastContacts_.footMoment[i];
+    const Mat3& r = soles_[i].rotation;
+    const Vec3& f = soles_[i].force;
+    const Vec3& m = soles_[i].moment;
     const bool swing = singleSupport && swingFoot == (i == 0 ? Foot::Left : Foot::Right);
     const bool loaded = !swing && f.z() > kLoadedForce;
     Vec2 reference = Vec2::Zero();
@@ -515,7 +682,7 @@ void WalkLoop::dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swin
       // the ankle yields only to the part of the moment that would roll the foot over an edge.
       const Vec2 measured(-m.y() / f.z(), m.x() / f.z());
       const Vec3 p = options_.copReferenceFromZmp
-                         ? Vec3(r.transpose() * (g.zmp - sitePosition(sim_, frame)))
+                         ? Vec3(r.transpose() * (g.zmp - soles_[i].position))
                          : Vec3(measured.x(), measured.y(), 0.0);
       const Vec2 cop(std::clamp(p.x(), -hx, hx), std::clamp(p.y(), -hy, hy));
       reference = control::FootDamping::referenceMoment(cop, f.z());
@@ -556,12 +723,10 @@ void WalkLoop::stabilize(const gait::GaitSample& g, double tau, bool singleSuppo
   in.comVelocity = estimate_.comVelocity;
   for (std::size_t i = 0; i < 2; ++i) {
     control::StabilizerFootInput& f = i == 0 ? in.left : in.right;
-    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
-    const Mat3 r = soleRotation(sim_, frame);
-    f.position = sitePosition(sim_, frame);
-    f.rotation = r;
-    f.force = r.transpose() * lastContacts_.footForce[i];
-    f.moment = r.transpose() * lastContacts_.footMoment[i];
+    f.position = soles_[i].position;
+    f.rotation = soles_[i].rotation;
+    f.force = soles_[i].force;
+    f.moment = soles_[i].moment;
     f.inContact = !(singleSupport && swingFoot == (i == 0 ? Foot::Left : Foot::Right));
     f.halfLength = 0.5 * foot_.length;
     f.halfWidth = 0.5 * foot_.width;
@@ -635,11 +800,12 @@ void WalkLoop::recordQuality() {
 }
 
 Footstep WalkLoop::recordTouchdown(Foot foot) {
-  const control::Frame f = control::soleFrame(foot);
+  // Where the controller knows the sole to be (estimated, or the simulator's with ground truth).
+  const SoleView& s = soles_[StepSchedule::side(foot)];
   Footstep landed;
   landed.foot = foot;
-  landed.position = sitePosition(sim_, f);
-  landed.theta = siteYaw(sim_, f);
+  landed.position = s.position;
+  landed.theta = std::atan2(s.rotation(1, 0), s.rotation(0, 0));
   if (outcome_.landings.size() < outcome_.landings.capacity()) outcome_.landings.push_back(landed);
   ++outcome_.stepsTaken;
   return landed;

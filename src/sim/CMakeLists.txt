@@ -4,7 +4,9 @@ if(TARGET mujoco::mujoco)
     SOURCES mujoco_handles.cpp scene.cpp simulation.cpp mujoco_kinematic_model.cpp
             simulator_state_estimator.cpp standing.cpp gravity_compensation.cpp
             offscreen_renderer.cpp depth_sensor.cpp centroidal_momentum.cpp robot_sensors.cpp
-    DEPS wos::terrain wos::control mujoco::mujoco
-    PRIVATE_DEPS fmt::fmt PkgConfig::CAIRO OpenGL::EGL OpenGL::OpenGL)
+    DEPS wos::terrain wos::control
+    # Private: no file outside src/sim and tests/sim can include mujoco.h (MuJoCo's types are
+    # opaque in the sim headers).
+    PRIVATE_DEPS mujoco::mujoco fmt::fmt PkgConfig::CAIRO OpenGL::EGL OpenGL::OpenGL)
   target_compile_definitions(wos_sim PRIVATE WOS_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()

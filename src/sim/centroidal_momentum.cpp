@@ -1,5 +1,7 @@
 #include "wos/sim/centroidal_momentum.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 
 namespace wos::sim {

@@ -1,5 +1,7 @@
 #include "wos/sim/depth_sensor.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

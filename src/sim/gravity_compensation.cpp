@@ -1,5 +1,7 @@
 #include "wos/sim/gravity_compensation.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 
 namespace wos::sim {

@@ -1,5 +1,7 @@
 #include "wos/sim/mujoco_handles.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -9,6 +11,14 @@
 #include "wos/core/error.hpp"
 
 namespace wos::sim {
+
+void ModelDeleter::operator()(mjModel* m) const {
+  mj_deleteModel(m);
+}
+
+void DataDeleter::operator()(mjData* d) const {
+  mj_deleteData(d);
+}
 
 ModelPtr loadModelFromXml(const std::string& xml, const std::string& name) {
   // mjVFS holds fixed arrays of about 2 MB: keep it off the stack.
@@ -45,6 +55,8 @@ std::string dataDirectory() {
   return WOS_DEFAULT_DATA_DIR;
 }
 
-std::string defaultRobotPath() { return dataDirectory() + "/robots/hrp4like.xml"; }
+std::string defaultRobotPath() {
+  return dataDirectory() + "/robots/hrp4like.xml";
+}
 
 }  // namespace wos::sim

@@ -1,9 +1,27 @@
 #include "wos/sim/mujoco_kinematic_model.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <string>
 
 namespace wos::sim {
+
+int MujocoKinematicModel::nq() const {
+  return model_->nq;
+}
+
+int MujocoKinematicModel::nv() const {
+  return model_->nv;
+}
+
+double MujocoKinematicModel::jointLower(int i) const {
+  return model_->jnt_range[2 * (i + 1)];
+}
+
+double MujocoKinematicModel::jointUpper(int i) const {
+  return model_->jnt_range[2 * (i + 1) + 1];
+}
 
 MujocoKinematicModel::MujocoKinematicModel(const mjModel* model, const RobotLayout& layout)
     : model_(model),
@@ -19,8 +37,7 @@ MujocoKinematicModel::MujocoKinematicModel(const mjModel* model, const RobotLayo
 
 int MujocoKinematicModel::jointIndex(std::string_view name) const {
   const auto it = std::find(layout_.jointNames.begin(), layout_.jointNames.end(), name);
-  return it == layout_.jointNames.end() ? -1
-                                        : static_cast<int>(it - layout_.jointNames.begin());
+  return it == layout_.jointNames.end() ? -1 : static_cast<int>(it - layout_.jointNames.begin());
 }
 
 void MujocoKinematicModel::setConfiguration(const Eigen::VectorXd& q) {
@@ -42,9 +59,11 @@ void MujocoKinematicModel::comJacobian(Eigen::Ref<Eigen::MatrixXd> j) const {
 control::Pose MujocoKinematicModel::framePose(control::Frame f) const {
   const int s = layout_.frameSite[static_cast<std::size_t>(f)];
   control::Pose p;
-  p.position = Vec3(data_->site_xpos[3 * s], data_->site_xpos[3 * s + 1], data_->site_xpos[3 * s + 2]);
+  p.position =
+      Vec3(data_->site_xpos[3 * s], data_->site_xpos[3 * s + 1], data_->site_xpos[3 * s + 2]);
   // site_xmat is row-major 3x3.
-  p.rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * s);
+  p.rotation =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat + 9 * s);
   return p;
 }
 

@@ -1,5 +1,7 @@
 #include "wos/sim/offscreen_renderer.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <cairo.h>
@@ -28,10 +30,25 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model)
   if (impl_->display == EGL_NO_DISPLAY || !eglInitialize(impl_->display, nullptr, nullptr)) {
     throw std::runtime_error("EGL: cannot initialise the surfaceless display");
   }
-  const EGLint config[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                           EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE,
-                           EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                           EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  const EGLint config[] = {EGL_RED_SIZE,
+                           8,
+                           EGL_GREEN_SIZE,
+                           8,
+                           EGL_BLUE_SIZE,
+                           8,
+                           EGL_ALPHA_SIZE,
+                           8,
+                           EGL_DEPTH_SIZE,
+                           24,
+                           EGL_STENCIL_SIZE,
+                           8,
+                           EGL_COLOR_BUFFER_TYPE,
+                           EGL_RGB_BUFFER,
+                           EGL_SURFACE_TYPE,
+                           EGL_PBUFFER_BIT,
+                           EGL_RENDERABLE_TYPE,
+                           EGL_OPENGL_BIT,
+                           EGL_NONE};
   EGLConfig chosen;
   EGLint count = 0;
   if (!eglChooseConfig(impl_->display, config, &chosen, 1, &count) || count < 1) {

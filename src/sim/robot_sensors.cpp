@@ -1,5 +1,7 @@
 #include "wos/sim/robot_sensors.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <Eigen/Geometry>
 
 #include <cmath>

@@ -1,5 +1,7 @@
 #include "wos/sim/scene.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -1,5 +1,7 @@
 #include "wos/sim/simulation.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -414,6 +416,43 @@ void Simulation::updateMovingObstacles(double t) {
       mju_quat2Mat(d->geom_xmat + 9 * g, q);
     }
   }
+}
+
+double Simulation::time() const {
+  return data_->time;
+}
+
+double Simulation::baseHeight() const {
+  return data_->qpos[2];
+}
+
+Vec3 Simulation::basePosition() const {
+  return {data_->qpos[0], data_->qpos[1], data_->qpos[2]};
+}
+
+int Simulation::nq() const {
+  return model_->nq;
+}
+
+int Simulation::nv() const {
+  return model_->nv;
+}
+
+int Simulation::geomCount() const {
+  return model_->ngeom;
+}
+
+Eigen::VectorXd Simulation::referenceConfiguration() const {
+  return Eigen::Map<const Eigen::VectorXd>(model_->qpos0, model_->nq);
+}
+
+bool Simulation::jointRange(const std::string& name, double margin, double& lower,
+                            double& upper) const {
+  const int id = mj_name2id(model_.get(), mjOBJ_JOINT, name.c_str());
+  if (id < 0 || !model_->jnt_limited[id]) return false;
+  lower = model_->jnt_range[2 * id] + margin;
+  upper = model_->jnt_range[2 * id + 1] - margin;
+  return true;
 }
 
 Vec3 Simulation::com() const {

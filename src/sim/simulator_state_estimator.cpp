@@ -1,5 +1,7 @@
 #include "wos/sim/simulator_state_estimator.hpp"
 
+#include <mujoco/mujoco.h>
+
 namespace wos::sim {
 
 SimulatorStateEstimator::SimulatorStateEstimator(const Simulation& sim)

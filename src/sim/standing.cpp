@@ -1,5 +1,7 @@
 #include "wos/sim/standing.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 

@@ -455,7 +455,7 @@ TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithi
       test::floorWithStep("flat", {Vec2(-2, -2), Vec2(2, 2)}, 0.0, 0.8, 0.0, Vec2(1.5, 0));
   sim::Simulation sim(s, sim::readTextFile(sim::defaultRobotPath()));
   sim::MujocoKinematicModel kin(sim.model(), sim.layout());
-  sim.setState(q0_, Eigen::VectorXd::Zero(sim.model()->nv));
+  sim.setState(q0_, Eigen::VectorXd::Zero(sim.nv()));
   sim::RobotSensorsOptions options;
   options.seed = 7;
   sim::RobotSensors sensors(sim, options);
@@ -472,7 +472,7 @@ TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithi
   Errors e;
   sim::MujocoKinematicModel truthKin(sim.model(), sim.layout());
   Eigen::VectorXd q, v;
-  Eigen::MatrixXd jc(3, sim.model()->nv);
+  Eigen::MatrixXd jc(3, sim.nv());
   int events = 0;
   double settling = 0.0;  // largest velocity error while the contacts settle [m/s]
   while (sim.time() < 10.0) {

@@ -59,9 +59,11 @@ TEST(WalkLoop, IsDeterministic) {
     a.stepMpc();
     b.stepMpc();
   }
-  for (int i = 0; i < a.simulation().model()->nq; ++i) {
-    EXPECT_EQ(a.simulation().data()->qpos[i], b.simulation().data()->qpos[i]) << i;
-  }
+  Eigen::VectorXd qa, va, qb, vb;
+  a.simulation().getState(qa, va);
+  b.simulation().getState(qb, vb);
+  ASSERT_EQ(qa.size(), a.simulation().nq());
+  for (Eigen::Index i = 0; i < qa.size(); ++i) EXPECT_EQ(qa(i), qb(i)) << i;
 }
 
 TEST(WalkLoop, AllocatesNothingAfterStart) {
@@ -73,6 +75,103 @@ TEST(WalkLoop, AllocatesNothingAfterStart) {
   for (int k = 0; k < 300; ++k) loop.stepMpc();  // 3 s: double and single supports, touch-downs
   EXPECT_EQ(wos::test::allocationCount() - before, 0u);
   EXPECT_FALSE(loop.outcome().fell);
+}
+
+// The controller on its own sensors (groundTruthState false): noisy IMU, encoders and foot
+// force/torque sensors, contact detection, the floating-base estimator.
+WalkLoopOptions estimatedState() {
+  WalkLoopOptions o;
+  o.groundTruthState = false;
+  return o;
+}
+
+TEST(WalkLoop, WalksForwardOnItsSensors) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(8, 0.15, 0.05, [](double) { return 0.0; });
+  WalkLoop loop(s, robot(), plan, estimatedState());
+  loop.run();
+  const WalkOutcome& o = loop.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason << " at " << o.fallTime;
+  EXPECT_EQ(o.stepsTaken, 8);
+  // The estimate against the simulated robot's CoM: the leg odometry drifts only by the soles'
+  // slip over 8 steps.
+  double worst = 0.0, worstZ = 0.0;
+  for (const WalkLogRow& r : loop.log()) {
+    worst = std::max(worst, (r.com - r.comTrue).head<2>().norm());
+    worstZ = std::max(worstZ, std::abs(r.com.z() - r.comTrue.z()));
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(worstZ, 0.01);  // measured 7.5 mm (2026-12-17), at touch-downs
+  EXPECT_GT(worst, 0.0);    // it is an estimate, not the truth copied
+  ASSERT_EQ(o.landings.size(), 8u);
+  EXPECT_GT(o.landings.back().position.x(), 0.8);
+}
+
+TEST(WalkLoop, EstimatorWithExactSensorsMatchesTheTruthStanding) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(2, 0.0, 0.05, [](double) { return 0.0; });
+  WalkLoopOptions o = estimatedState();
+  o.sensors.noise = sim::SensorNoise::none();
+  WalkLoop loop(s, robot(), plan, o);
+  for (int k = 0; k < 50; ++k) loop.stepMpc();  // 0.5 s of double support before the first step
+  // Measured: up to 4 mm while the CoM moves over to the first support foot (the attitude
+  // filter takes that acceleration for a tilt until the flat-foot aid removes it).
+  for (const WalkLogRow& r : loop.log()) EXPECT_LT((r.com - r.comTrue).norm(), 0.005) << r.t;
+}
+
+TEST(WalkLoop, AllocatesNothingOnItsSensors) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(4, 0.1, 0.05, [](double) { return 0.0; });
+  WalkLoop loop(s, robot(), plan, estimatedState());
+  for (int k = 0; k < 20; ++k) loop.stepMpc();
+  const std::size_t before = wos::test::allocationCount();
+  for (int k = 0; k < 300; ++k) loop.stepMpc();
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
+  EXPECT_FALSE(loop.outcome().fell);
+}
+
+// A plan whose landings are `dz` above the floor they are on (the map is off by dz there).
+FootstepPlan planOffTheFloor(double dz) {
+  return testing::straightPlan(4, 0.12, 0.05, [dz](double x) { return x > 0.05 ? dz : 0.0; });
+}
+
+TEST(WalkLoop, LateTouchDownsAreWaitedFor) {
+  // The plan's landings are 1 cm above the floor: each foot reaches its planned touch-down in
+  // the air, and with the contact switch goes on down until it lands.
+  Scenario s = testing::floorScenario();
+  const FootstepPlan plan = planOffTheFloor(0.01);
+  WalkLoopOptions o;
+  o.safeApexes = false;  // the swings as planned, against the true floor
+  WalkLoop loop(s, robot(), plan, o);
+  loop.run();
+  const WalkOutcome& out = loop.outcome();
+  EXPECT_FALSE(out.fell) << out.fallReason;
+  EXPECT_GE(out.lateTouchdowns, 3);
+  EXPECT_GT(out.maxTouchdownDelay, o.lateTouchdownGrace);
+  // The feet stand on the floor, not where the plan had them.
+  for (std::size_t i = 1; i < out.landings.size(); ++i) {
+    EXPECT_LT(out.landings[i].position.z(), 0.004) << i;
+  }
+  // With the clock alone no touch-down is waited for.
+  o.contactSwitch = false;
+  WalkLoop clock(s, robot(), plan, o);
+  clock.run();
+  EXPECT_EQ(clock.outcome().lateTouchdowns, 0);
+}
+
+TEST(WalkLoop, EarlyTouchDownsEndTheStep) {
+  // The plan's landings are 1 cm below the floor: each foot meets the floor before its planned
+  // touch-down, and the contact switch ends its step there.
+  Scenario s = testing::floorScenario();
+  const FootstepPlan plan = planOffTheFloor(-0.01);
+  WalkLoopOptions o;
+  o.safeApexes = false;
+  WalkLoop loop(s, robot(), plan, o);
+  loop.run();
+  const WalkOutcome& out = loop.outcome();
+  EXPECT_FALSE(out.fell) << out.fallReason;
+  EXPECT_GE(out.earlyTouchdowns, 3);
+  EXPECT_GT(out.maxTouchdownAdvance, 0.0);
 }
 
 TEST(WalkLoop, FallIsDetected) {

@@ -2,6 +2,7 @@
 // world (Simulation::updateMovingObstacles) and perception::applyDepthNoise.
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>

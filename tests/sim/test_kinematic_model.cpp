@@ -1,5 +1,6 @@
 // Every Jacobian the controller uses, checked against finite differences of the kinematics.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <random>
 
@@ -28,7 +29,8 @@ Eigen::VectorXd randomConfiguration(const control::KinematicModel& model, std::m
 class KinematicModelTest : public ::testing::Test {
  protected:
   KinematicModelTest()
-      : model_(loadModelFromXml(testing::robotXml())), layout_(model_.get()),
+      : model_(loadModelFromXml(testing::robotXml())),
+        layout_(model_.get()),
         kin_(model_.get(), layout_) {}
   ModelPtr model_;
   RobotLayout layout_;

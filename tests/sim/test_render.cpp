@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <algorithm>
 
@@ -26,7 +27,8 @@ TEST(OffscreenRenderer, RendersTheSceneHeadless) {
   EXPECT_GT(*hi - *lo, 100);
   // The centre pixel sees the robot or the floor, not the bright sky of the top row.
   const std::size_t centre = (static_cast<std::size_t>(renderer->height() / 2) * renderer->width() +
-                              renderer->width() / 2) * 3;
+                              renderer->width() / 2) *
+                             3;
   EXPECT_NE(rgb[centre], rgb[0]);
 }
 

@@ -21,8 +21,14 @@ struct WalkRequest {
   std::string scenarioPath;         ///< scenario file (YAML)
   std::string criterion = "steps";  ///< planner criterion: steps | height | clearance
   double budget = 1.0;              ///< planner time budget [s]
-  std::uint64_t iterations = 0;     ///< planner iteration budget (0: none; with it, deterministic)
-  std::uint64_t seed = 1;           ///< planner seed
+  /// Planning goes on past `budget` until a first plan is found, up to this long [s] (<= budget:
+  /// stop at the budget, with or without a plan).
+  double maxBudget = 60.0;
+  /// The planner's parameters: "recommended" (data/planner/recommended.yaml, the extensions
+  /// measured to beat the paper's algorithm), "paper" (Sec. 3.2.4), or a YAML file.
+  std::string plannerParams = "recommended";
+  std::uint64_t iterations = 0;  ///< planner iteration budget (0: none; with it, deterministic)
+  std::uint64_t seed = 1;        ///< planner seed
   /// A stored plan.json to walk instead of planning ("" : plan with the RRT* planner). The plan
   /// is checked against the scenario only by the walk itself (docs/simulation.md).
   std::string planPath;
@@ -70,6 +76,10 @@ struct WalkSummary {
   double maxComTrackingError = 0.0;   ///< see WalkOutcome [m]
   double maxLandingError = 0.0;       ///< largest distance touch-down vs planned footstep [m]
   int qpFailures = 0;                 ///< MPC steps without an optimal QP
+  int earlyTouchdowns = 0;            ///< steps ended early by a detected contact
+  int lateTouchdowns = 0;             ///< steps whose touch-down came after T_ss
+  double maxTouchdownAdvance = 0.0;   ///< largest advance of an early touch-down [s]
+  double maxTouchdownDelay = 0.0;     ///< largest delay of a late touch-down [s]
   WalkQuality quality;                ///< the strict definition's figures (walk_quality.hpp)
   double friction = 0.0;              ///< the foot-ground friction coefficient simulated [-]
 };

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "wos/control/contact_detector.hpp"
+#include "wos/control/floating_base_estimator.hpp"
 #include "wos/control/foot_damping.hpp"
 #include "wos/control/stabilizer.hpp"
 #include "wos/control/whole_body_ik.hpp"
@@ -23,6 +25,7 @@
 #include "wos/sim/centroidal_momentum.hpp"
 #include "wos/sim/gravity_compensation.hpp"
 #include "wos/sim/mujoco_kinematic_model.hpp"
+#include "wos/sim/robot_sensors.hpp"
 #include "wos/sim/simulation.hpp"
 #include "wos/sim/simulator_state_estimator.hpp"
 #include "wos/terrain/scenario.hpp"
@@ -62,6 +65,38 @@ struct WalkLoopOptions {
   double armatureScale = 1.0;     ///< scale of the model's joint armatures [-]
   /// Model error of the simulated robot only (sim::SimulationOptions::modelErrorSeed; 0: none).
   unsigned modelErrorSeed = 0;
+  /// The controller's view of the robot. false: what a robot has, the simulated
+  /// pelvis IMU, joint encoders and foot force/torque sensors (sim::RobotSensors, with noise and
+  /// biases), each foot's contact from its measured force (control::ContactDetector) and the
+  /// floating base from a kinematic-inertial filter (control::FloatingBaseEstimator): the CoM for
+  /// the DCM feedback, the soles' poses for the touch-down re-anchoring, the swing-foot feedback
+  /// and the stabiliser, the wrenches for the stabiliser. true: the simulator's exact state and
+  /// contact forces: the default, because with the estimator the stored walks are worse or fall
+  /// (measured: docs/sensing.md, "In the loop"). Fall detection and the strict figures always
+  /// read the simulator.
+  bool groundTruthState = true;
+  sim::RobotSensorsOptions sensors;                      ///< the sensors' noise figures and seed
+  control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
+  /// The support switch follows the detected contact (control::ContactDetector on the foot
+  /// wrenches: the sensors', or the simulator's with groundTruthState): a swing foot detected in
+  /// contact in the last earlyTouchdownWindow of its single support ends
+  /// its step there (held where it landed); one not in contact at the planned touch-down is held
+  /// at its landing pose for lateTouchdownGrace, then goes on down at swingLimits.touchdownSpeed
+  /// until it is, the step ending at contact or after maxLateTouchdown. false:
+  /// the clock alone. The gait generator keeps its timing either way.
+  bool contactSwitch = true;
+  double earlyTouchdownWindow = 0.2;  ///< fraction of T_ss in which contact ends a step early [-]
+  double maxLateTouchdown = 0.1;      ///< longest wait for a late touch-down [s]
+  /// A late foot is held at its landing pose this long before it goes on down [s]: the servos'
+  /// lag (touch-downs measured 17-29 ms after T_ss on Rod 1 and Ditch 4).
+  double lateTouchdownGrace = 0.03;
+  /// Flat-foot attitude aid [1/s]: a foot carrying over a third of the weight with its CoP inside
+  /// its sole stands flat on a horizontal patch (the world of stairs), so the tilt it has in the
+  /// estimate is an error of the estimated base orientation, removed at this rate (0: the IMU's
+  /// complementary filter alone; measured in docs/sensing.md).
+  double flatFootTiltGain = 20.0;
+  /// The contact detector's thresholds (its `weight` and `sole` are set from the robot).
+  control::ContactDetectorSettings contactDetection;
   std::vector<Push> pushes;  ///< scripted pushes (wos walk --push)
   /// The kinematic controller's joint-rate bounds, as a fraction of each joint's speed limit [-]
   /// (a safety net: the retiming below keeps the plan's motion within retimeTarget).
@@ -128,7 +163,8 @@ struct WalkLoopOptions {
 struct WalkLogRow {
   double t = 0.0;                  ///< time [s]
   Vec3 comRef = Vec3::Zero();      ///< p_c^r [m]
-  Vec3 com = Vec3::Zero();         ///< p_c_hat, the estimate [m]
+  Vec3 com = Vec3::Zero();         ///< p_c_hat, the controller's estimate [m]
+  Vec3 comTrue = Vec3::Zero();     ///< the simulated robot's CoM [m]
   Vec3 zmpRef = Vec3::Zero();      ///< p_z from IS-MPC [m]
   Vec3 swingRef = Vec3::Zero();    ///< swing-foot reference [m]
   Vec3 leftFoot = Vec3::Zero();    ///< measured left sole centre [m]
@@ -177,6 +213,10 @@ struct WalkOutcome {
   double maxComTrackingError = 0.0;  ///< peak |p_c^r - p_c_hat| [m]
   int maxQpIterations = 0;           ///< largest QP active-set changes
   int qpFailures = 0;                ///< MPC steps whose QP was not solved to optimality
+  int earlyTouchdowns = 0;           ///< steps ended by a detected contact before their T_ss
+  int lateTouchdowns = 0;            ///< steps whose foot had not landed at the end of T_ss
+  double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
+  double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
@@ -245,6 +285,10 @@ class WalkLoop {
            const FootstepPlan& plan, const WalkLoopOptions& options,
            const gait::GaitParams& gaitParams);
   void controlStep(const gait::GaitSample& g, double tau);
+  // Refreshes estimate_ and soles_: from the sensors through the estimator, or the simulator.
+  void sense();
+  // The flat-foot attitude aid (WalkLoopOptions::flatFootTiltGain).
+  void flatFootTilt();
   void advanceStep(double t);
   // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
@@ -280,10 +324,32 @@ class WalkLoop {
   sim::Simulation sim_;
   sim::MujocoKinematicModel kinematics_;
   sim::SimulatorStateEstimator estimator_;
+  // The robot's own view (groundTruthState false): sensors, contact detector, base estimator on
+  // a kinematic model of its own.
+  sim::MujocoKinematicModel estimatorKinematics_;
+  sim::RobotSensors sensors_;
+  control::SensorReadings readings_;
+  control::ContactDetector contactDetector_;
+  control::FloatingBaseEstimator baseEstimator_;
+  // What the controller knows of each sole (0 left, 1 right) at this control step: its pose and
+  // the ground's wrench on it in the sole frame (about its centre) [m, N, N m].
+  struct SoleView {
+    Vec3 position = Vec3::Zero();
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Vec3 force = Vec3::Zero();
+    Vec3 moment = Vec3::Zero();
+  };
+  std::array<SoleView, 2> soles_{};
+  std::array<double, 2> footYaw_{};  // each sole's yaw latched at its touch-down [rad]
+  std::array<control::FootWrench, 2> truthWrenches_{};  // soles_' wrenches for the detector
+  double lateBy_ = 0.0;             // how late the touch-down in progress is [s] (0: not late)
+  bool lateStep_ = false;           // the step in progress has been late
+  bool landedOffSchedule_ = false;  // the coming touch-down keeps the sole's measured height
   sim::GravityCompensation gravity_;
   control::WholeBodyIk ik_;
   gait::GaitGenerator gait_;
   control::RobotStateEstimate estimate_;
+  control::RobotStateEstimate truth_;  // the simulator's state, for the log
   control::IkReference ref_;
   Eigen::VectorXd qModel_, qNext_;        // the controller's configuration q^r (nq)
   Eigen::VectorXd qCommand_, qdCommand_;  // the controller's joint commands (jointCount)

@@ -4,22 +4,29 @@
 /// scratch, allocated once), and loading a model from MJCF text held in memory (through MuJoCo's
 /// virtual file system, so a scene generated from a scenario never touches the disk).
 
-#include <mujoco/mujoco.h>
-
 #include <memory>
 #include <string>
+
+// MuJoCo's model and data, opaque outside src/sim (only the sim module includes mujoco.h; these
+// are the declarations of MuJoCo's own mjmodel.h and mjdata.h).
+struct mjModel_;
+struct mjData_;
+/// MuJoCo's compiled model (constants), opaque outside the sim module.
+typedef struct mjModel_ mjModel;  // NOLINT(modernize-use-using): MuJoCo's own declaration
+/// MuJoCo's simulation state, opaque outside the sim module.
+typedef struct mjData_ mjData;  // NOLINT(modernize-use-using)
 
 namespace wos::sim {
 
 /// Deletes an mjModel.
 struct ModelDeleter {
   /// mj_deleteModel.
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
+  void operator()(mjModel* m) const;
 };
 /// Deletes an mjData.
 struct DataDeleter {
   /// mj_deleteData.
-  void operator()(mjData* d) const { mj_deleteData(d); }
+  void operator()(mjData* d) const;
 };
 
 /// Owner of an mjModel.

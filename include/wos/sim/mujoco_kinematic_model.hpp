@@ -17,11 +17,11 @@ class MujocoKinematicModel final : public control::KinematicModel {
   /// Uses `model` (not owned) and the layout of its robot; allocates a private mjData.
   MujocoKinematicModel(const mjModel* model, const RobotLayout& layout);
 
-  int nq() const override { return model_->nq; }
-  int nv() const override { return model_->nv; }
+  int nq() const override;
+  int nv() const override;
   int jointIndex(std::string_view name) const override;
-  double jointLower(int i) const override { return model_->jnt_range[2 * (i + 1)]; }
-  double jointUpper(int i) const override { return model_->jnt_range[2 * (i + 1) + 1]; }
+  double jointLower(int i) const override;
+  double jointUpper(int i) const override;
   double totalMass() const override { return mass_; }
 
   void setConfiguration(const Eigen::VectorXd& q) override;

@@ -129,7 +129,7 @@ class Simulation {
   /// Parts of the robot.
   const RobotLayout& layout() const { return layout_; }
   /// Simulated time [s].
-  double time() const { return data_->time; }
+  double time() const;
   /// The scene's MJCF text (for debugging and the run directory).
   const std::string& xml() const { return xml_; }
 
@@ -156,7 +156,7 @@ class Simulation {
   /// Position of the whole robot's centre of mass [m] (valid after a step or setState).
   Vec3 com() const;
   /// Height of the floating base origin [m].
-  double baseHeight() const { return data_->qpos[2]; }
+  double baseHeight() const;
   /// The motors' torque limits (jointCount) [N m].
   const Eigen::VectorXd& torqueLimits() const { return torqueLimit_; }
   /// The joints' speed limits (jointCount; +inf where the model gives none) [rad/s].
@@ -180,7 +180,18 @@ class Simulation {
   /// Rotation of a control frame's site (columns: its axes in world).
   Eigen::Matrix3d frameRotation(control::Frame f) const;
   /// Position of the floating base (waist) origin [m].
-  Vec3 basePosition() const { return {data_->qpos[0], data_->qpos[1], data_->qpos[2]}; }
+  Vec3 basePosition() const;
+  /// Size of the configuration q.
+  int nq() const;
+  /// Size of the velocity v.
+  int nv() const;
+  /// Number of geoms in the world (robot and scene).
+  int geomCount() const;
+  /// The model's reference configuration (MuJoCo's qpos0, nq).
+  Eigen::VectorXd referenceConfiguration() const;
+  /// The range [rad] of the joint `name` shrunk by `margin` on both sides; false (and nothing
+  /// written) if there is no such joint or it is unlimited.
+  bool jointRange(const std::string& name, double margin, double& lower, double& upper) const;
   /// Applies an external force [N] at the floating base's CoM (and a torque [N m]), world frame,
   /// until changed (a push; zero to stop).
   void setBaseWrench(const Vec3& force, const Vec3& torque = Vec3::Zero());
