@@ -127,9 +127,15 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_flag_callback(
       "--no-sensor-noise", [req] { req->loop.sensors.noise = sim::SensorNoise::none(); },
       "The estimator's sensors without noise, bias or quantisation (isolates the estimator)");
-  app.add_flag("!--clock-switch", req->loop.contactSwitch,
-               "Touch-down and lift-off follow the clock only (default: an early touch-down "
-               "detected from the foot forces ends the step, a late one is waited for)");
+  app.add_flag("--contact-switch", req->loop.contactSwitch,
+               "Touch-downs follow the contact detected from the foot forces: a late one is "
+               "waited for and lowered onto (default: the clock; docs/simulation.md)");
+  app.add_option("--early-touchdown-window", req->loop.earlyTouchdownWindow,
+                 "With --contact-switch, the end fraction of single support in which a detected "
+                 "contact ends the step early (0: never)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   auto pushes = std::make_shared<std::vector<std::string>>();
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "

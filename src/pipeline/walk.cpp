@@ -18,6 +18,8 @@
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
 #include "wos/sim/offscreen_renderer.hpp"
+#include "wos/viz/chart.hpp"
+#include "wos/viz/figure.hpp"
 #include "wos/viz/map_painter.hpp"
 
 namespace wos::pipeline {
@@ -132,6 +134,7 @@ sim::CameraView followView(const WalkLoop& loop) {
 
 void drawWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
                      const std::string& path) {
+  // Top: the world from above with the planned and landed footsteps, the CoM and the ZMP.
   const ElevationMap map = buildElevationMap(s);
   viz::MapPainter p = viz::paintScenario(s, map);
   viz::FootStyle planned;
@@ -141,17 +144,49 @@ void drawWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop
   landed.fillAlpha = 0.8;
   p.drawFootsteps(loop.outcome().landings, s.foot, false, landed);
   std::vector<Vec2> comRef, com;
+  std::vector<double> t, zmpRefX, zmpRefY, zmpX, zmpY, left, right;
   for (const WalkLogRow& r : loop.log()) {
     comRef.push_back(r.comRef.head<2>());
     com.push_back(r.com.head<2>());
+    t.push_back(r.t);
+    zmpRefX.push_back(r.zmpRef.x());
+    zmpRefY.push_back(r.zmpRef.y());
+    zmpX.push_back(r.zmpMeasured.x());
+    zmpY.push_back(r.zmpMeasured.y());
+    left.push_back(r.leftForce);
+    right.push_back(r.rightForce);
   }
   p.drawPolyline(comRef, viz::palette::kInk, 1.0);
   p.drawPolyline(com, viz::palette::kGoal, 1.5);
   p.setTitle(s.name + ": walked in MuJoCo");
   p.setSubtitle(
       "pale: planned footsteps; solid: measured touch-downs; black: CoM reference; "
-      "magenta: measured CoM");
-  p.save(path);
+      "magenta: CoM estimate");
+  // Below: the measured ZMP (the loaded soles' centres of pressure from the contact forces)
+  // against IS-MPC's ZMP reference, and the vertical ground reaction of each foot.
+  viz::ChartOptions o;
+  o.width = std::max(p.width(), 720);
+  o.panelHeight = 150;
+  viz::TimeSeriesChart chart(o);
+  viz::Panel& x = chart.addPanel("ZMP x [m]");
+  x.addSeries("ZMP reference", t, zmpRefX, viz::LineStyle::dashed(viz::palette::kInk));
+  x.addSeries("measured ZMP (CoP)", t, zmpX, viz::LineStyle::solid(viz::palette::kGoal, 1.2));
+  viz::Panel& y = chart.addPanel("ZMP y [m]");
+  y.addSeries("ZMP reference", t, zmpRefY, viz::LineStyle::dashed(viz::palette::kInk));
+  y.addSeries("measured ZMP (CoP)", t, zmpY, viz::LineStyle::solid(viz::palette::kGoal, 1.2));
+  viz::Panel& f = chart.addPanel("vertical force [N]");
+  f.addSeries("left foot", t, left, viz::LineStyle::solid(viz::palette::kLeftFoot, 1.2));
+  f.addSeries("right foot", t, right, viz::LineStyle::solid(viz::palette::kRightFoot, 1.2));
+  const double weight = loop.simulation().weight();
+  f.addLevel(weight, "weight", viz::LineStyle::dashed(viz::palette::kInk, 1.0));
+  f.addLevel(1.8 * weight, "1.8 x weight (limit)",
+             viz::LineStyle::dashed(viz::palette::kObstacle, 1.0));
+  chart.setCaption(
+      "log.csv every 10 ms (forces are samples: WalkQuality's peaks are per physics step)");
+  viz::Figure fig(viz::Figure::Layout::Column);
+  fig.add(std::move(p));
+  fig.add(std::move(chart));
+  fig.save(path);
 }
 
 }  // namespace

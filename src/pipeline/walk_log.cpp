@@ -31,14 +31,14 @@ void writeLogCsv(const std::string& path, const std::vector<WalkLogRow>& log) {
     fmt::print(f.get(),
                "{:.3f},{},{},{},{},{},{},{:.5f},{:.4f},{:.4f},{:.2f},{:.2f},{},{},{:.3e},{:.4f},{:."
                "4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.1f},{:.3f}"
-               ",{:.3f},{}\n",
+               ",{:.3f},{},{}\n",
                r.t, v(r.comRef), v(r.com), v(r.zmpRef), v(r.swingRef), v(r.leftFoot),
                v(r.rightFoot), r.baseHeight, r.frictionRatio, r.footFrictionRatio, r.leftForce,
                r.rightForce, r.singleSupport, r.qpIterations, r.qpSolveTime, r.soleTilt[0],
                r.soleTilt[1], r.cop[0].x(), r.cop[0].y(), r.cop[1].x(), r.cop[1].y(),
                r.ankleOffset[0].x(), r.ankleOffset[0].y(), r.ankleOffset[1].x(),
                r.ankleOffset[1].y(), r.torqueSaturations, r.gaitFrictionRatio, r.riserForce,
-               r.maxTorqueRatio, r.maxSpeedRatio, v(r.comTrue));
+               r.maxTorqueRatio, r.maxSpeedRatio, v(r.comTrue), v(r.zmpMeasured));
   }
 }
 

@@ -193,17 +193,25 @@ bool WalkLoop::stepMpc() {
   row.singleSupport = g.singleSupport ? 1 : 0;
   row.qpIterations = g.qpIterations;
   row.qpSolveTime = g.qpSolveTime;
+  Vec3 zmpSum = Vec3::Zero();
+  double fzSum = 0.0;
   for (std::size_t i = 0; i < 2; ++i) {
-    const Mat3 r =
-        soleRotation(sim_, i == 0 ? control::Frame::LeftSole : control::Frame::RightSole);
+    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+    const Mat3 r = soleRotation(sim_, frame);
     row.soleTilt[i] = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
     const Vec3 f = r.transpose() * c.footForce[i], m = r.transpose() * c.footMoment[i];
-    if (f.z() > kLoadedForce) row.cop[i] = Vec2(-m.y() / f.z(), m.x() / f.z());
+    if (f.z() > kLoadedForce) {
+      row.cop[i] = Vec2(-m.y() / f.z(), m.x() / f.z());
+      // The foot's CoP in the world, weighted by its normal force: the measured ZMP.
+      zmpSum += f.z() * (sitePosition(sim_, frame) + r * Vec3(row.cop[i].x(), row.cop[i].y(), 0));
+      fzSum += f.z();
+    }
     row.ankleOffset[i] =
         options_.stabilizer
             ? (i == 0 ? stabilizer_.output().left : stabilizer_.output().right).ankleOffset
             : footDamping_.offset(static_cast<int>(i));
   }
+  row.zmpMeasured = fzSum > 0.0 ? Vec3(zmpSum / fzSum) : Vec3::Constant(std::nan(""));
   row.torqueSaturations = static_cast<int>(sim_.torqueSaturations() - saturationsBefore_);
   row.maxTorqueRatio = stepTorqueRatio_;
   row.maxSpeedRatio = stepSpeedRatio_;
@@ -443,7 +451,9 @@ void WalkLoop::advanceStep(double t) {
     const bool contact =
         contactDetector_.inContact(foot) || soles_[side].force.z() >= cd.onFraction * cd.weight;
     if (contact && s >= (1.0 - options_.earlyTouchdownWindow) * T &&
-        s < T - StepSchedule::kEventTolerance && contactDetector_.inContact(foot)) {
+        s < T - StepSchedule::kEventTolerance && contactDetector_.inContact(foot) &&
+        (soles_[side].position - schedule_.swing.to.position).norm() <
+            options_.earlyTouchdownDistance) {
       landedOffSchedule_ = true;
       schedule_.touchDown(measuredLanding(schedule_.swing));
       ++outcome_.earlyTouchdowns;

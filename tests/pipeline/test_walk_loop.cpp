@@ -142,6 +142,7 @@ TEST(WalkLoop, LateTouchDownsAreWaitedFor) {
   const FootstepPlan plan = planOffTheFloor(0.01);
   WalkLoopOptions o;
   o.safeApexes = false;  // the swings as planned, against the true floor
+  o.contactSwitch = true;
   WalkLoop loop(s, robot(), plan, o);
   loop.run();
   const WalkOutcome& out = loop.outcome();
@@ -166,12 +167,19 @@ TEST(WalkLoop, EarlyTouchDownsEndTheStep) {
   const FootstepPlan plan = planOffTheFloor(-0.01);
   WalkLoopOptions o;
   o.safeApexes = false;
+  o.contactSwitch = true;
+  o.earlyTouchdownWindow = 0.2;  // off by default
   WalkLoop loop(s, robot(), plan, o);
   loop.run();
   const WalkOutcome& out = loop.outcome();
   EXPECT_FALSE(out.fell) << out.fallReason;
   EXPECT_GE(out.earlyTouchdowns, 3);
   EXPECT_GT(out.maxTouchdownAdvance, 0.0);
+  // Off (the default), none.
+  o.earlyTouchdownWindow = 0.0;
+  WalkLoop off(s, robot(), plan, o);
+  off.run();
+  EXPECT_EQ(off.outcome().earlyTouchdowns, 0);
 }
 
 TEST(WalkLoop, FallIsDetected) {

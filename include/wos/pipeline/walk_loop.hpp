@@ -79,13 +79,21 @@ struct WalkLoopOptions {
   control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
   /// The support switch follows the detected contact (control::ContactDetector on the foot
   /// wrenches: the sensors', or the simulator's with groundTruthState): a swing foot detected in
-  /// contact in the last earlyTouchdownWindow of its single support ends
+  /// contact near its landing (earlyTouchdownDistance) in the last earlyTouchdownWindow of its single support ends
   /// its step there (held where it landed); one not in contact at the planned touch-down is held
   /// at its landing pose for lateTouchdownGrace, then goes on down at swingLimits.touchdownSpeed
   /// until it is, the step ending at contact or after maxLateTouchdown. false:
-  /// the clock alone. The gait generator keeps its timing either way.
-  bool contactSwitch = true;
-  double earlyTouchdownWindow = 0.2;  ///< fraction of T_ss in which contact ends a step early [-]
+  /// the clock alone: the default, because on the 25 stored walks the contact switch had 2 falls
+  /// against 1 (Ditch 2 fell; Ditch 3 reached its goal; docs/simulation.md). The gait generator
+  /// keeps its timing either way.
+  bool contactSwitch = false;
+  /// Fraction of T_ss at its end in which a detected contact ends a step early [-]. 0 (off) by
+  /// default: with 0.2, Ditch 2 fell after 3 early touch-downs (up to 40 ms early, within 2 cm of
+  /// the planned footstep), the foot anchored where the swing had not finished its way.
+  double earlyTouchdownWindow = 0.0;
+  /// An early contact ends the step only with the sole this close to its planned landing [m]
+  /// (farther, it is a tread edge or a riser met on the way: with none, Ditch 2 fell).
+  double earlyTouchdownDistance = 0.02;
   double maxLateTouchdown = 0.1;      ///< longest wait for a late touch-down [s]
   /// A late foot is held at its landing pose this long before it goes on down [s]: the servos'
   /// lag (touch-downs measured 17-29 ms after T_ss on Rod 1 and Ditch 4).
@@ -166,6 +174,9 @@ struct WalkLogRow {
   Vec3 com = Vec3::Zero();         ///< p_c_hat, the controller's estimate [m]
   Vec3 comTrue = Vec3::Zero();     ///< the simulated robot's CoM [m]
   Vec3 zmpRef = Vec3::Zero();      ///< p_z from IS-MPC [m]
+  /// The measured ZMP: the loaded feet's CoPs (simulator's contact forces) weighted by their
+  /// normal forces, at the end of this MPC step; NaN if no foot carries 30 N [m].
+  Vec3 zmpMeasured = Vec3::Zero();
   Vec3 swingRef = Vec3::Zero();    ///< swing-foot reference [m]
   Vec3 leftFoot = Vec3::Zero();    ///< measured left sole centre [m]
   Vec3 rightFoot = Vec3::Zero();   ///< measured right sole centre [m]
