@@ -108,6 +108,9 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "1 cm) with this seed; the controller keeps the nominal model (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_flag("--heavy-soles", req->loop.heavySoles,
+               "Simulated robot only: foot links of 1 kg and 1 kg m^2 inertia, no joint armature "
+               "(the controller keeps the nominal model)");
   auto pushes = std::make_shared<std::vector<std::string>>();
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "

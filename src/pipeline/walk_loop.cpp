@@ -24,6 +24,7 @@ sim::SimulationOptions simulationOptions(const WalkLoopOptions& o, const Scenari
   if (o.frictionOverride > 0.0) s.contact.friction = o.frictionOverride;
   s.armatureScale = o.armatureScale;
   s.modelErrorSeed = o.modelErrorSeed;
+  s.heavySoles = o.heavySoles;
   return s;
 }
 

@@ -122,6 +122,7 @@ Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
   savedWarmstart_.resize(model_->nv);
   setServoGains(ServoGains::defaults(layout_));
   if (options.modelErrorSeed != 0) applyModelError(options);
+  if (options.heavySoles) applyHeavySoles();
   for (int b = layout_.firstRobotBody; b < model_->nbody; ++b) weight_ += model_->body_mass[b];
   weight_ *= -model_->opt.gravity[2];
   // Moving obstacles: their mocap bodies (sceneXml), placed by updateMovingObstacles.
@@ -303,6 +304,19 @@ void Simulation::applyModelError(const SimulationOptions& o) {
     } while (offset.squaredNorm() > 1.0);
     for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += o.comError * offset(k);
   }
+  mj_setConst(m, data_.get());
+}
+
+void Simulation::applyHeavySoles() {
+  if (!nominal_) nominal_.reset(mj_copyModel(nullptr, model_.get()));
+  if (!nominal_) throw std::runtime_error("simulation: cannot copy the model");
+  mjModel* m = model_.get();
+  for (const int g : layout_.footGeom) {
+    const int b = m->geom_bodyid[g];
+    m->body_mass[b] = 1.0;
+    for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] = 1.0;
+  }
+  for (int j = 0; j < layout_.jointCount; ++j) m->dof_armature[6 + j] = 0.0;
   mj_setConst(m, data_.get());
 }
 

@@ -60,8 +60,10 @@ struct WalkLoopOptions {
   sim::ContactSettings contact;
   double frictionOverride = 0.0;  ///< > 0: this friction coefficient, whatever the scenario's [-]
   double armatureScale = 1.0;     ///< scale of the model's joint armatures [-]
+  bool heavySoles = false;        ///< simulated robot only: sim::SimulationOptions::heavySoles
   /// Model error of the simulated robot only (sim::SimulationOptions::modelErrorSeed; 0: none).
   unsigned modelErrorSeed = 0;
+  bool groundTruthState = false;  ///< true: the controller reads the simulator's state, not its sensors
   std::vector<Push> pushes;  ///< scripted pushes (wos walk --push)
   /// The kinematic controller's joint-rate bounds, as a fraction of each joint's speed limit [-]
   /// (a safety net: the retiming below keeps the plan's motion within retimeTarget).

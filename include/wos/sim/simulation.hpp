@@ -108,6 +108,11 @@ struct SimulationOptions {
   /// A foot contact is a support contact if the z of its normal is at least this (cos 25.8 deg);
   /// see ContactReport::frictionRatio [-].
   double supportNormalMinZ = 0.9;
+  /// Model variant of the simulated robot only ("heavy soles"; the controller's model,
+  /// controllerModel(), stays nominal): each foot link (the body of each foot geom) gets a mass of
+  /// 1 kg and an inertia of diag(1, 1, 1) kg m^2 about its centre of mass, and no joint has any
+  /// armature (applied after armatureScale and the model error).
+  bool heavySoles = false;
 };
 
 /// A scenario's world with the robot, stepped by MuJoCo.
@@ -197,6 +202,7 @@ class Simulation {
                  const Eigen::VectorXd* tauFeedforward);
   void applyContactSettings(const ContactSettings& c);
   void applyModelError(const SimulationOptions& o);
+  void applyHeavySoles();
 
   std::string xml_;
   ModelPtr model_;
