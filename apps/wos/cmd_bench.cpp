@@ -10,6 +10,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "bench_common.hpp"
+#include "bench_robustness.hpp"
 #include "bench_walk.hpp"
 #include "command.hpp"
 #include "parallel_runs.hpp"
@@ -49,21 +51,8 @@ double peakRssMb() {
 
 std::vector<BenchmarkRecord> readRecords(const std::vector<std::string>& files) {
   std::vector<BenchmarkRecord> out;
-  for (const std::string& f : files) {
-    std::ifstream in(f);
-    if (!in) throw InputError(f, "--from", "cannot read the file");
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.empty()) continue;
-      try {
-        out.push_back(BenchmarkRecord::fromJson(nlohmann::json::parse(line)));
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(f, "line " + std::to_string(n), std::string("bad record: ") + e.what());
-      }
-    }
-  }
+  cli::readJsonLines(files, "--from",
+                     [&](const nlohmann::json& j) { out.push_back(BenchmarkRecord::fromJson(j)); });
   return out;
 }
 
@@ -82,10 +71,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
       writeTable(o.table, recs);
     return cli::kOk;
   }
-  int shardI = 0, shardN = 1;
-  if (std::sscanf(o.shard.c_str(), "%d/%d", &shardI, &shardN) != 2 || shardN < 1 || shardI < 0 ||
-      shardI >= shardN)
-    throw InputError("--shard", "shard", "expected i/n with 0 <= i < n", o.shard);
+  const cli::Shard shard = cli::parseShard(o.shard);
   // Scenarios and one feasibility checker per (scenario, criterion), shared by the threads.
   std::vector<std::string> names;
   std::vector<PlanningProblem> problems;
@@ -116,8 +102,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
     for (std::size_t s = 0; s < problems.size(); ++s)
       for (std::size_t b = 0; b < o.budgets.size(); ++b)
         for (int r = 0; r < o.runs; ++r, ++index)
-          if (static_cast<int>(index % static_cast<std::size_t>(shardN)) == shardI)
-            jobs.push_back({s, c, b, r});
+          if (shard.holds(index)) jobs.push_back({s, c, b, r});
 
   std::ofstream out(o.output);
   if (!out) throw InputError(o.output, "-o", "cannot write the output file");
@@ -166,7 +151,8 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
 std::function<int()> setup(CLI::App& app) {
   app.description(
       "Benchmarks: `wos bench plan --help` (the paper's planning tables), `wos bench walk --help`\n"
-      "(the walk table: every stored plan walked in MuJoCo).");
+      "(the walk table: every stored plan walked in MuJoCo), `wos bench robustness --help`\n"
+      "(sweeps of friction, contacts, model error, sensing, model variants and pushes).");
   app.require_subcommand(1);
   CLI::App* plan = app.add_subcommand("plan", "Planning campaigns: Tables 1-4 of the paper");
   plan->description(
@@ -211,11 +197,18 @@ std::function<int()> setup(CLI::App& app) {
   plan->add_option("--from", o->from, "Only aggregate these JSON-lines files into tables")
       ->check(CLI::ExistingFile);
   const std::function<int()> walk = wos::cli::addBenchWalk(app);
-  return [o, plan, walk]() { return plan->parsed() ? runBench(*o, *plan) : walk(); };
+  const std::function<int()> robustness = wos::cli::addBenchRobustness(app);
+  CLI::App* walkApp = app.get_subcommand("walk");
+  return [o, plan, walk, walkApp, robustness]() {
+    if (plan->parsed()) return runBench(*o, *plan);
+    return walkApp->parsed() ? walk() : robustness();
+  };
 }
 
 const wos::cli::Register reg{
-    {"bench", "Benchmark campaigns (`wos bench plan`: Tables 1-4; `wos bench walk`: walk table)",
+    {"bench",
+     "Benchmark campaigns (`wos bench plan`: Tables 1-4; `wos bench walk`: walk table; `wos bench "
+     "robustness`: robustness sweeps)",
      setup, 80}};
 
 }  // namespace

@@ -138,6 +138,90 @@ TEST(CliBench, WalkCampaignWritesOneLinePerPlanAndTheTable) {
   EXPECT_DOUBLE_EQ(r["friction"].get<double>(), 0.7);
 }
 
+TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
+  const fs::path dir = test::tempDir("wos_test_cli_bench_robustness");
+  fs::remove_all(dir / "plans");
+  fs::create_directories(dir / "plans");
+  writeShortRodPlan(dir / "plans" / "rod_seed7.json", 2);
+  const fs::path out = dir / "out", rebuilt = dir / "rebuilt";
+  fs::remove_all(out);
+  fs::remove_all(rebuilt);
+  // The friction sweep has 5 points on the one plan; shard 0/5 holds run 0 alone: mu = 1.
+  const std::string base = "bench robustness --plans '" + (dir / "plans").string() + "'";
+  ASSERT_EQ(test::runWos(base + " --sweep friction --shard 0/5 --out '" + out.string() + "'"), 0);
+  const auto lines = readLines(out / "robustness.jsonl");
+  ASSERT_EQ(lines.size(), 1u);
+  const nlohmann::json& r = lines[0];
+  EXPECT_EQ(r["sweep"], "friction");
+  EXPECT_EQ(r["point"], "mu=1");
+  EXPECT_EQ(r["run_index"], 0);
+  EXPECT_EQ(r["shard"], "0/5");
+  EXPECT_EQ(r["plan_set"], "stored");
+  EXPECT_DOUBLE_EQ(r["parameters"]["friction"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(r["friction"].get<double>(), 1.0);  // the walk ran with it
+  EXPECT_EQ(r["scenario"], "rod");
+  EXPECT_EQ(r["seed"], 7);
+  EXPECT_EQ(r["steps_taken"], 2);
+  EXPECT_FALSE(r["fell"].get<bool>());
+  EXPECT_FALSE(r["reached_goal"].get<bool>());
+  EXPECT_FALSE(r["success"].get<bool>());
+  // The strict definition's figures.
+  const nlohmann::json& q = r["quality"];
+  for (const char* key :
+       {"flights", "max_stance_slip_m", "peak_foot_force_over_weight", "friction_ratio_p99",
+        "riser_contact_time_s", "max_torque_over_limit", "max_speed_over_limit"})
+    EXPECT_TRUE(q.contains(key)) << key;
+  EXPECT_EQ(q["flights"], 0);
+  EXPECT_LE(q["max_torque_over_limit"].get<double>(), 1.0 + 1e-6);
+  const std::string md = readText(out / "robustness.md");
+  EXPECT_NE(md.find("### Friction"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mu=1 | 1 | 0 | 0 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Rod | 7 | mu=1 | 2 / 2 | no | no | 0 |"), std::string::npos) << md;
+  EXPECT_FALSE(fs::exists(out / "impulse.png"));  // no push record
+  // --tables rebuilds the same tables from the JSON lines.
+  ASSERT_EQ(test::runWos("bench robustness --tables '" + (out / "robustness.jsonl").string() +
+                         "' --out '" + rebuilt.string() + "'"),
+            0);
+  EXPECT_EQ(readText(rebuilt / "robustness.md"), md);
+  // One bisection of the push sweep on a range of one grid step: 1 N s survived, censored.
+  const fs::path pushOut = dir / "push";
+  fs::remove_all(pushOut);
+  ASSERT_EQ(test::runWos(base +
+                         " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
+                         "--shard 0/12 --out '" +
+                         pushOut.string() + "'"),
+            0);
+  const auto pushes = readLines(pushOut / "robustness.jsonl");
+  ASSERT_EQ(pushes.size(), 1u);
+  const nlohmann::json& p = pushes[0];
+  EXPECT_EQ(p["sweep"], "push");
+  EXPECT_EQ(p["parameters"]["direction"], "+x");
+  EXPECT_DOUBLE_EQ(p["parameters"]["phase"].get<double>(), 0.25);
+  EXPECT_EQ(p["parameters"]["terrain"], "flat");
+  EXPECT_EQ(p["parameters"]["push_step"], 2);  // the 4th step asked, the plan has 2
+  EXPECT_GT(p["parameters"]["push_start_s"].get<double>(),
+            p["parameters"]["single_support_start_s"].get<double>());
+  EXPECT_DOUBLE_EQ(p["survived_impulse_ns"].get<double>(), 1.0);
+  EXPECT_TRUE(p["censored"].get<bool>());
+  EXPECT_EQ(p["trials"].size(), 1u);
+  EXPECT_FALSE(p["fell"].get<bool>());
+  EXPECT_TRUE(p["quality"].contains("peak_foot_force_over_weight"));
+  EXPECT_TRUE(fs::exists(pushOut / "impulse.png"));
+  EXPECT_NE(readText(pushOut / "robustness.md").find("| Rod 7 | flat | 2 | +x | >= 1.0 |"),
+            std::string::npos)
+      << readText(pushOut / "robustness.md");
+  // Bad input: exit 1, before any walk.
+  const std::string o = " --out '" + (dir / "bad").string() + "'";
+  EXPECT_EQ(test::runWos(base + " --sweep gravity" + o), 1);
+  EXPECT_EQ(test::runWos(base + " --shard 5/5" + o), 1);
+  EXPECT_EQ(test::runWos(base + " --sweep push --push-plans rod_seed99" + o), 1);
+  EXPECT_EQ(test::runWos(base + " --max-impulse nan" + o), 1);
+  EXPECT_EQ(test::runWos("bench robustness --plans /nonexistent/plans" + o), 1);
+  std::ofstream(dir / "other.jsonl") << "{\"scenario\": \"rod\"}\n";
+  EXPECT_EQ(test::runWos("bench robustness --tables '" + (dir / "other.jsonl").string() + "'" + o),
+            1);
+}
+
 TEST(CliBench, WalkCampaignBadInputExitsWithOne) {
   const fs::path dir = test::tempDir("wos_test_cli_bench_bad");
   const std::string out = " -o '" + (dir / "w.jsonl").string() + "'";
