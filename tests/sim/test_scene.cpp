@@ -27,6 +27,30 @@ TEST(Robot, MassAndHeightAreHrp4s) {
   EXPECT_NEAR(height, 1.5, 0.03);
 }
 
+TEST(Robot, HeavySolesChangeTheSimulatedRobotOnly) {
+  SimulationOptions o;
+  o.heavySoles = true;
+  const Simulation sim(testing::flatScenario(), testing::robotXml(), o);
+  const Simulation nominal(testing::flatScenario(), testing::robotXml());
+  const mjModel* m = sim.model();
+  const mjModel* c = sim.controllerModel();
+  ASSERT_NE(m, c);
+  for (const int g : sim.layout().footGeom) {
+    const int b = m->geom_bodyid[g];
+    EXPECT_DOUBLE_EQ(m->body_mass[b], 1.0);
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(m->body_inertia[3 * b + k], 1.0);
+    // The controller's model is the nominal one.
+    EXPECT_DOUBLE_EQ(c->body_mass[b], nominal.model()->body_mass[b]);
+    EXPECT_NE(c->body_mass[b], 1.0);
+  }
+  for (int j = 0; j < sim.layout().jointCount; ++j) {
+    EXPECT_EQ(m->dof_armature[6 + j], 0.0);
+    EXPECT_DOUBLE_EQ(c->dof_armature[6 + j], nominal.model()->dof_armature[6 + j]);
+  }
+  // The weight is the simulated robot's: two 1.30 kg foot links now weigh 1 kg each.
+  EXPECT_LT(sim.weight(), nominal.weight());
+}
+
 TEST(Scene, EveryPatchIsASolidBoxDownToTheBottom) {
   const Scenario s = testing::flatScenario(0.3);
   const ModelPtr m = loadModelFromXml(sceneXml(s, testing::robotXml()));
