@@ -144,20 +144,22 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   });
   const PushedWalk& best = walks.at(b.survived);
   nlohmann::json j = walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, best.summary, best.log);
-  j["parameters"] = {{"direction", c.direction},
-                     {"frame", "support sole"},
-                     {"heading_rad", timing.heading},
-                     {"direction_world", {world.x(), world.y()}},
-                     {"phase", c.phase},
-                     {"terrain", flatPlan(p.plan) ? "flat" : "staircase"},
-                     {"push_step", timing.step + 1},
-                     {"single_support_start_s", timing.start},
-                     {"single_support_s", timing.singleSupport},
-                     {"push_start_s", push.start},
-                     {"push_duration_s", o.pushDuration},
-                     {"max_impulse_ns", o.maxImpulse},
-                     {"resolution_ns", o.resolution},
-                     {"stop_after_push_s", o.afterPush}};
+  j["parameters"] = {
+      {"direction", c.direction},
+      {"frame", "support sole"},
+      {"support_foot", std::string(toString(p.plan.footsteps[timing.step + 1].foot))},
+      {"heading_rad", timing.heading},
+      {"direction_world", {world.x(), world.y()}},
+      {"phase", c.phase},
+      {"terrain", flatPlan(p.plan) ? "flat" : "staircase"},
+      {"push_step", timing.step + 1},
+      {"single_support_start_s", timing.start},
+      {"single_support_s", timing.singleSupport},
+      {"push_start_s", push.start},
+      {"push_duration_s", o.pushDuration},
+      {"max_impulse_ns", o.maxImpulse},
+      {"resolution_ns", o.resolution},
+      {"stop_after_push_s", o.afterPush}};
   j["point"] = fmt::format("{} {:.0f} %", c.direction, 100.0 * c.phase);
   j["survived_impulse_ns"] = b.survived;
   j["first_fall_impulse_ns"] = b.firstFall;

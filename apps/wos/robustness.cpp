@@ -388,8 +388,11 @@ bool drawImpulsePlot(const std::vector<nlohmann::json>& records, const std::stri
     const nlohmann::json& p = r.at("parameters");
     grid[plan][p.at("direction").get<std::string>()][100.0 * p.at("phase").get<double>()] =
         r.at("survived_impulse_ns").get<double>();
-    subtitle[plan] = fmt::format("{} ({}), step {}", plan, p.at("terrain").get<std::string>(),
-                                 p.at("push_step").get<int>());
+    subtitle[plan] = fmt::format("{} ({}), step {}{}", plan, p.at("terrain").get<std::string>(),
+                                 p.at("push_step").get<int>(),
+                                 p.contains("support_foot")
+                                     ? ", support foot " + p.at("support_foot").get<std::string>()
+                                     : std::string());
   }
   if (plans.empty()) return false;
   double top = 25.0;  // [N s]
