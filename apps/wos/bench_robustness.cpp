@@ -37,7 +37,7 @@ struct Options {
   std::vector<std::string> tables;
   int jobs = 1;
   std::size_t limit = 0, fresh = 0, pushNth = 4;
-  std::uint64_t freshIterations = 30000;
+  std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
 };
 
@@ -291,6 +291,7 @@ int runRobustness(const Options& o) {
           j["point"] = point.label;
           j["parameters"] = point.parameters;
           j["plan_set"] = slot.set;
+          if (slot.set == "fresh") j["fresh_iterations"] = o.freshIterations;
         }
         j["sweep"] = r.sweep;
         j["run_index"] = r.index;
