@@ -63,6 +63,7 @@ struct WalkLoopOptions {
   sim::ContactSettings contact;
   double frictionOverride = 0.0;  ///< > 0: this friction coefficient, whatever the scenario's [-]
   double armatureScale = 1.0;     ///< scale of the model's joint armatures [-]
+  bool heavySoles = false;        ///< simulated robot only: sim::SimulationOptions::heavySoles
   /// Model error of the simulated robot only (sim::SimulationOptions::modelErrorSeed; 0: none).
   unsigned modelErrorSeed = 0;
   /// The controller's view of the robot. false: what a robot has, the simulated
@@ -79,13 +80,13 @@ struct WalkLoopOptions {
   control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
   /// The support switch follows the detected contact (control::ContactDetector on the foot
   /// wrenches: the sensors', or the simulator's with groundTruthState): a swing foot detected in
-  /// contact near its landing (earlyTouchdownDistance) in the last earlyTouchdownWindow of its single support ends
-  /// its step there (held where it landed); one not in contact at the planned touch-down is held
-  /// at its landing pose for lateTouchdownGrace, then goes on down at swingLimits.touchdownSpeed
-  /// until it is, the step ending at contact or after maxLateTouchdown. false:
-  /// the clock alone: the default, because on the 25 stored walks the contact switch had 2 falls
-  /// against 1 (Ditch 2 fell; Ditch 3 reached its goal; docs/simulation.md). The gait generator
-  /// keeps its timing either way.
+  /// contact near its landing (earlyTouchdownDistance) in the last earlyTouchdownWindow of its
+  /// single support ends its step there (held where it landed); one not in contact at the planned
+  /// touch-down is held at its landing pose for lateTouchdownGrace, then goes on down at
+  /// swingLimits.touchdownSpeed until it is, the step ending at contact or after maxLateTouchdown.
+  /// false: the clock alone: the default, because on the 25 stored walks the contact switch had 2
+  /// falls against 1 (Ditch 2 fell; Ditch 3 reached its goal; docs/simulation.md). The gait
+  /// generator keeps its timing either way.
   bool contactSwitch = false;
   /// Fraction of T_ss at its end in which a detected contact ends a step early [-]. 0 (off) by
   /// default: with 0.2, Ditch 2 fell after 3 early touch-downs (up to 40 ms early, within 2 cm of
@@ -94,7 +95,7 @@ struct WalkLoopOptions {
   /// An early contact ends the step only with the sole this close to its planned landing [m]
   /// (farther, it is a tread edge or a riser met on the way: with none, Ditch 2 fell).
   double earlyTouchdownDistance = 0.02;
-  double maxLateTouchdown = 0.1;      ///< longest wait for a late touch-down [s]
+  double maxLateTouchdown = 0.1;  ///< longest wait for a late touch-down [s]
   /// A late foot is held at its landing pose this long before it goes on down [s]: the servos'
   /// lag (touch-downs measured 17-29 ms after T_ss on Rod 1 and Ditch 4).
   double lateTouchdownGrace = 0.03;
@@ -169,11 +170,11 @@ struct WalkLoopOptions {
 
 /// One row of the log, written every MPC step.
 struct WalkLogRow {
-  double t = 0.0;                  ///< time [s]
-  Vec3 comRef = Vec3::Zero();      ///< p_c^r [m]
-  Vec3 com = Vec3::Zero();         ///< p_c_hat, the controller's estimate [m]
-  Vec3 comTrue = Vec3::Zero();     ///< the simulated robot's CoM [m]
-  Vec3 zmpRef = Vec3::Zero();      ///< p_z from IS-MPC [m]
+  double t = 0.0;               ///< time [s]
+  Vec3 comRef = Vec3::Zero();   ///< p_c^r [m]
+  Vec3 com = Vec3::Zero();      ///< p_c_hat, the controller's estimate [m]
+  Vec3 comTrue = Vec3::Zero();  ///< the simulated robot's CoM [m]
+  Vec3 zmpRef = Vec3::Zero();   ///< p_z from IS-MPC [m]
   /// The measured ZMP: the loaded feet's CoPs (simulator's contact forces) weighted by their
   /// normal forces, at the end of this MPC step; NaN if no foot carries 30 N [m].
   Vec3 zmpMeasured = Vec3::Zero();
