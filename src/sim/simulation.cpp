@@ -218,7 +218,10 @@ void Simulation::servoStep(const Eigen::VectorXd& qCommand, const Eigen::VectorX
   std::copy(d->qvel, d->qvel + m->nv, savedQvel_.data());
   std::copy(d->qacc_warmstart, d->qacc_warmstart + m->nv, savedWarmstart_.data());
   const double time = d->time;
-  constexpr int kMaxRedos = 3;
+  // Each re-integration saturates at least one more joint, so at most one per motor is needed
+  // for every applied torque to be within its bound (three did not suffice with light rotors:
+  // armature x0.5 gave 1.06x on Ditch 4).
+  const int maxRedos = m->nu;
   for (int attempt = 0;; ++attempt) {
     for (int a = 0; a < m->nu; ++a) {
       const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
@@ -245,7 +248,7 @@ void Simulation::servoStep(const Eigen::VectorXd& qCommand, const Eigen::VectorX
         redo = true;
       }
     }
-    if (!redo || attempt == kMaxRedos) break;
+    if (!redo || attempt == maxRedos) break;
     // Re-integrate the step from the state mj_step1 saw, with those joints saturated.
     ++redos_;
     std::copy(savedQpos_.data(), savedQpos_.data() + m->nq, d->qpos);

@@ -180,5 +180,17 @@ TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {
   walksStoredPlanToTheGoal("corridor", "corridor_seed4.json");
 }
 
+TEST(WalkScenario, MotorsStayWithinTheirLimitsAtHalfTheArmature) {
+  // Ditch 4 with half the armature (lighter rotors): the implicit damping overshoots several
+  // motors' limits within one step, and the step is integrated again until every applied torque
+  // is within its bound (with at most three re-integrations it reached 1.06x, L_HIP_P).
+  const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/ditch.yaml");
+  WalkLoopOptions o;
+  o.armatureScale = 0.5;
+  const WalkSummary w = walkPlan(s, robot(), loadPlan("walks/ditch_seed4.json"), o);
+  EXPECT_GT(w.quality.maxTorqueRatio, 0.99);  // motors do reach their limits
+  EXPECT_LE(w.quality.maxTorqueRatio, 1.0 + 1e-9) << w.quality.maxTorqueJoint;
+}
+
 }  // namespace
 }  // namespace wos::pipeline

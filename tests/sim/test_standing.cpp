@@ -79,10 +79,13 @@ TEST(Standing, RobotStandsStillForTwoSecondsUnderJointPd) {
 
 // The arms of a standing robot commanded `offset` [rad] away at once; returns the peak applied
 // torque over limit (all joints) and the peak arm joint speed over its limit.
-std::pair<double, double> armStep(double offset, double speedDerating, long* saturations) {
+std::pair<double, double> armStep(double offset, double speedDerating, long* saturations,
+                                  double armatureScale = 1.0, bool heavySoles = false) {
   const Scenario s = testing::flatScenario(0.0);
   SimulationOptions o;
   o.speedDerating = speedDerating;
+  o.armatureScale = armatureScale;
+  o.heavySoles = heavySoles;
   Simulation sim(s, testing::robotXml(), o);
   MujocoKinematicModel kin(sim.model(), sim.layout());
   const Stance stance = initialStance(s, buildElevationMap(s));
@@ -131,6 +134,20 @@ TEST(Standing, MotorsApplyAtMostTheirLimitsDampingIncluded) {
   const auto [freeTorqueRatio, freeSpeedRatio] = armStep(1.2, -1.0, nullptr);
   EXPECT_LE(freeTorqueRatio, 1.0 + 1e-9);
   EXPECT_GT(freeSpeedRatio, 1.5);
+}
+
+TEST(Standing, MotorsApplyAtMostTheirLimitsWithLightRotors) {
+  // The same with 1 % of the armature and with the heavy-sole variant (no armature at all): the
+  // implicit damping of the light links overshoots the limits in several joints at once, each
+  // re-integration with the joints found saturated can push others over, and the step is
+  // integrated again until none is (at most once per motor).
+  for (const auto& [armature, heavy] : {std::pair{0.01, false}, std::pair{1.0, true}}) {
+    long saturations = 0;
+    const auto [torqueRatio, speedRatio] = armStep(1.2, 0.1, &saturations, armature, heavy);
+    EXPECT_GT(saturations, 0) << armature;
+    EXPECT_LE(torqueRatio, 1.0 + 1e-9) << armature << " " << heavy;
+    (void)speedRatio;
+  }
 }
 
 TEST(Standing, FeetUseTheirOwnContactParameters) {
