@@ -114,8 +114,8 @@ TEST(WalkLoop, EstimatorWithExactSensorsMatchesTheTruthStanding) {
   o.sensors.noise = sim::SensorNoise::none();
   WalkLoop loop(s, robot(), plan, o);
   for (int k = 0; k < 50; ++k) loop.stepMpc();  // 0.5 s of double support before the first step
-  // Measured: up to 4 mm while the CoM moves over to the first support foot (the attitude
-  // filter takes that acceleration for a tilt until the flat-foot aid removes it).
+  // Measured: up to 4 mm while the CoM moves over to the first support foot (not diagnosed;
+  // docs/sensing.md, "In the loop").
   for (const WalkLogRow& r : loop.log()) EXPECT_LT((r.com - r.comTrue).norm(), 0.005) << r.t;
 }
 
