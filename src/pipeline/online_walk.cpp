@@ -80,8 +80,8 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
   }
   const sim::Simulation& sim = loop_->simulation();
   double lo = 0, hi = 0;
-  if (sim.jointRange("NECK_Y", 0.02, lo, hi) && lo < hi) neckYawLimit_ = std::min(-lo, hi);
-  if (sim.jointRange("NECK_P", 0.02, lo, hi) && lo < hi) neckPitchLow_ = lo, neckPitchHigh_ = hi;
+  if (sim.jointRange("NECK_Y", 0.02, lo, hi)) neckYawLimit_ = std::min(-lo, hi);
+  if (sim.jointRange("NECK_P", 0.02, lo, hi)) neckPitchLow_ = lo, neckPitchHigh_ = hi;
 
   // M_z^0: what the camera sees at the start, and the cells around the initial stance.
   mapper_ = std::make_unique<perception::ElevationMapper>(scenario_.bounds, scenario_.resolution,

@@ -36,6 +36,16 @@ Mat3 soleRotation(const sim::Simulation& sim, control::Frame f) {
   return sim.frameRotation(f);
 }
 
+// The yaw of a rotation (world from frame) [rad].
+double yawOf(const Mat3& r) {
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+// The sole frame of foot index i (0 left, 1 right).
+control::Frame soleFrameOf(std::size_t i) {
+  return i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+}
+
 // The CoM reference tau [s] after the MPC sample g: Eq. (10) integrated with the sample's
 // acceleration (p + v tau + a tau^2 / 2), and its velocity.
 Vec3 comReferenceAt(const gait::GaitSample& g, double tau) {
@@ -197,7 +207,7 @@ bool WalkLoop::stepMpc() {
   Vec3 zmpSum = Vec3::Zero();
   double fzSum = 0.0;
   for (std::size_t i = 0; i < 2; ++i) {
-    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
+    const control::Frame frame = soleFrameOf(i);
     const Mat3 r = soleRotation(sim_, frame);
     row.soleTilt[i] = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
     const Vec3 f = r.transpose() * c.footForce[i], m = r.transpose() * c.footMoment[i];
@@ -226,23 +236,21 @@ void WalkLoop::sense() {
   if (options_.groundTruthState) {
     estimator_.estimate(estimate_);
     for (std::size_t i = 0; i < 2; ++i) {
-      const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
       SoleView& s = soles_[i];
-      s.position = sitePosition(sim_, frame);
-      s.rotation = soleRotation(sim_, frame);
-      s.force = s.rotation.transpose() * lastContacts_.footForce[i];
-      s.moment = s.rotation.transpose() * lastContacts_.footMoment[i];
-      truthWrenches_[i].force = s.force;
-      truthWrenches_[i].moment = s.moment;
+      s.position = sitePosition(sim_, soleFrameOf(i));
+      s.rotation = soleRotation(sim_, soleFrameOf(i));
+      wrenches_[i].force = s.rotation.transpose() * lastContacts_.footForce[i];
+      wrenches_[i].moment = s.rotation.transpose() * lastContacts_.footMoment[i];
     }
-    // The contact detector on the exact wrenches (the support switch follows it).
-    contactDetector_.update(sim_.time(), truthWrenches_);
+    // The contact detector on the exact wrenches, for the support switch (the only reader here).
+    if (options_.contactSwitch) contactDetector_.update(sim_.time(), wrenches_);
     return;
   }
   // The sensors of the last physics step, the contact flags from the measured normal forces,
   // the floating base from the IMU, the encoders and the leg odometry of the feet in contact.
   sensors_.read(readings_);
-  const int events = contactDetector_.update(readings_.time, readings_.feet);
+  wrenches_ = readings_.feet;
+  const int events = contactDetector_.update(readings_.time, wrenches_);
   const std::array<bool, 2> contact = contactDetector_.contacts();
   baseEstimator_.update(readings_, contact);
   for (int e = 0; e < events; ++e) {
@@ -258,12 +266,11 @@ void WalkLoop::sense() {
     const control::Frame otherFrame = control::soleFrame(otherFoot);
     const control::Pose pose = estimatorKinematics_.framePose(frame);
     Vec3 anchor = baseEstimator_.footAnchor(ev.foot);
-    double yaw = std::atan2(pose.rotation(1, 0), pose.rotation(0, 0));
+    double yaw = yawOf(pose.rotation);
     if (contact[other] && baseEstimator_.anchored(otherFoot)) {
       const control::Pose o = estimatorKinematics_.framePose(otherFrame);
-      const double otherYaw = std::atan2(o.rotation(1, 0), o.rotation(0, 0));
       // The offset between the soles, turned by the other foot's latched-yaw error.
-      const double dyaw = footYaw_[other] - otherYaw;
+      const double dyaw = footYaw_[other] - yawOf(o.rotation);
       const Eigen::Matrix2d turn = Eigen::Rotation2Dd(dyaw).toRotationMatrix();
       const Vec3 latched = baseEstimator_.footAnchor(otherFoot);
       anchor.head<2>() = latched.head<2>() + turn * (pose.position - o.position).head<2>();
@@ -279,13 +286,9 @@ void WalkLoop::sense() {
   estimate_ = baseEstimator_.state();
   estimatorKinematics_.setConfiguration(estimate_.q);
   for (std::size_t i = 0; i < 2; ++i) {
-    const control::Frame frame = i == 0 ? control::Frame::LeftSole : control::Frame::RightSole;
-    const control::Pose pose = estimatorKinematics_.framePose(frame);
-    SoleView& s = soles_[i];
-    s.position = pose.position;
-    s.rotation = pose.rotation;
-    s.force = readings_.feet[i].force;
-    s.moment = readings_.feet[i].moment;
+    const control::Pose pose = estimatorKinematics_.framePose(soleFrameOf(i));
+    soles_[i].position = pose.position;
+    soles_[i].rotation = pose.rotation;
   }
 }
 
@@ -297,7 +300,7 @@ void WalkLoop::flatFootTilt() {
   int best = -1;
   double load = sim_.weight() / 3.0;
   for (std::size_t i = 0; i < 2; ++i) {
-    const control::FootWrench& w = readings_.feet[i];
+    const control::FootWrench& w = wrenches_[i];
     Vec2 cop;
     if (!contactDetector_.contacts()[i] || w.normalForce() <= load || !w.centerOfPressure(cop) ||
         std::abs(cop.x()) > hx || std::abs(cop.y()) > hy)
@@ -307,12 +310,10 @@ void WalkLoop::flatFootTilt() {
   }
   if (best < 0) return;
   // The estimator's model holds the estimated attitude and the encoders' joint angles.
-  const Mat3 r = estimatorKinematics_
-                     .framePose(best == 0 ? control::Frame::LeftSole : control::Frame::RightSole)
-                     .rotation;
+  const auto foot = static_cast<std::size_t>(best);
+  const Mat3 r = estimatorKinematics_.framePose(soleFrameOf(foot)).rotation;
   // Flat, with the yaw latched at its touch-down: corrects the gyro's yaw drift as well.
-  const Mat3 flat =
-      Eigen::AngleAxisd(footYaw_[static_cast<std::size_t>(best)], Vec3::UnitZ()).toRotationMatrix();
+  const Mat3 flat = Eigen::AngleAxisd(footYaw_[foot], Vec3::UnitZ()).toRotationMatrix();
   const Eigen::AngleAxisd error(Mat3(flat * r.transpose()));
   const double fraction = std::min(1.0, options_.flatFootTiltGain * controlDt_);
   baseEstimator_.setOrientation(
@@ -450,13 +451,12 @@ void WalkLoop::advanceStep(double t) {
     const std::size_t side = StepSchedule::side(foot);
     const control::ContactDetectorSettings& cd = contactDetector_.settings();
     const bool contact =
-        contactDetector_.inContact(foot) || soles_[side].force.z() >= cd.onFraction * cd.weight;
-    if (contact && s >= (1.0 - options_.earlyTouchdownWindow) * T &&
-        s < T - StepSchedule::kEventTolerance && contactDetector_.inContact(foot) &&
+        contactDetector_.inContact(foot) || wrenches_[side].force.z() >= cd.onFraction * cd.weight;
+    if (s >= (1.0 - options_.earlyTouchdownWindow) * T && s < T - StepSchedule::kEventTolerance &&
+        contactDetector_.inContact(foot) &&
         (soles_[side].position - schedule_.swing.to.position).norm() <
             options_.earlyTouchdownDistance) {
-      landedOffSchedule_ = true;
-      schedule_.touchDown(measuredLanding(schedule_.swing));
+      schedule_.touchDown(measuredLanding(schedule_.swing, true));
       ++outcome_.earlyTouchdowns;
       outcome_.maxTouchdownAdvance = std::max(outcome_.maxTouchdownAdvance, T - s);
     } else if (!contact && schedule_.touchdownDue(t) && s < T + options_.maxLateTouchdown) {
@@ -470,23 +470,23 @@ void WalkLoop::advanceStep(double t) {
   }
   const bool wasSwinging = schedule_.swinging;
   // A touch-down after a wait that lowered the foot is off schedule.
-  landedOffSchedule_ = lateStep_ && options_.contactSwitch &&
-                       t - schedule_.swingStart >
-                           schedule_.swing.singleSupportDuration + options_.lateTouchdownGrace;
+  const bool offSchedule = lateStep_ && options_.contactSwitch &&
+                           t - schedule_.swingStart >
+                               schedule_.swing.singleSupportDuration + options_.lateTouchdownGrace;
   // Touch-down (end of single support): the landed foot is re-anchored to its measured pose.
   // Lift-off: the next step's trajectory starts from the measured footstep.
   schedule_.advance(t, plan_, profiles_, gait_.firstStepTime(), timeShift_,
-                    [this](const SwingTrajectory& step) { return measuredLanding(step); });
+                    [this, offSchedule](const SwingTrajectory& step) {
+                      return measuredLanding(step, offSchedule);
+                    });
   if (wasSwinging && !schedule_.swinging) lateStep_ = false;
-  landedOffSchedule_ = false;
 }
 
-Footstep WalkLoop::measuredLanding(const SwingTrajectory& step) {
+Footstep WalkLoop::measuredLanding(const SwingTrajectory& step, bool offSchedule) {
   Footstep a = recordTouchdown(step.from.foot);
   // On time, the patch's height: the sole is flat on it. Early or late (contactSwitch), the
   // ground is not where the plan has it: the sole's measured height.
-  if (!landedOffSchedule_) a.position.z() = step.to.position.z();
-  landedOffSchedule_ = false;
+  if (!offSchedule) a.position.z() = step.to.position.z();
   return a;
 }
 
@@ -683,8 +683,8 @@ void WalkLoop::dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swin
   const double hy = std::max(0.0, 0.5 * foot_.width - options_.copMargin);
   for (std::size_t i = 0; i < 2; ++i) {
     const Mat3& r = soles_[i].rotation;
-    const Vec3& f = soles_[i].force;
-    const Vec3& m = soles_[i].moment;
+    const Vec3& f = wrenches_[i].force;
+    const Vec3& m = wrenches_[i].moment;
     const bool swing = singleSupport && swingFoot == (i == 0 ? Foot::Left : Foot::Right);
     const bool loaded = !swing && f.z() > kLoadedForce;
     Vec2 reference = Vec2::Zero();
@@ -736,8 +736,8 @@ void WalkLoop::stabilize(const gait::GaitSample& g, double tau, bool singleSuppo
     control::StabilizerFootInput& f = i == 0 ? in.left : in.right;
     f.position = soles_[i].position;
     f.rotation = soles_[i].rotation;
-    f.force = soles_[i].force;
-    f.moment = soles_[i].moment;
+    f.force = wrenches_[i].force;
+    f.moment = wrenches_[i].moment;
     f.inContact = !(singleSupport && swingFoot == (i == 0 ? Foot::Left : Foot::Right));
     f.halfLength = 0.5 * foot_.length;
     f.halfWidth = 0.5 * foot_.width;
@@ -795,8 +795,7 @@ void WalkLoop::recordQuality() {
     q.plannedSupport[i] = !(swinging && i == swing);
     q.footForceZ[i] = lastContacts_.footForce[i].z();
     q.supportNormal[i] = lastContacts_.supportNormal[i];
-    q.solePosition[i] =
-        sitePosition(sim_, i == 0 ? control::Frame::LeftSole : control::Frame::RightSole);
+    q.solePosition[i] = sitePosition(sim_, soleFrameOf(i));
   }
   q.frictionRatio = lastContacts_.frictionMeasured ? lastContacts_.frictionRatio : -1.0;
   q.riserForce = lastContacts_.riserForce;
@@ -816,7 +815,7 @@ Footstep WalkLoop::recordTouchdown(Foot foot) {
   Footstep landed;
   landed.foot = foot;
   landed.position = s.position;
-  landed.theta = std::atan2(s.rotation(1, 0), s.rotation(0, 0));
+  landed.theta = yawOf(s.rotation);
   if (outcome_.landings.size() < outcome_.landings.capacity()) outcome_.landings.push_back(landed);
   ++outcome_.stepsTaken;
   return landed;

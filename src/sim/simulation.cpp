@@ -292,8 +292,7 @@ void Simulation::applyModelError(const SimulationOptions& o) {
   if (!(o.massError >= 0.0 && o.massError < 1.0) || !(o.comError >= 0.0 && o.comError < 0.1)) {
     throw std::invalid_argument("simulation: model error bounds out of range");
   }
-  nominal_.reset(mj_copyModel(nullptr, model_.get()));
-  if (!nominal_) throw std::runtime_error("simulation: cannot copy the model");
+  keepNominalModel();
   mjModel* m = model_.get();
   std::mt19937_64 rng(o.modelErrorSeed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -312,9 +311,14 @@ void Simulation::applyModelError(const SimulationOptions& o) {
   mj_setConst(m, data_.get());
 }
 
-void Simulation::applyHeavySoles() {
-  if (!nominal_) nominal_.reset(mj_copyModel(nullptr, model_.get()));
+void Simulation::keepNominalModel() {
+  if (nominal_) return;  // kept before an earlier change of the simulated model
+  nominal_.reset(mj_copyModel(nullptr, model_.get()));
   if (!nominal_) throw std::runtime_error("simulation: cannot copy the model");
+}
+
+void Simulation::applyHeavySoles() {
+  keepNominalModel();
   mjModel* m = model_.get();
   for (const int g : layout_.footGeom) {
     const int b = m->geom_bodyid[g];
@@ -467,8 +471,10 @@ bool Simulation::jointRange(const std::string& name, double margin, double& lowe
                             double& upper) const {
   const int id = mj_name2id(model_.get(), mjOBJ_JOINT, name.c_str());
   if (id < 0 || !model_->jnt_limited[id]) return false;
-  lower = model_->jnt_range[2 * id] + margin;
-  upper = model_->jnt_range[2 * id + 1] - margin;
+  const double lo = model_->jnt_range[2 * id] + margin, hi = model_->jnt_range[2 * id + 1] - margin;
+  if (!(lo < hi)) return false;
+  lower = lo;
+  upper = hi;
   return true;
 }
 

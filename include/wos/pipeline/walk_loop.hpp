@@ -304,7 +304,9 @@ class WalkLoop {
   void advanceStep(double t);
   // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
-  Footstep measuredLanding(const SwingTrajectory& step);
+  // The landed foot's pose for its anchor; offSchedule: early or late (contactSwitch), at the
+  // sole's measured height instead of the patch's.
+  Footstep measuredLanding(const SwingTrajectory& step, bool offSchedule = false);
   void checkContacts();
   void recordQuality();
   void applyPushes();
@@ -343,20 +345,17 @@ class WalkLoop {
   control::SensorReadings readings_;
   control::ContactDetector contactDetector_;
   control::FloatingBaseEstimator baseEstimator_;
-  // What the controller knows of each sole (0 left, 1 right) at this control step: its pose and
-  // the ground's wrench on it in the sole frame (about its centre) [m, N, N m].
+  // What the controller knows of each sole (0 left, 1 right) at this control step: its pose
+  // [m] and the ground's wrench on it in the sole frame, about its centre [N, N m].
   struct SoleView {
     Vec3 position = Vec3::Zero();
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    Vec3 force = Vec3::Zero();
-    Vec3 moment = Vec3::Zero();
   };
   std::array<SoleView, 2> soles_{};
+  std::array<control::FootWrench, 2> wrenches_{};
   std::array<double, 2> footYaw_{};  // each sole's yaw latched at its touch-down [rad]
-  std::array<control::FootWrench, 2> truthWrenches_{};  // soles_' wrenches for the detector
-  double lateBy_ = 0.0;             // how late the touch-down in progress is [s] (0: not late)
-  bool lateStep_ = false;           // the step in progress has been late
-  bool landedOffSchedule_ = false;  // the coming touch-down keeps the sole's measured height
+  double lateBy_ = 0.0;              // how late the touch-down in progress is [s] (0: not late)
+  bool lateStep_ = false;            // the step in progress has been late
   sim::GravityCompensation gravity_;
   control::WholeBodyIk ik_;
   gait::GaitGenerator gait_;

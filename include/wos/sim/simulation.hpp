@@ -195,7 +195,7 @@ class Simulation {
   /// The model's reference configuration (MuJoCo's qpos0, nq).
   Eigen::VectorXd referenceConfiguration() const;
   /// The range [rad] of the joint `name` shrunk by `margin` on both sides; false (and nothing
-  /// written) if there is no such joint or it is unlimited.
+  /// written) if there is no such joint, it is unlimited or the shrunk range is empty.
   bool jointRange(const std::string& name, double margin, double& lower, double& upper) const;
   /// Applies an external force [N] at the floating base's CoM (and a torque [N m]), world frame,
   /// until changed (a push; zero to stop).
@@ -214,6 +214,9 @@ class Simulation {
   void applyContactSettings(const ContactSettings& c);
   void applyModelError(const SimulationOptions& o);
   void applyHeavySoles();
+  // Copies the model as compiled into nominal_ (the controller's) before the first change of
+  // the simulated one; nothing if it is already kept.
+  void keepNominalModel();
 
   std::string xml_;
   ModelPtr model_;
