@@ -80,9 +80,10 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--max-budget", req->maxBudget,
-                 "Without a plan at the budget, plan on until the first one, up to this long [s]")
+                 "Without a plan at the budget, plan on until the first one, up to this long [s] "
+                 "(at most an hour: an unreachable goal must not hang the run)")
       ->check(finite())
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1e-3, 3600.0))
       ->capture_default_str();
   app.add_option("--params", req->plannerParams,
                  "Planner parameters: 'recommended' (our measured extensions), 'paper' (Sec. "
@@ -123,6 +124,7 @@ std::function<int()> setupWalk(CLI::App& app) {
                "(default: the simulator's exact state; docs/sensing.md, \"In the loop\")");
   app.add_option("--sensor-seed", req->loop.sensors.seed,
                  "Seed of the simulated sensors' noise and biases")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag_callback(
       "--no-sensor-noise", [req] { req->loop.sensors.noise = sim::SensorNoise::none(); },

@@ -103,6 +103,17 @@ TEST(CliPlan, BadArgumentsExitWithOne) {
   EXPECT_EQ(wos("plan '" + kSpacious + "' --set primitive_attempts=0" + out), 1);
 }
 
+TEST(CliWalk, BadPlanningAndSensingOptionsExitWithOne) {
+  // Refused before anything runs: a budget past an hour (an unreachable goal would hang the run
+  // until it), NaN, and a negative sensor seed.
+  const std::string base = "walk '" + kSpacious + "' -o '" + (tempDir() / "walk").string() + "'";
+  EXPECT_EQ(wos(base + " --max-budget 1e308"), 1);
+  EXPECT_EQ(wos(base + " --max-budget nan"), 1);
+  EXPECT_EQ(wos(base + " --sensor-seed -1"), 1);
+  EXPECT_EQ(wos(base + " --early-touchdown-window nan"), 1);
+  EXPECT_EQ(wos(base + " --params no_such_set"), 1);
+}
+
 TEST(CliPlan, PlansOnASavedMapFromAGivenStart) {
   // The scenario's own map, saved: the same problem. A band of unknown cells across the room
   // (unknown counts as infeasible off-line) makes the goal unreachable: exit code 2.
