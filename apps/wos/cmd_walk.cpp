@@ -145,6 +145,22 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "
                  "y, duration [s]); repeatable. Example: --push 5.2,0,60,0.1 (6 N s to the left)");
+  app.add_flag("--step-adjustment", req->loop.stepAdjustment,
+               "Experimental step adjustment: a DCM error beyond the ankle's reach in single "
+               "support moves the landing footstep (within reach, on its own patch) in the swing "
+               "and in IS-MPC; measured, it does not yet save a push (docs/simulation.md, \"Step "
+               "adjustment\")");
+  app.add_option("--step-adjustment-trigger", req->loop.stepAdjustmentSettings.trigger,
+                 "With --step-adjustment, the DCM error beyond the ankle's reach that moves a "
+                 "landing [m]")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--step-adjustment-ankle-share", req->loop.stepAdjustmentSettings.ankleShare,
+                 "Fraction of the CoP's reach in the sole left to the ankle before a landing moves")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--robot", req->robotPath, "Robot MJCF (default: data/robots/hrp4like.xml)");
   app.add_option("--snapshots", req->snapshots, "Number of offscreen snapshots")
       ->check(CLI::Range(0, 100))

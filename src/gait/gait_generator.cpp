@@ -99,22 +99,48 @@ void GaitGenerator::appendPlan(const FootstepPlan& plan, double start) {
                  start + params_.initialShift);
     return;
   }
-  for (std::size_t j = 0; j < n; ++j) {
-    const SwingTrajectory& phi = plan.steps[j];
-    const double ts = start + plan.startTime(j + 1);
-    const Footstep& support = plan.footsteps[j + 1];
-    steps_.push_back({phi, support, ts});
+  const std::size_t first = steps_.size();
+  for (std::size_t j = 0; j < n; ++j)
+    steps_.push_back({plan.steps[j], plan.footsteps[j + 1], start + plan.startTime(j + 1)});
+  appendBox(first);
+}
+
+void GaitGenerator::appendBox(std::size_t first) {
+  for (std::size_t j = first; j < steps_.size(); ++j) {
+    const TimedStep& s = steps_[j];
+    const SwingTrajectory& phi = s.swing;
     // Eqs. (17)-(18): at the support foot during single support, sliding to the next support
     // foot during double support; after the last step, to the middle of the final stance.
-    box_.slideTo(boxPoseOf(support), ts);
-    box_.holdUntil(ts + phi.singleSupportDuration);
-    const bool last = j + 1 == n;
-    const BoxPose target =
-        last ? boxPoseBetween(support, plan.footsteps[j + 2]) : boxPoseOf(plan.footsteps[j + 2]);
+    box_.slideTo(boxPoseOf(s.support), s.start);
+    box_.holdUntil(s.start + phi.singleSupportDuration);
+    const bool last = j + 1 == steps_.size();
+    const BoxPose target = last ? boxPoseBetween(s.support, phi.to) : boxPoseOf(phi.to);
     double ds = phi.doubleSupportDuration;
     if (last && ds <= 0.0) ds = params_.initialShift;
-    box_.slideTo(target, ts + phi.singleSupportDuration + ds);
+    box_.slideTo(target, s.start + phi.singleSupportDuration + ds);
   }
+}
+
+bool GaitGenerator::moveLanding(const Vec3& landing) {
+  const double t = time();
+  const TimedStep* s = stepAt(t);
+  if (!s || t - s->start >= s->swing.singleSupportDuration - kTimeEps) return false;
+  const auto j = static_cast<std::size_t>(s - steps_.data());
+  steps_[j].swing.to.position = landing;
+  if (j + 1 < steps_.size()) {
+    steps_[j + 1].support.position = landing;
+    steps_[j + 1].swing.from.position = landing;  // re-based at its lift-off anyway
+  }
+  // The box rests on the support foot until the touch-down; from there on it follows the moved
+  // footstep (Eqs. 17-18).
+  box_.truncate(steps_[j].start + steps_[j].swing.singleSupportDuration);
+  appendBox(j);
+  return true;
+}
+
+void GaitGenerator::resetCom(const Vec2& com, const Vec2& comVel) {
+  state_.com.head<2>() = com;
+  state_.comVel.head<2>() = comVel;
 }
 
 void GaitGenerator::replacePlan(const FootstepPlan& plan, double startTime) {

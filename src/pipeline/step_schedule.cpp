@@ -34,10 +34,45 @@ bool StepSchedule::liftOff(double t, const FootstepPlan& plan,
   swing.from.theta = a.theta;
   swingStart = nextStepStart;
   profile = profileOf(profiles, nextStep);
+  shiftFrom.setZero();
+  shiftRateFrom.setZero();
+  shiftTo.setZero();
+  shiftStart = shiftEnd = swingStart;
   ++nextStep;
   nextStepStart = firstStepTime + timeShift + plan.startTime(nextStep + 1);
   swinging = true;
   return true;
+}
+
+void StepSchedule::landingShiftAt(double t, Vec2& shift, Vec2& rate) const {
+  const double T = shiftEnd - shiftStart, s = t - shiftStart;
+  if (!(T > 0.0) || s >= T) {
+    shift = shiftTo;
+    rate.setZero();
+    return;
+  }
+  if (s <= 0.0) {
+    shift = shiftFrom;
+    rate = shiftRateFrom;
+    return;
+  }
+  // Quintic from (p0, v0, 0) to (p1, 0, 0) over T: p0 + v0 s + a3 s^3 + a4 s^4 + a5 s^5.
+  const Vec2 h = shiftTo - shiftFrom, v0T = shiftRateFrom * T;
+  const Vec2 a3 = (20.0 * h - 12.0 * v0T) / (2.0 * T * T * T);
+  const Vec2 a4 = (-30.0 * h + 16.0 * v0T) / (2.0 * T * T * T * T);
+  const Vec2 a5 = (12.0 * h - 6.0 * v0T) / (2.0 * T * T * T * T * T);
+  shift = shiftFrom + shiftRateFrom * s + s * s * s * (a3 + s * (a4 + s * a5));
+  rate = shiftRateFrom + s * s * (3.0 * a3 + s * (4.0 * a4 + s * 5.0 * a5));
+}
+
+void StepSchedule::shiftLanding(double t, const Vec2& shift, double end) {
+  Vec2 now, rate;
+  landingShiftAt(t, now, rate);
+  shiftFrom = now;
+  shiftRateFrom = rate;
+  shiftTo = shift;
+  shiftStart = t;
+  shiftEnd = std::max(end, t);
 }
 
 const control::FootReference* StepSchedule::footReferences(double t,
@@ -62,6 +97,10 @@ const control::FootReference* StepSchedule::footReferences(double t,
         f.position.z() = profile->height(tauSwing);
         f.velocity.z() = profile->rate(tauSwing) / T;
       }
+      Vec2 shift, rate;
+      landingShiftAt(t, shift, rate);
+      f.position.head<2>() += shift;
+      f.velocity.head<2>() += rate;
       swingReference = &f;
       continue;
     }

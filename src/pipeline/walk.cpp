@@ -51,6 +51,9 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.lateTouchdowns = o.lateTouchdowns;
   s.maxTouchdownAdvance = o.maxTouchdownAdvance;
   s.maxTouchdownDelay = o.maxTouchdownDelay;
+  s.landingAdjustments = o.landingAdjustments;
+  s.adjustedSteps = o.adjustedSteps;
+  s.maxLandingShift = o.maxLandingShift;
   s.maxLandingError = 0.0;
   for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
     s.maxLandingError = std::max(s.maxLandingError,
@@ -337,6 +340,11 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                      {"max_advance_s", s.maxTouchdownAdvance},
                      {"max_delay_s", s.maxTouchdownDelay},
                      {"contact_switch", r.loop.contactSwitch}};
+  j["step_adjustment"] = {{"enabled", r.loop.stepAdjustment},
+                          {"trigger_m", r.loop.stepAdjustmentSettings.trigger},
+                          {"moves", s.landingAdjustments},
+                          {"steps_adjusted", s.adjustedSteps},
+                          {"max_shift_m", s.maxLandingShift}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;
   j["physics_step_s"] = r.loop.physicsStep;

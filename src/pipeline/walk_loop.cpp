@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -147,6 +149,15 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
       schedule_ = StepSchedule::atStance(plan_, gait_.firstStepTime());
     });
   }
+  if (options.stepAdjustment) {
+    const std::string err = options.stepAdjustmentSettings.validate();
+    if (!err.empty()) throw std::invalid_argument("walk loop: step adjustment: " + err);
+    planning::PlannerParameters r1;
+    r1.footprintMargin = options.landingMargin;
+    r1.heightTolerance = 0.005;
+    footholds_ = std::make_unique<planning::FeasibilityChecker>(
+        std::make_shared<const ElevationMap>(map), r1, scenario.foot);
+  }
   log_.reserve(static_cast<std::size_t>(endTime_ / gaitParams.delta) + 16);
   outcome_.landings.reserve(plan.footsteps.size() + 4);
   if (options.multibodyZmpCompensation) planZmpCompensation(0.0);
@@ -164,6 +175,7 @@ void WalkLoop::run(const std::function<void(const WalkLoop&)>& perMpcStep) {
 
 bool WalkLoop::stepMpc() {
   if (done()) return false;
+  if (footholds_) adjustStep();
   const gait::GaitSample& g = gait_.step();
   if (g.qpStatus != qp::QpStatus::Optimal) ++outcome_.qpFailures;
   outcome_.maxQpIterations = std::max(outcome_.maxQpIterations, g.qpIterations);
@@ -454,7 +466,7 @@ void WalkLoop::advanceStep(double t) {
         contactDetector_.inContact(foot) || wrenches_[side].force.z() >= cd.onFraction * cd.weight;
     if (s >= (1.0 - options_.earlyTouchdownWindow) * T && s < T - StepSchedule::kEventTolerance &&
         contactDetector_.inContact(foot) &&
-        (soles_[side].position - schedule_.swing.to.position).norm() <
+        (soles_[side].position - schedule_.landing().position).norm() <
             options_.earlyTouchdownDistance) {
       schedule_.touchDown(measuredLanding(schedule_.swing, true));
       ++outcome_.earlyTouchdowns;
@@ -784,6 +796,69 @@ void WalkLoop::applyPushes() {
     if (t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9) force += p.force;
   }
   sim_.setBaseWrench(force);
+}
+
+void WalkLoop::adjustStep() {
+  if (!schedule_.swinging) return;
+  const gait::StepAdjustmentSettings& s = options_.stepAdjustmentSettings;
+  const double t = gait_.time();
+  const double touchdown = schedule_.swingStart + schedule_.swing.singleSupportDuration;
+  const double remaining = touchdown - t;
+  if (remaining < s.minRemaining || gait_.landingInProgress() == nullptr) return;
+  // The robot's DCM against IS-MPC's, as the DCM feedback measures it (controlStep).
+  const gait::LipState& lip = gait_.state();
+  const Vec2 com = estimate_.com.head<2>(), vel = estimate_.comVelocity.head<2>();
+  const Vec2 error = (com + vel / eta_) - (lip.com.head<2>() + lip.comVel.head<2>() / eta_);
+  // The part of it the support foot's ankle cannot take: beyond the CoP's reach from the sole's
+  // centre (the sole shrunk by copMargin), axis by axis in the support sole's frame.
+  const Footstep& planned = schedule_.swing.to;
+  const Footstep& support = schedule_.anchor[1 - StepSchedule::side(planned.foot)];
+  const Eigen::Matrix2d turn = Eigen::Rotation2Dd(support.theta).toRotationMatrix();
+  const Vec2 local = turn.transpose() * error;
+  const Vec2 reach(s.ankleShare * std::max(0.0, 0.5 * foot_.length - options_.copMargin),
+                   s.ankleShare * std::max(0.0, 0.5 * foot_.width - options_.copMargin));
+  Vec2 beyond = Vec2::Zero();
+  for (int a = 0; a < 2; ++a)
+    beyond(a) = std::copysign(std::max(0.0, std::abs(local(a)) - reach(a)), local(a));
+  if (beyond.norm() < s.trigger) return;
+  const Vec2 excess = turn * beyond;
+  // The dwell of the ZMP on the moved footstep: the double support in, the next single support.
+  const std::size_t j = schedule_.nextStep;  // the step after the one in progress
+  const double dwell =
+      schedule_.swing.doubleSupportDuration +
+      (j < plan_.steps.size() ? plan_.steps[j].singleSupportDuration : gait_.params().initialShift);
+  const Vec2 current = schedule_.shiftTo;
+  const Vec2 desired = current + gait::landingShiftForDcmError(excess, remaining, dwell, eta_);
+  const Vec2 chosen = gait::feasibleLandingShift(
+      desired, current,
+      [&](const Vec2& d) {
+        if (!gait::landingInReach(planned, d, support, s)) return false;
+        const std::optional<double> z =
+            footholds_->footstepHeight(planned.position.head<2>() + d, planned.theta);
+        return z.has_value() && std::abs(*z - planned.position.z()) < 0.01;
+      },
+      s);
+  if ((chosen - current).norm() < s.minUpdate) return;
+  schedule_.shiftLanding(t, chosen, std::max(t, touchdown - options_.landingShiftLead));
+  Vec3 landing = planned.position;
+  landing.head<2>() += chosen;
+  gait_.moveLanding(landing);
+  // IS-MPC's loop closed on the measured state for the part of the DCM error the landing takes:
+  // the prediction model's DCM moves by it (through its CoM velocity; the position stays, so the
+  // CoM reference does not jump); the rest stays the DCM feedback's and the ankle's.
+  // A landing held back by its reach or its patch takes only its share of the error.
+  const double taken = (chosen - current).norm() / std::max(1e-9, (desired - current).norm());
+  gait_.resetCom(lip.com.head<2>(), lip.comVel.head<2>() + eta_ * taken * excess);
+  // The plan follows (the next step lifts off from the measured landing anyway).
+  if (j >= 1 && j + 1 < plan_.footsteps.size()) {
+    plan_.footsteps[j + 1].position = landing;
+    plan_.steps[j - 1].to.position = landing;
+    if (j < plan_.steps.size()) plan_.steps[j].from.position = landing;
+  }
+  ++outcome_.landingAdjustments;
+  if (adjustedStep_ != j) ++outcome_.adjustedSteps;
+  adjustedStep_ = j;
+  outcome_.maxLandingShift = std::max(outcome_.maxLandingShift, chosen.norm());
 }
 
 void WalkLoop::recordQuality() {

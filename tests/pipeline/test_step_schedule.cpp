@@ -271,6 +271,54 @@ TEST(StepSchedule, ACopyRunsOnItsOwn) {
   expectPose(s.anchor[1].position, plan.footsteps[0].position);
 }
 
+TEST(StepSchedule, AMovedLandingIsReachedSmoothlyAndTheNextLiftOffForgetsIt) {
+  const FootstepPlan plan = threeSteps();
+  const std::vector<SwingHeightProfile> profiles(plan.stepCount());
+  StepSchedule s = StepSchedule::atStance(plan, kFirst);
+  int calls = 0;
+  s.advance(kFirst, plan, profiles, kFirst, 0.0, OffsetLanding{Vec3::Zero(), &calls});
+  ASSERT_TRUE(s.swinging);
+  control::IkReference before, after;
+  const double t0 = kFirst + 0.2, end = kFirst + 0.55;  // T_ss = 0.6 s
+  s.footReferences(t0, before);
+  const Vec2 shift(0.03, -0.05);
+  s.shiftLanding(t0, shift, end);
+  // Continuous where it starts: same position and velocity as before the move.
+  s.footReferences(t0, after);
+  expectPose(after.right.position, before.right.position);
+  expectPose(after.right.velocity, before.right.velocity);
+  // At the end of the blend and after it, the foot is on the planned landing moved by the shift,
+  // at rest sideways; half-way it is in between, moving toward it.
+  const SwingSample planned = s.swing.at(0.6);
+  s.footReferences(kFirst + 0.6, after);
+  EXPECT_NEAR(after.right.position.x(), planned.position.x() + shift.x(), 1e-12);
+  EXPECT_NEAR(after.right.position.y(), planned.position.y() + shift.y(), 1e-12);
+  Vec2 at, rate;
+  s.landingShiftAt(end, at, rate);
+  EXPECT_NEAR((at - shift).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(rate.norm(), 0.0, 1e-12);
+  s.landingShiftAt(0.5 * (t0 + end), at, rate);
+  EXPECT_NEAR((at - 0.5 * shift).norm(), 0.0, 1e-12) << "a symmetric quintic from rest";
+  EXPECT_GT(rate.dot(shift), 0.0);
+  // A second move mid-way starts from where the first one is, with its rate.
+  Vec2 midShift, midRate;
+  const double t1 = kFirst + 0.4;
+  s.landingShiftAt(t1, midShift, midRate);
+  s.shiftLanding(t1, Vec2(0.0, -0.08), end);
+  Vec2 again, againRate;
+  s.landingShiftAt(t1, again, againRate);
+  EXPECT_NEAR((again - midShift).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((againRate - midRate).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.landing().position.y(), plan.footsteps[2].position.y() - 0.08, 1e-12);
+  // The landed foot's anchor comes from the landing rule; the next step starts unshifted.
+  s.advance(kFirst + 0.6, plan, profiles, kFirst, 0.0, StepSchedule::PlannedLanding{});
+  s.advance(kFirst + 1.0, plan, profiles, kFirst, 0.0, StepSchedule::PlannedLanding{});
+  ASSERT_TRUE(s.swinging);
+  EXPECT_EQ(s.shiftTo, Vec2::Zero());
+  s.landingShiftAt(kFirst + 1.3, at, rate);
+  EXPECT_EQ(at, Vec2::Zero());
+}
+
 TEST(StepSchedule, AllocatesNothing) {
   const FootstepPlan plan = threeSteps();
   std::vector<SwingHeightProfile> profiles(plan.stepCount());

@@ -77,6 +77,47 @@ TEST(WalkLoop, AllocatesNothingAfterStart) {
   EXPECT_FALSE(loop.outcome().fell);
 }
 
+TEST(WalkLoop, StepAdjustmentMovesTheLandingWithThePushAndAllocatesNothing) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(4, 0.1, 0.05, [](double) { return 0.0; });
+  // When the first single support begins, and which foot swings.
+  WalkLoop probe(s, robot(), plan);
+  while (!probe.swinging()) probe.stepMpc();
+  const double liftOff = probe.time();
+  const Foot swing = probe.schedule().swing.from.foot;
+  const double side = swing == Foot::Left ? 1.0 : -1.0;
+  // A push toward the swing foot's side early in that single support (0.1 s, 12 N s).
+  WalkLoopOptions o;
+  o.stepAdjustment = true;
+  o.pushes = {Push{liftOff + 0.1, Vec3(0.0, side * 120.0, 0.0), 0.1}};
+  WalkLoop loop(s, robot(), plan, o);
+  WalkLoop without(s, robot(), plan, [&] {
+    WalkLoopOptions w = o;
+    w.stepAdjustment = false;
+    return w;
+  }());
+  for (int k = 0; k < 20; ++k) loop.stepMpc();
+  const std::size_t before = wos::test::allocationCount();
+  while (loop.outcome().stepsTaken < 1 && loop.stepMpc()) {
+  }
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
+  while (without.outcome().stepsTaken < 1 && without.stepMpc()) {
+  }
+  const WalkOutcome& a = loop.outcome();
+  ASSERT_GE(a.landings.size(), 1u);
+  EXPECT_GE(a.landingAdjustments, 1);
+  EXPECT_EQ(a.adjustedSteps, 1);
+  EXPECT_GT(a.maxLandingShift, 0.01);
+  EXPECT_LE(a.maxLandingShift, o.stepAdjustmentSettings.maxShift + 1e-9);
+  // The foot landed farther toward the push than without the adjustment.
+  ASSERT_GE(without.outcome().landings.size(), 1u);
+  EXPECT_EQ(without.outcome().landingAdjustments, 0);
+  const double moved =
+      side * (a.landings[0].position.y() - without.outcome().landings[0].position.y());
+  EXPECT_GT(moved, 0.01) << "landed at " << a.landings[0].position.transpose() << ", without "
+                         << without.outcome().landings[0].position.transpose();
+}
+
 // The controller on its own sensors (groundTruthState false): noisy IMU, encoders and foot
 // force/torque sensors, contact detection, the floating-base estimator.
 WalkLoopOptions estimatedState() {

@@ -65,6 +65,20 @@ class GaitGenerator {
   /// should be the stance the robot will have then (the on-line case, every step).
   void replacePlan(const FootstepPlan& plan, double startTime);
 
+  /// Footstep adaptation (gait/step_adjustment.hpp): moves the landing footstep f^(j+2) of the
+  /// step whose single support is in progress at time() to `landing` [m] (same foot and yaw);
+  /// the box follows it from the touch-down on, the later footsteps stay. Returns false (and
+  /// changes nothing) outside a single support. Allocation-free.
+  bool moveLanding(const Vec3& landing);
+  /// Closes the loop on a measured state: the horizontal CoM position [m] and velocity [m/s] of
+  /// the prediction model become these (the ZMP and the vertical motion keep their course).
+  void resetCom(const Vec2& com, const Vec2& comVel);
+  /// The landing footstep of the step whose single support is in progress, or nullptr.
+  const Footstep* landingInProgress() const {
+    const TimedStep* s = stepAt(time());
+    return s && time() - s->start < s->swing.singleSupportDuration - 1e-9 ? &s->swing.to : nullptr;
+  }
+
   /// Current time t_k [s].
   double time() const { return static_cast<double>(k_) * params_.delta; }
   /// Current state (CoM, CoM velocity, ZMP).
@@ -100,6 +114,8 @@ class GaitGenerator {
 
  private:
   void appendPlan(const FootstepPlan& plan, double start);
+  // The box time line of steps_[first..] (appended to the present line).
+  void appendBox(std::size_t first);
   void buildQp();
   const TimedStep* stepAt(double t) const;
 

@@ -35,6 +35,15 @@ struct StepSchedule {
   /// Height profile of the step in progress, an element of the profiles passed to advance()
   /// (nullptr: the trajectory's own z).
   const SwingHeightProfile* profile = nullptr;
+  /// Landing adaptation of the step in progress (gait/step_adjustment.hpp): the swing foot's
+  /// horizontal displacement from its trajectory goes from shiftFrom (rate shiftRateFrom) at
+  /// shiftStart to shiftTo at shiftEnd along a quintic (zero acceleration at both ends, at rest at
+  /// the end), and stays there [m, m/s, s]. Zero at every lift-off.
+  Vec2 shiftFrom = Vec2::Zero();
+  Vec2 shiftRateFrom = Vec2::Zero();  ///< see shiftFrom [m/s]
+  Vec2 shiftTo = Vec2::Zero();        ///< see shiftFrom [m]
+  double shiftStart = 0.0;            ///< see shiftFrom [s]
+  double shiftEnd = 0.0;              ///< see shiftFrom [s]
 
   /// The landing rule of the roll-out: the foot lands exactly on the planned footstep f^(j+2).
   struct PlannedLanding {
@@ -86,6 +95,18 @@ struct StepSchedule {
   /// moved, e.g. by WalkLoop::replacePlan); nothing if no step has begun.
   void rebindProfile(const std::vector<SwingHeightProfile>& profiles) {
     if (nextStep > 0) profile = profileOf(profiles, nextStep - 1);
+  }
+
+  /// The swing foot's displacement from its trajectory at `t` [s] and its rate [m, m/s].
+  void landingShiftAt(double t, Vec2& shift, Vec2& rate) const;
+  /// Moves the landing of the step in progress by `shift` [m] from the plan's footstep, the swing
+  /// foot getting there smoothly from its present displacement between `t` and `end` [s].
+  void shiftLanding(double t, const Vec2& shift, double end);
+  /// The landing of the step in progress: its planned footstep f^(j+2) moved by shiftTo.
+  Footstep landing() const {
+    Footstep f = swing.to;
+    f.position.head<2>() += shiftTo;
+    return f;
   }
 
   /// Fills ref.left and ref.right at time `t` [s]: the swing foot follows the step's trajectory

@@ -80,6 +80,9 @@ struct WalkSummary {
   int lateTouchdowns = 0;             ///< steps whose touch-down came after T_ss
   double maxTouchdownAdvance = 0.0;   ///< largest advance of an early touch-down [s]
   double maxTouchdownDelay = 0.0;     ///< largest delay of a late touch-down [s]
+  int landingAdjustments = 0;         ///< landing moves of the step adjustment
+  int adjustedSteps = 0;              ///< steps whose landing the step adjustment moved
+  double maxLandingShift = 0.0;       ///< largest displacement of a landing from the plan [m]
   WalkQuality quality;                ///< the strict definition's figures (walk_quality.hpp)
   double friction = 0.0;              ///< the foot-ground friction coefficient simulated [-]
 };

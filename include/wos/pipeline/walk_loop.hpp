@@ -19,9 +19,11 @@
 #include "wos/control/whole_body_ik.hpp"
 #include "wos/core/footstep_plan.hpp"
 #include "wos/gait/gait_generator.hpp"
+#include "wos/gait/step_adjustment.hpp"
 #include "wos/pipeline/step_schedule.hpp"
 #include "wos/pipeline/swing_margin.hpp"
 #include "wos/pipeline/walk_quality.hpp"
+#include "wos/planning/feasibility.hpp"
 #include "wos/sim/centroidal_momentum.hpp"
 #include "wos/sim/gravity_compensation.hpp"
 #include "wos/sim/mujoco_kinematic_model.hpp"
@@ -107,6 +109,15 @@ struct WalkLoopOptions {
   /// The contact detector's thresholds (its `weight` and `sole` are set from the robot).
   control::ContactDetectorSettings contactDetection;
   std::vector<Push> pushes;  ///< scripted pushes (wos walk --push)
+  /// Step adjustment (gait/step_adjustment.hpp): in single support, a DCM error of the robot
+  /// against IS-MPC's beyond stepAdjustmentSettings.trigger moves the landing footstep to cancel
+  /// it, within the legs' reach and on the landing's own patch (R1 with landingMargin), and
+  /// closes IS-MPC's loop on the measured CoM (GaitGenerator::moveLanding, resetCom).
+  bool stepAdjustment = false;
+  gait::StepAdjustmentSettings stepAdjustmentSettings;  ///< when and how far a landing moves
+  double landingMargin = 0.02;  ///< a moved landing keeps its sole this far inside its patch [m]
+  /// The swing foot reaches a moved landing this long before its touch-down [s].
+  double landingShiftLead = 0.04;
   /// The kinematic controller's joint-rate bounds, as a fraction of each joint's speed limit [-]
   /// (a safety net: the retiming below keeps the plan's motion within retimeTarget).
   double jointRateFraction = 1.0;
@@ -229,6 +240,9 @@ struct WalkOutcome {
   int lateTouchdowns = 0;            ///< steps whose foot had not landed at the end of T_ss
   double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
   double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
+  int landingAdjustments = 0;        ///< landings moved by the step adjustment (updates counted)
+  int adjustedSteps = 0;             ///< steps whose landing the step adjustment moved
+  double maxLandingShift = 0.0;      ///< largest displacement of a landing from the plan [m]
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
@@ -310,6 +324,8 @@ class WalkLoop {
   void checkContacts();
   void recordQuality();
   void applyPushes();
+  // Step adjustment (WalkLoopOptions::stepAdjustment), before the MPC step at gait_.time().
+  void adjustStep();
   Footstep recordTouchdown(Foot foot);
   void dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot);
   void stabilize(const gait::GaitSample& g, double tau, bool singleSupport, Foot swingFoot);
@@ -368,8 +384,12 @@ class WalkLoop {
   control::FootDamping footDamping_;
   control::Stabilizer stabilizer_;
   control::StabilizerInput stabilizerIn_;
-  FootGeometry foot_;                              // the sole
-  std::array<int, 2> ankleRoll_{}, anklePitch_{};  // joint indices (left, right)
+  FootGeometry foot_;  // the sole
+  // R1 of moved landings (step adjustment) on the scenario's map, the sole enlarged by
+  // landingMargin; null without step adjustment.
+  std::unique_ptr<planning::FeasibilityChecker> footholds_;
+  std::size_t adjustedStep_ = static_cast<std::size_t>(-1);  // last step counted as adjusted
+  std::array<int, 2> ankleRoll_{}, anklePitch_{};            // joint indices (left, right)
   long saturationsBefore_ = 0;
   double endTime_ = 0.0;
   double bottom_ = 0.0;  // lowest z of the world's solids [m]
