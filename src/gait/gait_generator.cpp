@@ -138,6 +138,21 @@ bool GaitGenerator::moveLanding(const Vec3& landing) {
   return true;
 }
 
+bool GaitGenerator::advanceTouchdown(double touchdown) {
+  const double t = time();
+  const TimedStep* s = stepAt(t);
+  if (!s || t - s->start >= s->swing.singleSupportDuration - kTimeEps) return false;
+  const auto j = static_cast<std::size_t>(s - steps_.data());
+  const double planned = s->start + s->swing.singleSupportDuration;
+  if (!(touchdown > t) || touchdown >= planned) return touchdown == planned;
+  const double earlier = planned - touchdown;
+  steps_[j].swing.singleSupportDuration -= earlier;
+  for (std::size_t k = j + 1; k < steps_.size(); ++k) steps_[k].start -= earlier;
+  box_.truncate(touchdown);
+  appendBox(j);
+  return true;
+}
+
 void GaitGenerator::resetCom(const Vec2& com, const Vec2& comVel) {
   state_.com.head<2>() = com;
   state_.comVel.head<2>() = comVel;

@@ -38,6 +38,9 @@ bool StepSchedule::liftOff(double t, const FootstepPlan& plan,
   shiftRateFrom.setZero();
   shiftTo.setZero();
   shiftStart = shiftEnd = swingStart;
+  warpStart = swingStart;
+  warpLocal = 0.0;
+  warpRate = 1.0;
   ++nextStep;
   nextStepStart = firstStepTime + timeShift + plan.startTime(nextStep + 1);
   swinging = true;
@@ -65,6 +68,16 @@ void StepSchedule::landingShiftAt(double t, Vec2& shift, Vec2& rate) const {
   rate = shiftRateFrom + s * s * (3.0 * a3 + s * (4.0 * a4 + s * 5.0 * a5));
 }
 
+void StepSchedule::advanceTouchdown(double t, double touchdown) {
+  const double planned = touchdownTime();
+  if (!swinging || !(touchdown > t) || touchdown >= planned) return;
+  const double local = swingTime(t);
+  warpStart = t;
+  warpLocal = local;
+  warpRate = (swing.singleSupportDuration - local) / (touchdown - t);
+  nextStepStart -= planned - touchdown;
+}
+
 void StepSchedule::shiftLanding(double t, const Vec2& shift, double end) {
   Vec2 now, rate;
   landingShiftAt(t, now, rate);
@@ -85,17 +98,18 @@ const control::FootReference* StepSchedule::footReferences(double t,
     if (swinging && swing.from.foot == foot) {
       // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the
       // foot stands and to land on the planned footstep f^(j+2).
-      const SwingSample sample = swing.at(t - swingStart);
+      const double local = swingTime(t);
+      const SwingSample sample = swing.at(local);
       f.inContact = false;
       f.position = sample.position;
       f.yaw = sample.theta;
-      f.velocity = sample.velocity;
-      f.yawRate = sample.thetaRate;
+      f.velocity = warpRate * sample.velocity;
+      f.yawRate = warpRate * sample.thetaRate;
       if (profile != nullptr) {
         const double T = swing.singleSupportDuration;
-        const double tauSwing = std::clamp((t - swingStart) / T, 0.0, 1.0);
+        const double tauSwing = std::clamp(local / T, 0.0, 1.0);
         f.position.z() = profile->height(tauSwing);
-        f.velocity.z() = profile->rate(tauSwing) / T;
+        f.velocity.z() = warpRate * profile->rate(tauSwing) / T;
       }
       Vec2 shift, rate;
       landingShiftAt(t, shift, rate);

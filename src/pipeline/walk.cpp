@@ -54,6 +54,8 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.landingAdjustments = o.landingAdjustments;
   s.adjustedSteps = o.adjustedSteps;
   s.maxLandingShift = o.maxLandingShift;
+  s.advancedTouchdowns = o.advancedTouchdowns;
+  s.maxTimingAdvance = o.maxTimingAdvance;
   s.maxLandingError = 0.0;
   for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
     s.maxLandingError = std::max(s.maxLandingError,
@@ -344,7 +346,10 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                           {"trigger_m", r.loop.stepAdjustmentSettings.trigger},
                           {"moves", s.landingAdjustments},
                           {"steps_adjusted", s.adjustedSteps},
-                          {"max_shift_m", s.maxLandingShift}};
+                          {"max_shift_m", s.maxLandingShift},
+                          {"timing", r.loop.stepAdjustmentSettings.adaptTiming},
+                          {"touchdowns_advanced", s.advancedTouchdowns},
+                          {"max_advance_s", s.maxTimingAdvance}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;
   j["physics_step_s"] = r.loop.physicsStep;

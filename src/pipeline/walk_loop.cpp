@@ -458,7 +458,7 @@ void WalkLoop::advanceStep(double t) {
     // The support switch follows the detected contact: an early touch-down ends the step where
     // the foot landed, a late one keeps the foot descending until it lands (up to a bound).
     const Foot foot = schedule_.swing.from.foot;
-    const double T = schedule_.swing.singleSupportDuration, s = t - schedule_.swingStart;
+    const double T = schedule_.swing.singleSupportDuration, s = schedule_.swingTime(t);
     // In contact: detected, or above the detector's touch-down force (its debounce pending).
     const std::size_t side = StepSchedule::side(foot);
     const control::ContactDetectorSettings& cd = contactDetector_.settings();
@@ -482,9 +482,9 @@ void WalkLoop::advanceStep(double t) {
   }
   const bool wasSwinging = schedule_.swinging;
   // A touch-down after a wait that lowered the foot is off schedule.
-  const bool offSchedule = lateStep_ && options_.contactSwitch &&
-                           t - schedule_.swingStart >
-                               schedule_.swing.singleSupportDuration + options_.lateTouchdownGrace;
+  const bool offSchedule =
+      lateStep_ && options_.contactSwitch &&
+      schedule_.swingTime(t) > schedule_.swing.singleSupportDuration + options_.lateTouchdownGrace;
   // Touch-down (end of single support): the landed foot is re-anchored to its measured pose.
   // Lift-off: the next step's trajectory starts from the measured footstep.
   schedule_.advance(t, plan_, profiles_, gait_.firstStepTime(), timeShift_,
@@ -802,8 +802,7 @@ void WalkLoop::adjustStep() {
   if (!schedule_.swinging) return;
   const gait::StepAdjustmentSettings& s = options_.stepAdjustmentSettings;
   const double t = gait_.time();
-  const double touchdown = schedule_.swingStart + schedule_.swing.singleSupportDuration;
-  const double remaining = touchdown - t;
+  const double remaining = schedule_.touchdownTime() - t;
   if (remaining < s.minRemaining || gait_.landingInProgress() == nullptr) return;
   // The robot's DCM against IS-MPC's, as the DCM feedback measures it (controlStep).
   const gait::LipState& lip = gait_.state();
@@ -828,18 +827,55 @@ void WalkLoop::adjustStep() {
       schedule_.swing.doubleSupportDuration +
       (j < plan_.steps.size() ? plan_.steps[j].singleSupportDuration : gait_.params().initialShift);
   const Vec2 current = schedule_.shiftTo;
-  const Vec2 desired = current + gait::landingShiftForDcmError(excess, remaining, dwell, eta_);
-  const Vec2 chosen = gait::feasibleLandingShift(
-      desired, current,
-      [&](const Vec2& d) {
-        if (!gait::landingInReach(planned, d, support, s)) return false;
-        const std::optional<double> z =
-            footholds_->footstepHeight(planned.position.head<2>() + d, planned.theta);
-        return z.has_value() && std::abs(*z - planned.position.z()) < 0.01;
-      },
-      s);
-  if ((chosen - current).norm() < s.minUpdate) return;
-  schedule_.shiftLanding(t, chosen, std::max(t, touchdown - options_.landingShiftLead));
+  const auto feasible = [&](const Vec2& d) {
+    if (!gait::landingInReach(planned, d, support, s)) return false;
+    const std::optional<double> z =
+        footholds_->footstepHeight(planned.position.head<2>() + d, planned.theta);
+    return z.has_value() && std::abs(*z - planned.position.z()) < 0.01;
+  };
+  // Timing adaptation: the longest time left to the touch-down (the planned one, then shorter in
+  // timingStep down to minSwingLeft) for which a feasible landing takes the whole excess; the
+  // shortest if none does.
+  double tau = remaining;
+  Vec2 desired = current, chosen = current;
+  double residual = 1e300;
+  // The swing's own time left, run at most maxSpeedUp faster (and no faster than it runs now).
+  const double ownLeft = schedule_.swing.singleSupportDuration - schedule_.swingTime(t);
+  const double shortest = std::min(remaining, std::max(s.minSwingLeft, ownLeft / s.maxSpeedUp));
+  for (double candidate = remaining;; candidate = std::max(shortest, candidate - s.timingStep)) {
+    const Vec2 want = current + gait::landingShiftForDcmError(excess, candidate, dwell, eta_);
+    const Vec2 got = gait::feasibleLandingShift(gait::clampToReach(planned, want, support, s),
+                                                current, feasible, s);
+    // A sooner touch-down only where it takes more of the error with a landing that moves.
+    if ((got - want).norm() < residual - 1e-4 &&
+        (candidate == remaining || got.norm() >= s.minUpdate)) {
+      residual = (got - want).norm();
+      tau = candidate;
+      desired = want;
+      chosen = got;
+    }
+    if (!s.adaptTiming || residual < s.captureTolerance || candidate <= shortest + 1e-9) break;
+  }
+  const bool sooner = tau < remaining - 1e-9;
+  if ((chosen - current).norm() < s.minUpdate && !sooner) return;
+  if (sooner) {
+    const double earlier = remaining - tau;
+    gait_.advanceTouchdown(t + tau);
+    schedule_.advanceTouchdown(t, t + tau);
+    if (j >= 1) plan_.steps[j - 1].singleSupportDuration -= earlier;
+    endTime_ -= earlier;
+    // The multi-body compensation was planned on the old timing: it fades out over 0.2 s.
+    const long k0 = std::lround((t - comShiftStart_) / gait_.params().delta);
+    for (long k = std::max(0L, k0); k < static_cast<long>(comShift_.size()); ++k) {
+      const double fade = std::clamp(1.0 - static_cast<double>(k - k0) / 20.0, 0.0, 1.0);
+      comShift_[static_cast<std::size_t>(k)] *= fade;
+      comShiftRate_[static_cast<std::size_t>(k)] *= fade;
+    }
+    ++outcome_.advancedTouchdowns;
+    outcome_.maxTimingAdvance = std::max(outcome_.maxTimingAdvance, earlier);
+  }
+  schedule_.shiftLanding(t, chosen,
+                         std::max(t, schedule_.touchdownTime() - options_.landingShiftLead));
   Vec3 landing = planned.position;
   landing.head<2>() += chosen;
   gait_.moveLanding(landing);

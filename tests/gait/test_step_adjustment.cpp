@@ -30,15 +30,35 @@ TEST(StepAdjustment, ReachIsMeasuredInTheSupportSolesFrame) {
   EXPECT_TRUE(landingInReach(landing, Vec2(0.0, 0.09), support, s));   // 0.29 forward
   EXPECT_FALSE(landingInReach(landing, Vec2(0.0, 0.11), support, s));  // 0.31 forward
   EXPECT_FALSE(landingInReach(landing, Vec2(0.05, 0.0), support, s));  // 0.15 wide: crossing
-  EXPECT_TRUE(landingInReach(landing, Vec2(-0.1, 0.0), support, s));   // 0.30 wide
-  EXPECT_FALSE(landingInReach(landing, Vec2(-0.11, 0.0), support, s));
+  EXPECT_TRUE(landingInReach(landing, Vec2(-0.16, 0.0), support, s));  // 0.36 wide
+  EXPECT_FALSE(landingInReach(landing, Vec2(-0.17, 0.0), support, s));
   EXPECT_FALSE(landingInReach(landing, Vec2(0.0, -0.36), support, s));  // 0.16 back
   // The right foot's side is the other one.
   Footstep right{Foot::Right, Vec3(1.2, 2.2, 0.0), kPi / 2};
   EXPECT_TRUE(
       landingInReach(right, Vec2::Zero(), Footstep{Foot::Left, support.position, kPi / 2}, s));
-  EXPECT_FALSE(
-      landingInReach(landing, Vec2::Zero(), Footstep{Foot::Left, Vec3(0.6, 2.0, 0.0), kPi / 2}, s));
+  // A planned landing on the wrong side (crossed) stays allowed; crossing farther does not.
+  const Footstep leftSupport{Foot::Left, Vec3(0.6, 2.0, 0.0), kPi / 2};
+  EXPECT_TRUE(landingInReach(landing, Vec2::Zero(), leftSupport, s));
+  EXPECT_FALSE(landingInReach(landing, Vec2(0.05, 0.0), leftSupport, s));
+}
+
+TEST(StepAdjustment, ClampingIntoReachKeepsWhatIsInReach) {
+  StepAdjustmentSettings s;
+  const Footstep support{Foot::Right, Vec3(1.0, 2.0, 0.0), kPi / 2};  // facing +y
+  const Footstep landing{Foot::Left, Vec3(0.8, 2.2, 0.0), kPi / 2};   // 0.2 left, 0.2 ahead
+  const Vec2 inside(-0.05, 0.05);
+  EXPECT_NEAR((clampToReach(landing, inside, support, s) - inside).norm(), 0.0, 1e-12);
+  // 0.3 wider (0.5 in all) and 0.2 farther (0.4): brought to 0.36 wide and 0.30 ahead.
+  const Vec2 c = clampToReach(landing, Vec2(-0.3, 0.2), support, s);
+  EXPECT_NEAR(c.x(), -(s.maxWidth - 0.2), 1e-12);
+  EXPECT_NEAR(c.y(), s.reachForward - 0.2, 1e-12);
+  EXPECT_TRUE(landingInReach(landing, c, support, s));
+  // A planned landing beyond the bounds widens them to itself.
+  const Footstep wide{Foot::Left, Vec3(0.55, 2.2, 0.0), kPi / 2};  // 0.45 wide
+  EXPECT_TRUE(landingInReach(wide, Vec2::Zero(), support, s));
+  EXPECT_FALSE(landingInReach(wide, Vec2(-0.01, 0.0), support, s));
+  EXPECT_NEAR((clampToReach(wide, Vec2(-0.1, 0.0), support, s)).norm(), 0.0, 1e-12);
 }
 
 TEST(StepAdjustment, TheSearchShrinksTowardTheCurrentShiftUntilFeasible) {
@@ -105,6 +125,33 @@ TEST(StepAdjustment, AMovedLandingMovesTheBoxFromTheTouchDownOn) {
     if (g.t > nextSs) closest = std::min(closest, (g.zmp - landing).head<2>().norm());
   }
   EXPECT_LT(closest, 0.5 * p.boxSize.x());
+}
+
+TEST(StepAdjustment, AnAdvancedTouchDownBringsTheRestOfThePlanForward) {
+  const FootstepPlan plan = test::straightPlan(4, 0.2);
+  GaitParams p;
+  GaitGenerator sooner(plan, p), kept(plan, p);
+  EXPECT_FALSE(sooner.advanceTouchdown(1.0)) << "no single support at the start";
+  const double ts = sooner.firstStepTime() + plan.startTime(1);
+  const double tss = plan.steps[0].singleSupportDuration;
+  while (sooner.time() < ts + 0.2 - 1e-9) {
+    sooner.step();
+    kept.step();
+  }
+  const double earlier = 0.15;
+  EXPECT_FALSE(sooner.advanceTouchdown(sooner.time() - 0.01)) << "not in the past";
+  ASSERT_TRUE(sooner.advanceTouchdown(ts + tss - earlier));
+  EXPECT_NEAR(sooner.restTime(), kept.restTime() - earlier, 1e-9);
+  // Single support ends sooner; the box slides to the landing as much earlier; a later step's
+  // box is the kept one's shifted in time.
+  EXPECT_EQ(sooner.contactsAt(ts + tss - earlier + 0.01).count, 2);
+  EXPECT_EQ(kept.contactsAt(ts + tss - earlier + 0.01).count, 1);
+  const double later = sooner.firstStepTime() + plan.startTime(3) + 0.1;
+  EXPECT_NEAR(
+      (sooner.movingBox().at(later - earlier).center - kept.movingBox().at(later).center).norm(),
+      0.0, 1e-12);
+  // The walk goes on with every QP solved.
+  while (!sooner.finished()) EXPECT_EQ(sooner.step().qpStatus, qp::QpStatus::Optimal);
 }
 
 TEST(StepAdjustment, ResettingTheComMovesOnlyTheHorizontalState) {

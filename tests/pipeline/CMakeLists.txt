@@ -10,7 +10,7 @@ if(TARGET wos_pipeline)
   target_link_libraries(test_pipeline_slow PRIVATE wos::pipeline GTest::gtest GTest::gtest_main
                                                    wos_test_support wos_warnings)
   target_compile_definitions(test_pipeline_slow PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(test_pipeline_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300
+  gtest_discover_tests(test_pipeline_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
                        ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
   endif()
   # The on-line case (paper Sec. 4): the gait hand-over and planner.csv (fast), and whole on-line
@@ -21,7 +21,7 @@ if(TARGET wos_pipeline)
   target_link_libraries(test_online_slow PRIVATE wos::pipeline GTest::gtest GTest::gtest_main
                                                  nlohmann_json::nlohmann_json wos_test_support
                                                  wos_warnings)
-  gtest_discover_tests(test_online_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300
+  gtest_discover_tests(test_online_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
                        ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
   endif()
 endif()

@@ -319,6 +319,42 @@ TEST(StepSchedule, AMovedLandingIsReachedSmoothlyAndTheNextLiftOffForgetsIt) {
   EXPECT_EQ(at, Vec2::Zero());
 }
 
+TEST(StepSchedule, AnAdvancedTouchDownRunsTheRestOfTheSwingFaster) {
+  const FootstepPlan plan = threeSteps();
+  const std::vector<SwingHeightProfile> profiles(plan.stepCount());
+  StepSchedule s = StepSchedule::atStance(plan, kFirst);
+  int calls = 0;
+  s.advance(kFirst, plan, profiles, kFirst, 0.0, OffsetLanding{Vec3::Zero(), &calls});
+  ASSERT_TRUE(s.swinging);
+  EXPECT_DOUBLE_EQ(s.touchdownTime(), kFirst + 0.6);
+  const double next = s.nextStepStart;
+  const double t0 = kFirst + 0.2;
+  control::IkReference before, after;
+  s.footReferences(t0, before);
+  s.advanceTouchdown(t0, kFirst + 0.4);  // 0.4 s of trajectory left in 0.2 s
+  EXPECT_NEAR(s.touchdownTime(), kFirst + 0.4, 1e-12);
+  EXPECT_NEAR(s.nextStepStart, next - 0.2, 1e-12);
+  EXPECT_NEAR(s.warpRate, 2.0, 1e-12);
+  // Continuous in position; the velocity is the trajectory's, twice as fast.
+  s.footReferences(t0, after);
+  expectPose(after.right.position, before.right.position);
+  expectPose(after.right.velocity, 2.0 * before.right.velocity);
+  // Half-way through the new remainder the foot is where the trajectory is at 0.4 s.
+  s.footReferences(kFirst + 0.3, after);
+  expectPose(after.right.position, s.swing.at(0.4).position);
+  EXPECT_FALSE(s.touchdownDue(kFirst + 0.39));
+  EXPECT_TRUE(s.touchdownDue(kFirst + 0.4));
+  // Later is no advance; the next lift-off starts at the warp's identity.
+  s.advanceTouchdown(kFirst + 0.3, kFirst + 0.5);
+  EXPECT_NEAR(s.touchdownTime(), kFirst + 0.4, 1e-12);
+  s.advance(kFirst + 0.4, plan, profiles, kFirst, -0.2, StepSchedule::PlannedLanding{});
+  EXPECT_FALSE(s.swinging);
+  s.advance(s.nextStepStart, plan, profiles, kFirst, -0.2, StepSchedule::PlannedLanding{});
+  ASSERT_TRUE(s.swinging);
+  EXPECT_DOUBLE_EQ(s.warpRate, 1.0);
+  EXPECT_NEAR(s.touchdownTime(), s.swingStart + 0.6, 1e-12);
+}
+
 TEST(StepSchedule, AllocatesNothing) {
   const FootstepPlan plan = threeSteps();
   std::vector<SwingHeightProfile> profiles(plan.stepCount());

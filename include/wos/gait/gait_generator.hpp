@@ -70,6 +70,10 @@ class GaitGenerator {
   /// the box follows it from the touch-down on, the later footsteps stay. Returns false (and
   /// changes nothing) outside a single support. Allocation-free.
   bool moveLanding(const Vec3& landing);
+  /// Step timing adaptation: the single support in progress at time() ends at `touchdown` [s]
+  /// (in (time(), its planned end]) instead, and every later step begins as much earlier; the box
+  /// follows. Returns false (and changes nothing) outside a single support. Allocation-free.
+  bool advanceTouchdown(double touchdown);
   /// Closes the loop on a measured state: the horizontal CoM position [m] and velocity [m/s] of
   /// the prediction model become these (the ZMP and the vertical motion keep their course).
   void resetCom(const Vec2& com, const Vec2& comVel);

@@ -35,8 +35,17 @@ struct StepAdjustmentSettings {
   double reachBack = 0.15;     ///< largest step backward
   double reachForward = 0.30;  ///< largest step forward
   double minWidth = 0.16;      ///< closest the sole centres come sideways (no crossing)
-  double maxWidth = 0.30;      ///< widest step sideways
+  double maxWidth = 0.36;      ///< widest step sideways
   int searchSteps = 10;        ///< shrink steps of the search for a feasible displacement
+  /// Timing adaptation: where no feasible landing takes the whole error, the touch-down comes
+  /// sooner (less time to diverge), down to minSwingLeft after now.
+  bool adaptTiming = true;
+  double minSwingLeft = 0.3;  ///< the shortest time left to an advanced touch-down [s]
+  double timingStep = 0.02;   ///< the search's step in the time left [s]
+  /// The rest of the swing runs at most this much faster than planned [-] (the plan's single
+  /// supports are already retimed to the joints' speed limits).
+  double maxSpeedUp = 1.5;
+  double captureTolerance = 0.01;  ///< a landing this close to the desired one takes it all [m]
 
   /// An empty string if the settings are usable, else what is wrong.
   std::string validate() const;
@@ -48,9 +57,15 @@ struct StepAdjustmentSettings {
 Vec2 landingShiftForDcmError(const Vec2& dcmError, double remaining, double dwell, double eta);
 
 /// True if a displacement `shift` of the landing (from the plan's footstep) is in reach of the
-/// support foot: `landing` the planned landing, `support` the support foot, both footsteps.
+/// support foot: `landing` the planned landing, `support` the support foot, both footsteps. The
+/// reach is widened to hold the planned landing itself (shift 0 is always in reach).
 bool landingInReach(const Footstep& landing, const Vec2& shift, const Footstep& support,
                     const StepAdjustmentSettings& s);
+
+/// `shift` with the landing brought into the reach of the support foot (landingInReach), axis by
+/// axis in the support sole's frame.
+Vec2 clampToReach(const Footstep& landing, const Vec2& shift, const Footstep& support,
+                  const StepAdjustmentSettings& s);
 
 /// The feasible displacement nearest to `desired` along it: `desired` bounded by maxShift, then
 /// shrunk towards `current` (the displacement in force, feasible) in searchSteps steps until

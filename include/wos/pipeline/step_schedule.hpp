@@ -44,6 +44,11 @@ struct StepSchedule {
   Vec2 shiftTo = Vec2::Zero();        ///< see shiftFrom [m]
   double shiftStart = 0.0;            ///< see shiftFrom [s]
   double shiftEnd = 0.0;              ///< see shiftFrom [s]
+  /// Timing adaptation of the step in progress: its trajectory's own time at `t` is
+  /// warpLocal + (t - warpStart) warpRate (t - swingStart until a touch-down is advanced) [s].
+  double warpStart = 0.0;
+  double warpLocal = 0.0;  ///< see warpStart [s]
+  double warpRate = 1.0;   ///< see warpStart [-]
 
   /// The landing rule of the roll-out: the foot lands exactly on the planned footstep f^(j+2).
   struct PlannedLanding {
@@ -65,9 +70,21 @@ struct StepSchedule {
     return profiles[step].z.empty() ? nullptr : &profiles[step];
   }
 
+  /// The step in progress's own time at `t`: t - swingStart, unless its touch-down was advanced
+  /// [s].
+  double swingTime(double t) const { return warpLocal + (t - warpStart) * warpRate; }
+  /// When the step in progress touches down [s].
+  double touchdownTime() const {
+    return warpStart + (swing.singleSupportDuration - warpLocal) / warpRate;
+  }
+  /// Advances the touch-down of the step in progress to `touchdown` (in (t, touchdownTime()]),
+  /// from `t` on: the rest of its trajectory runs faster (continuous position, velocities scaled
+  /// by the speed-up), and the next step begins as much earlier [s].
+  void advanceTouchdown(double t, double touchdown);
+
   /// True if the step in progress has reached its touch-down (end of single support) at `t` [s].
   bool touchdownDue(double t) const {
-    return swinging && t - swingStart >= swing.singleSupportDuration - kEventTolerance;
+    return swinging && swingTime(t) >= swing.singleSupportDuration - kEventTolerance;
   }
 
   /// The step events at time `t` [s], in order: the touch-down of the step in progress (the

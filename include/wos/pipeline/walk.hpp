@@ -83,6 +83,8 @@ struct WalkSummary {
   int landingAdjustments = 0;         ///< landing moves of the step adjustment
   int adjustedSteps = 0;              ///< steps whose landing the step adjustment moved
   double maxLandingShift = 0.0;       ///< largest displacement of a landing from the plan [m]
+  int advancedTouchdowns = 0;         ///< touch-downs the step adjustment brought forward
+  double maxTimingAdvance = 0.0;      ///< the most a touch-down was brought forward [s]
   WalkQuality quality;                ///< the strict definition's figures (walk_quality.hpp)
   double friction = 0.0;              ///< the foot-ground friction coefficient simulated [-]
 };

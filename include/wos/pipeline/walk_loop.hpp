@@ -243,6 +243,8 @@ struct WalkOutcome {
   int landingAdjustments = 0;        ///< landings moved by the step adjustment (updates counted)
   int adjustedSteps = 0;             ///< steps whose landing the step adjustment moved
   double maxLandingShift = 0.0;      ///< largest displacement of a landing from the plan [m]
+  int advancedTouchdowns = 0;        ///< touch-downs the step adjustment brought forward
+  double maxTimingAdvance = 0.0;     ///< the most a touch-down was brought forward [s]
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
