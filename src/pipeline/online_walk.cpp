@@ -493,13 +493,11 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
 }  // namespace
 
 WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
-  namespace fs = std::filesystem;
   const WalkRequest& wr = request.walk;
   const Scenario scenario = loadScenario(wr.scenarioPath);
   const std::string robotPath = wr.robotPath.empty() ? sim::defaultRobotPath() : wr.robotPath;
   const std::string robotXml = sim::readTextFile(robotPath);
-  fs::create_directories(wr.runDirectory);
-  const fs::path dir(wr.runDirectory);
+  const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;
   options.seed = wr.seed;
@@ -514,8 +512,8 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   } catch (const std::exception& e) {
     throw InputError(robotPath, "", std::string("cannot start the on-line walk: ") + e.what());
   }
-  WalkRecorder recorder(walk->loop(), dir.string(), wr.snapshots, request.snapshotPeriod, wr.video,
-                        wr.videoFps);
+  WalkRecorder recorder(walk->loop(), outputs.directory(), wr.snapshots, request.snapshotPeriod,
+                        wr.video, wr.videoFps);
   Clock::duration loopTime{};
   while (true) {
     const Clock::time_point t0 = Clock::now();
@@ -539,20 +537,12 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
     summary.fallReason = walk->report().endReason;
   }
 
-  const auto writeText = [&](const std::string& name, const std::string& text) {
-    std::ofstream out(dir / name);
-    if (!out) throw InputError((dir / name).string(), "", "cannot write the file");
-    out << text;
-  };
-  writeText("summary.json", onlineSummaryJson(summary, request, *walk));
-  writeLogCsv((dir / "log.csv").string(), loop.log());
-  writeFootstepsJson((dir / "footsteps.json").string(), loop.plan().footsteps,
-                     loop.outcome().landings);
-  writeWalkPicture(scenario, loop.plan(), loop, (dir / "walk.png").string());
+  outputs.writeText("summary.json", onlineSummaryJson(summary, request, *walk));
+  outputs.writeWalk(scenario, loop.plan(), loop);
   const ElevationMap finalMap = walk->map();  // one snapshot for the picture and the file
-  drawMapPicture(*walk, finalMap, (dir / "map.png").string());
-  saveElevationMap(finalMap, (dir / "map.json").string());
-  writePlannerCsv((dir / "planner.csv").string(), walk->report().invocations);
+  drawMapPicture(*walk, finalMap, outputs.path("map.png"));
+  saveElevationMap(finalMap, outputs.path("map.json"));
+  writePlannerCsv(outputs.path("planner.csv"), walk->report().invocations);
   if (report != nullptr) *report = walk->report();
   return summary;
 }

@@ -1,26 +1,17 @@
 #include "wos/pipeline/walk.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "wos/core/error.hpp"
-#include "wos/pipeline/walk_log.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
-#include "wos/sim/mujoco_handles.hpp"
-#include "wos/sim/offscreen_renderer.hpp"
-#include "wos/viz/chart.hpp"
-#include "wos/viz/figure.hpp"
-#include "wos/viz/map_painter.hpp"
 
 namespace wos::pipeline {
 
@@ -89,200 +80,11 @@ nlohmann::json qualityJson(const WalkQuality& q) {
           {"over_speed_time_s", q.overSpeedTime}};
 }
 
-nlohmann::json footstepJson(const Footstep& f) {
-  return {{"foot", std::string(toString(f.foot))},
-          {"x", f.position.x()},
-          {"y", f.position.y()},
-          {"z", f.position.z()},
-          {"theta", f.theta}};
-}
-
-/// Pipes raw RGB frames into ffmpeg, which encodes an H.264 MP4.
-class VideoWriter {
- public:
-  VideoWriter(const std::string& path, int width, int height, double fps) {
-    const std::string cmd = fmt::format(
-        "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s {}x{} -r {} -i - -c:v libx264 "
-        "-pix_fmt yuv420p -crf 23 '{}'",
-        width, height, fps, path);
-    pipe_ = popen(cmd.c_str(), "w");
-  }
-  ~VideoWriter() {
-    if (pipe_ != nullptr) pclose(pipe_);
-  }
-  VideoWriter(const VideoWriter&) = delete;
-  VideoWriter& operator=(const VideoWriter&) = delete;
-  bool ok() const { return pipe_ != nullptr; }
-  void write(const std::vector<std::uint8_t>& rgb) {
-    if (pipe_ != nullptr) std::fwrite(rgb.data(), 1, rgb.size(), pipe_);
-  }
-  /// Closes the pipe; true if ffmpeg exited with status 0.
-  bool close() {
-    if (pipe_ == nullptr) return false;
-    const int status = pclose(pipe_);
-    pipe_ = nullptr;
-    return status == 0;
-  }
-
- private:
-  std::FILE* pipe_ = nullptr;
-};
-
-sim::CameraView followView(const WalkLoop& loop) {
-  sim::CameraView v;
-  v.lookAt = loop.simulation().basePosition() - Vec3(0.0, 0.0, 0.1);
-  v.distance = 3.2;
-  v.azimuth = 120.0;
-  v.elevation = -22.0;
-  return v;
-}
-
-void drawWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
-                     const std::string& path) {
-  // Top: the world from above with the planned and landed footsteps, the CoM and the ZMP.
-  const ElevationMap map = buildElevationMap(s);
-  viz::MapPainter p = viz::paintScenario(s, map);
-  viz::FootStyle planned;
-  planned.fillAlpha = 0.25;
-  p.drawFootsteps(plan.footsteps, s.foot, false, planned);
-  viz::FootStyle landed;
-  landed.fillAlpha = 0.8;
-  p.drawFootsteps(loop.outcome().landings, s.foot, false, landed);
-  std::vector<Vec2> comRef, com;
-  std::vector<double> t, zmpRefX, zmpRefY, zmpX, zmpY, left, right;
-  for (const WalkLogRow& r : loop.log()) {
-    comRef.push_back(r.comRef.head<2>());
-    com.push_back(r.com.head<2>());
-    t.push_back(r.t);
-    zmpRefX.push_back(r.zmpRef.x());
-    zmpRefY.push_back(r.zmpRef.y());
-    zmpX.push_back(r.zmpMeasured.x());
-    zmpY.push_back(r.zmpMeasured.y());
-    left.push_back(r.leftForce);
-    right.push_back(r.rightForce);
-  }
-  p.drawPolyline(comRef, viz::palette::kInk, 1.0);
-  p.drawPolyline(com, viz::palette::kGoal, 1.5);
-  p.setTitle(s.name + ": walked in MuJoCo");
-  p.setSubtitle(
-      "pale: planned footsteps; solid: measured touch-downs; black: CoM reference; "
-      "magenta: CoM estimate");
-  // Below: the measured ZMP (the loaded soles' centres of pressure from the contact forces)
-  // against IS-MPC's ZMP reference, and the vertical ground reaction of each foot.
-  viz::ChartOptions o;
-  o.width = std::max(p.width(), 720);
-  o.panelHeight = 150;
-  viz::TimeSeriesChart chart(o);
-  viz::Panel& x = chart.addPanel("ZMP x [m]");
-  x.addSeries("ZMP reference", t, zmpRefX, viz::LineStyle::dashed(viz::palette::kInk));
-  x.addSeries("measured ZMP (CoP)", t, zmpX, viz::LineStyle::solid(viz::palette::kGoal, 1.2));
-  viz::Panel& y = chart.addPanel("ZMP y [m]");
-  y.addSeries("ZMP reference", t, zmpRefY, viz::LineStyle::dashed(viz::palette::kInk));
-  y.addSeries("measured ZMP (CoP)", t, zmpY, viz::LineStyle::solid(viz::palette::kGoal, 1.2));
-  viz::Panel& f = chart.addPanel("vertical force [N]");
-  f.addSeries("left foot", t, left, viz::LineStyle::solid(viz::palette::kLeftFoot, 1.2));
-  f.addSeries("right foot", t, right, viz::LineStyle::solid(viz::palette::kRightFoot, 1.2));
-  const double weight = loop.simulation().weight();
-  f.addLevel(weight, "weight", viz::LineStyle::dashed(viz::palette::kInk, 1.0));
-  f.addLevel(1.8 * weight, "1.8 x weight (limit)",
-             viz::LineStyle::dashed(viz::palette::kObstacle, 1.0));
-  chart.setCaption(
-      "log.csv every 10 ms (forces are samples: WalkQuality's peaks are per physics step)");
-  viz::Figure fig(viz::Figure::Layout::Column);
-  fig.add(std::move(p));
-  fig.add(std::move(chart));
-  fig.save(path);
-}
-
 }  // namespace
 
 void fillSummary(const WalkLoop& loop, const FootstepPlan& plan, const GoalRegion& goal,
                  WalkSummary& s) {
   fillFromOutcome(loop, plan, goal, s);
-}
-
-void writeWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
-                      const std::string& path) {
-  drawWalkPicture(s, plan, loop, path);
-}
-
-void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& planned,
-                        const std::vector<Footstep>& landed) {
-  nlohmann::json steps;
-  steps["planned"] = nlohmann::json::array();
-  for (const Footstep& f : planned) steps["planned"].push_back(footstepJson(f));
-  steps["landed"] = nlohmann::json::array();
-  for (const Footstep& f : landed) steps["landed"].push_back(footstepJson(f));
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "", "cannot write the file");
-  out << steps.dump(2) << "\n";
-}
-
-struct WalkRecorder::Impl {
-  std::filesystem::path dir;
-  int snapshots = 0;
-  double snapshotPeriod = 1.0;
-  int snapshotIndex = 0;
-  int framePeriod = 1;
-  long mpcSteps = 0;
-  std::unique_ptr<sim::OffscreenRenderer> renderer;
-  std::unique_ptr<VideoWriter> video;
-  std::vector<std::uint8_t> rgb;
-};
-
-WalkRecorder::WalkRecorder(const WalkLoop& loop, const std::string& directory, int snapshots,
-                           double snapshotPeriod, bool video, double videoFps)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->dir = directory;
-  impl_->snapshots = snapshots;
-  impl_->snapshotPeriod = snapshotPeriod > 0.0 ? snapshotPeriod : 1.0;
-  if (snapshots > 0 || video) {
-    try {
-      impl_->renderer = std::make_unique<sim::OffscreenRenderer>(loop.simulation().model());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "wos walk: no offscreen rendering (%s)\n", e.what());
-    }
-  }
-  if (impl_->renderer && video) {
-    impl_->video =
-        std::make_unique<VideoWriter>((impl_->dir / "walk.mp4").string(), impl_->renderer->width(),
-                                      impl_->renderer->height(), videoFps);
-  }
-  const double delta = loop.gaitGenerator().params().delta;
-  impl_->framePeriod = std::max(1, static_cast<int>(std::lround(1.0 / (videoFps * delta))));
-}
-
-WalkRecorder::~WalkRecorder() = default;
-
-void WalkRecorder::afterMpcStep(const WalkLoop& loop) {
-  Impl& r = *impl_;
-  ++r.mpcSteps;
-  if (!r.renderer) return;
-  const bool frame = r.video && r.mpcSteps % r.framePeriod == 0;
-  const bool snapshot =
-      r.snapshotIndex < r.snapshots && loop.time() >= (r.snapshotIndex + 0.5) * r.snapshotPeriod;
-  if (!frame && !snapshot) return;
-  r.renderer->render(loop.simulation().data(), followView(loop), r.rgb);
-  if (frame) r.video->write(r.rgb);
-  if (snapshot) {
-    sim::writePng((r.dir / fmt::format("snapshot_{}.png", ++r.snapshotIndex)).string(), r.rgb,
-                  r.renderer->width(), r.renderer->height());
-  }
-}
-
-bool WalkRecorder::finish(const WalkLoop& loop) {
-  Impl& r = *impl_;
-  bool ok = true;
-  if (r.video) {
-    ok = r.video->close();
-    if (!ok) std::fprintf(stderr, "wos walk: ffmpeg failed\n");
-    r.video.reset();
-  }
-  if (r.renderer && loop.outcome().fell) {
-    r.renderer->render(loop.simulation().data(), followView(loop), r.rgb);
-    sim::writePng((r.dir / "fall.png").string(), r.rgb, r.renderer->width(), r.renderer->height());
-  }
-  return ok;
 }
 
 bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal) {
@@ -361,17 +163,10 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
 }
 
 WalkSummary runWalk(const WalkRequest& request) {
-  namespace fs = std::filesystem;
   const Scenario scenario = loadScenario(request.scenarioPath);
   const std::string robotXml =
       sim::readTextFile(request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath);
-  fs::create_directories(request.runDirectory);
-  const fs::path dir(request.runDirectory);
-  const auto writeText = [&](const std::string& name, const std::string& text) {
-    std::ofstream out(dir / name);
-    if (!out) throw InputError((dir / name).string(), "", "cannot write the file");
-    out << text;
-  };
+  const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).
   WalkSummary summary;
@@ -411,7 +206,7 @@ WalkSummary runWalk(const WalkRequest& request) {
     plan = planner.bestPlan();
     if (!plan) {
       summary.fallReason = "no plan: " + planner.message();
-      writeText("summary.json", summaryJson(summary, request));
+      outputs.writeText("summary.json", summaryJson(summary, request));
       return summary;
     }
   }
@@ -419,66 +214,26 @@ WalkSummary runWalk(const WalkRequest& request) {
 
   // 2-3. Gait generation and closed-loop simulation (Sec. 3.3-3.5).
   WalkLoop loop(scenario, robotXml, *plan, request.loop, request.gait);
-  std::unique_ptr<sim::OffscreenRenderer> renderer;
-  if (request.snapshots > 0 || request.video) {
-    try {
-      renderer = std::make_unique<sim::OffscreenRenderer>(loop.simulation().model());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "wos walk: no offscreen rendering (%s)\n", e.what());
-    }
-  }
-  std::unique_ptr<VideoWriter> video;
-  if (renderer && request.video) {
-    video = std::make_unique<VideoWriter>((dir / "walk.mp4").string(), renderer->width(),
-                                          renderer->height(), request.videoFps);
-  }
-  std::vector<std::uint8_t> rgb;
-  const double delta = loop.gaitGenerator().params().delta;
-  const int framePeriod =
-      std::max(1, static_cast<int>(std::lround(1.0 / (request.videoFps * delta))));
-  const double snapshotPeriod =
-      request.snapshots > 0 ? loop.endTime() / request.snapshots : loop.endTime() + 1.0;
-  int snapshotIndex = 0;
-  long mpcSteps = 0;
+  WalkRecorder recorder(loop, outputs.directory(), request.snapshots,
+                        request.snapshots > 0 ? loop.endTime() / request.snapshots : 1.0,
+                        request.video, request.videoFps);
   Clock::duration loopTime{};
   while (true) {
     const Clock::time_point t0 = Clock::now();
     const bool more = loop.stepMpc();
     loopTime += Clock::now() - t0;
     if (!more) break;
-    ++mpcSteps;
-    if (!renderer) continue;
-    const bool frame = video && mpcSteps % framePeriod == 0;
-    const bool snapshot = request.snapshots > 0 && snapshotIndex < request.snapshots &&
-                          loop.time() >= (snapshotIndex + 0.5) * snapshotPeriod;
-    if (!frame && !snapshot) continue;
-    renderer->render(loop.simulation().data(), followView(loop), rgb);
-    if (frame) video->write(rgb);
-    if (snapshot) {
-      sim::writePng((dir / fmt::format("snapshot_{}.png", ++snapshotIndex)).string(), rgb,
-                    renderer->width(), renderer->height());
-    }
+    recorder.afterMpcStep(loop);
   }
-  if (video && !video->close()) std::fprintf(stderr, "wos walk: ffmpeg failed\n");
-  if (renderer && loop.outcome().fell) {  // the moment of the fall, for the record
-    renderer->render(loop.simulation().data(), followView(loop), rgb);
-    sim::writePng((dir / "fall.png").string(), rgb, renderer->width(), renderer->height());
-  }
+  recorder.finish(loop);
 
   summary.wallTime = seconds(loopTime);
   fillFromOutcome(loop, *plan, scenario.goal, summary);
   summary.realTimeFactor = summary.wallTime > 0.0 ? summary.simTime / summary.wallTime : 0.0;
 
   // 4. Outputs.
-  writeText("summary.json", summaryJson(summary, request));
-  writeLogCsv((dir / "log.csv").string(), loop.log());
-  nlohmann::json steps;
-  steps["planned"] = nlohmann::json::array();
-  for (const Footstep& f : plan->footsteps) steps["planned"].push_back(footstepJson(f));
-  steps["landed"] = nlohmann::json::array();
-  for (const Footstep& f : loop.outcome().landings) steps["landed"].push_back(footstepJson(f));
-  writeText("footsteps.json", steps.dump(2) + "\n");
-  drawWalkPicture(scenario, *plan, loop, (dir / "walk.png").string());
+  outputs.writeText("summary.json", summaryJson(summary, request));
+  outputs.writeWalk(scenario, *plan, loop);
   return summary;
 }
 

@@ -1,7 +1,7 @@
 if(TARGET wos_pipeline)
   wos_add_test(test_pipeline
     SOURCES test_walk_loop.cpp test_swing_margin.cpp test_zmp_compensation.cpp
-            test_step_schedule.cpp test_walk_quality.cpp
+            test_step_schedule.cpp test_walk_quality.cpp test_run_outputs.cpp
     DEPS wos::pipeline wos_test_alloc wos_test_support)
   # Whole walks (up a step, turning, a scenario from a planned path): several seconds each, so
   # labelled "slow" (the sanitizer pass of scripts/test skips them with -LE slow).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "wos/core/footstep_plan.hpp"
+#include "wos/pipeline/run_outputs.hpp"
 #include "wos/pipeline/walk_loop.hpp"
 
 namespace wos::pipeline {
@@ -103,40 +104,9 @@ WalkSummary runWalk(const WalkRequest& request);
 /// summary.json's text.
 std::string summaryJson(const WalkSummary& s, const WalkRequest& request);
 
-// ---- the run directory's writers, shared by the off-line and the on-line case ----
+// ---- shared by the off-line and the on-line case (the outputs: run_outputs.hpp) ----
 /// Fills the walk fields of `s` (fell, steps, friction, CoM and landing errors, reached_goal,
 /// the strict definition's figures, success) from a finished loop and the plan it walked.
 void fillSummary(const WalkLoop& loop, const FootstepPlan& plan, const GoalRegion& goal,
                  WalkSummary& s);
-/// Writes walk.png: the true map, the planned footsteps, the measured touch-downs, the CoM paths.
-void writeWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
-                      const std::string& path);
-/// Writes footsteps.json: {"planned": [...], "landed": [...]}; throws InputError if it cannot.
-void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& planned,
-                        const std::vector<Footstep>& landed);
-
-/// Offscreen snapshots (snapshot_N.png every `snapshotPeriod` [s] of simulated time, at most
-/// `snapshots`), an MP4 (walk.mp4 through ffmpeg) and fall.png of a loop while it runs. Without
-/// an offscreen GL context it records nothing and says so once on stderr.
-class WalkRecorder {
- public:
-  /// Opens the renderer (and ffmpeg if `video`) for `loop`'s model; writes into `directory`.
-  WalkRecorder(const WalkLoop& loop, const std::string& directory, int snapshots,
-               double snapshotPeriod, bool video, double videoFps);
-  /// Closes ffmpeg if still open.
-  ~WalkRecorder();
-  /// Not copyable.
-  WalkRecorder(const WalkRecorder&) = delete;
-  /// Not copyable.
-  WalkRecorder& operator=(const WalkRecorder&) = delete;
-  /// Called after every MPC step: renders a video frame or a snapshot when one is due.
-  void afterMpcStep(const WalkLoop& loop);
-  /// Closes the video and renders fall.png if the robot fell; false if ffmpeg failed.
-  bool finish(const WalkLoop& loop);
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace wos::pipeline
