@@ -171,6 +171,19 @@ TEST(WalkLoop, AllocatesNothingOnItsSensors) {
   EXPECT_FALSE(loop.outcome().fell);
 }
 
+TEST(WalkLoop, AllocatesNothingWithTheStabilizerOnItsSensors) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(4, 0.1, 0.05, [](double) { return 0.0; });
+  WalkLoopOptions o = estimatedState();
+  o.stabilizer = true;
+  WalkLoop loop(s, robot(), plan, o);
+  for (int k = 0; k < 20; ++k) loop.stepMpc();
+  const std::size_t before = wos::test::allocationCount();
+  for (int k = 0; k < 300; ++k) loop.stepMpc();
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
+  EXPECT_FALSE(loop.outcome().fell);
+}
+
 // A plan whose landings are `dz` above the floor they are on (the map is off by dz there).
 FootstepPlan planOffTheFloor(double dz) {
   return testing::straightPlan(4, 0.12, 0.05, [dz](double x) { return x > 0.05 ? dz : 0.0; });
