@@ -122,9 +122,8 @@ void GaitGenerator::appendBox(std::size_t first) {
 }
 
 bool GaitGenerator::moveLanding(const Vec3& landing) {
-  const double t = time();
-  const TimedStep* s = stepAt(t);
-  if (!s || t - s->start >= s->swing.singleSupportDuration - kTimeEps) return false;
+  const TimedStep* s = singleSupportStep();
+  if (!s) return false;
   const auto j = static_cast<std::size_t>(s - steps_.data());
   steps_[j].swing.to.position = landing;
   if (j + 1 < steps_.size()) {
@@ -139,12 +138,11 @@ bool GaitGenerator::moveLanding(const Vec3& landing) {
 }
 
 bool GaitGenerator::advanceTouchdown(double touchdown) {
-  const double t = time();
-  const TimedStep* s = stepAt(t);
-  if (!s || t - s->start >= s->swing.singleSupportDuration - kTimeEps) return false;
+  const TimedStep* s = singleSupportStep();
+  if (!s) return false;
   const auto j = static_cast<std::size_t>(s - steps_.data());
   const double planned = s->start + s->swing.singleSupportDuration;
-  if (!(touchdown > t) || touchdown >= planned) return touchdown == planned;
+  if (!(touchdown > time()) || touchdown >= planned) return touchdown == planned;
   const double earlier = planned - touchdown;
   steps_[j].swing.singleSupportDuration -= earlier;
   for (std::size_t k = j + 1; k < steps_.size(); ++k) steps_[k].start -= earlier;
@@ -191,6 +189,12 @@ const TimedStep* GaitGenerator::stepAt(double t) const {
                                    [](double v, const TimedStep& s) { return v < s.start; });
   if (it == steps_.begin()) return nullptr;
   return &*(it - 1);
+}
+
+const TimedStep* GaitGenerator::singleSupportStep() const {
+  const double t = time();
+  const TimedStep* s = stepAt(t);
+  return s && t - s->start < s->swing.singleSupportDuration - kTimeEps ? s : nullptr;
 }
 
 ContactSet GaitGenerator::contactsAt(double t) const {

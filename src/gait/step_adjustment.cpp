@@ -32,37 +32,53 @@ Vec2 landingShiftForDcmError(const Vec2& dcmError, double remaining, double dwel
   return dcmError * std::exp(eta * std::max(remaining, 0.0)) / stay;
 }
 
+namespace {
+
+// The support sole's frame: x forward, y toward the swing foot's side (`landing`'s foot).
+// Offsets from the support foot, in the world and in that frame.
+struct SupportFrame {
+  Vec2 origin;
+  double c, sn, side;
+  SupportFrame(const Footstep& support, const Footstep& landing)
+      : origin(support.position.head<2>()),
+        c(std::cos(support.theta)),
+        sn(std::sin(support.theta)),
+        side(landing.foot == Foot::Left ? 1.0 : -1.0) {}
+  Vec2 toLocal(const Vec2& d) const {
+    return Vec2(c * d.x() + sn * d.y(), side * (-sn * d.x() + c * d.y()));
+  }
+  Vec2 toWorld(const Vec2& q) const {
+    return Vec2(c * q.x() - sn * side * q.y(), sn * q.x() + c * side * q.y());
+  }
+};
+
+// The reach in the support frame, widened to hold the planned landing `planned` (local) itself
+// (the planner's own bounds may be wider): lower and upper corners.
+void reachBox(const Vec2& planned, const StepAdjustmentSettings& s, Vec2& lo, Vec2& hi) {
+  lo = Vec2(std::min(-s.reachBack, planned.x()), std::min(s.minWidth, planned.y()));
+  hi = Vec2(std::max(s.reachForward, planned.x()), std::max(s.maxWidth, planned.y()));
+}
+
+}  // namespace
+
 bool landingInReach(const Footstep& landing, const Vec2& shift, const Footstep& support,
                     const StepAdjustmentSettings& s) {
-  const double c = std::cos(support.theta), sn = std::sin(support.theta);
-  // The landing relative to the support foot, x forward, y toward the swing foot's side.
-  const auto local = [&](const Vec2& p) {
-    const Vec2 d = p - support.position.head<2>();
-    const double y = -sn * d.x() + c * d.y();
-    return Vec2(c * d.x() + sn * d.y(), landing.foot == Foot::Left ? y : -y);
-  };
-  const Vec2 planned = local(landing.position.head<2>());
-  const Vec2 moved = local(landing.position.head<2>() + shift);
-  // The reach, widened to hold the planned landing (the planner's own bounds may be wider).
-  return moved.x() >= std::min(-s.reachBack, planned.x()) &&
-         moved.x() <= std::max(s.reachForward, planned.x()) &&
-         moved.y() >= std::min(s.minWidth, planned.y()) &&
-         moved.y() <= std::max(s.maxWidth, planned.y());
+  const SupportFrame f(support, landing);
+  const Vec2 planned = landing.position.head<2>();
+  Vec2 lo, hi;
+  reachBox(f.toLocal(planned - f.origin), s, lo, hi);
+  const Vec2 moved = f.toLocal(planned + shift - f.origin);
+  return moved.x() >= lo.x() && moved.x() <= hi.x() && moved.y() >= lo.y() && moved.y() <= hi.y();
 }
 
 Vec2 clampToReach(const Footstep& landing, const Vec2& shift, const Footstep& support,
                   const StepAdjustmentSettings& s) {
-  const double c = std::cos(support.theta), sn = std::sin(support.theta);
-  const double side = landing.foot == Foot::Left ? 1.0 : -1.0;
-  const Vec2 d0 = landing.position.head<2>() - support.position.head<2>();
-  const Vec2 p0(c * d0.x() + sn * d0.y(), side * (-sn * d0.x() + c * d0.y()));
-  const Vec2 d = d0 + shift;
-  Vec2 p(c * d.x() + sn * d.y(), side * (-sn * d.x() + c * d.y()));
-  p.x() = std::clamp(p.x(), std::min(-s.reachBack, p0.x()), std::max(s.reachForward, p0.x()));
-  p.y() = std::clamp(p.y(), std::min(s.minWidth, p0.y()), std::max(s.maxWidth, p0.y()));
-  // Back to the world: d = R (x, side y).
-  const Vec2 back(c * p.x() - sn * side * p.y(), sn * p.x() + c * side * p.y());
-  return back - d0;
+  const SupportFrame f(support, landing);
+  const Vec2 d0 = landing.position.head<2>() - f.origin;
+  Vec2 lo, hi;
+  reachBox(f.toLocal(d0), s, lo, hi);
+  const Vec2 moved = f.toLocal(d0 + shift).cwiseMax(lo).cwiseMin(hi);
+  return f.toWorld(moved) - d0;
 }
 
 }  // namespace wos::gait

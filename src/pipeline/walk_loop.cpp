@@ -353,7 +353,7 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     // feedback, which keeps measuring the error to IS-MPC's point-mass reference (with the
     // shift inside that error, 11 of the 25 walks of docs/benchmarks.md fell at once). Only the
     // position target moves (adding the shift's rate to the velocity target measured no better).
-    const long k = std::lround((g.t - comShiftStart_) / gait_.params().delta);
+    const long k = comShiftIndex(g.t);
     if (k >= 0 && k < static_cast<long>(comShift_.size())) {
       const auto i = static_cast<std::size_t>(k);
       ref_.comPosition.head<2>() += comShift_[i] + comShiftRate_[i] * tau;
@@ -865,7 +865,7 @@ void WalkLoop::adjustStep() {
     if (j >= 1) plan_.steps[j - 1].singleSupportDuration -= earlier;
     endTime_ -= earlier;
     // The multi-body compensation was planned on the old timing: it fades out over 0.2 s.
-    const long k0 = std::lround((t - comShiftStart_) / gait_.params().delta);
+    const long k0 = comShiftIndex(t);
     for (long k = std::max(0L, k0); k < static_cast<long>(comShift_.size()); ++k) {
       const double fade = std::clamp(1.0 - static_cast<double>(k - k0) / 20.0, 0.0, 1.0);
       comShift_[static_cast<std::size_t>(k)] *= fade;

@@ -271,12 +271,18 @@ TEST(StepSchedule, ACopyRunsOnItsOwn) {
   expectPose(s.anchor[1].position, plan.footsteps[0].position);
 }
 
-TEST(StepSchedule, AMovedLandingIsReachedSmoothlyAndTheNextLiftOffForgetsIt) {
-  const FootstepPlan plan = threeSteps();
-  const std::vector<SwingHeightProfile> profiles(plan.stepCount());
+// The schedule of `plan` at the lift-off of its first step (the right foot), at kFirst.
+StepSchedule liftedOff(const FootstepPlan& plan, const std::vector<SwingHeightProfile>& profiles) {
   StepSchedule s = StepSchedule::atStance(plan, kFirst);
   int calls = 0;
   s.advance(kFirst, plan, profiles, kFirst, 0.0, OffsetLanding{Vec3::Zero(), &calls});
+  return s;
+}
+
+TEST(StepSchedule, AMovedLandingIsReachedSmoothlyAndTheNextLiftOffForgetsIt) {
+  const FootstepPlan plan = threeSteps();
+  const std::vector<SwingHeightProfile> profiles(plan.stepCount());
+  StepSchedule s = liftedOff(plan, profiles);
   ASSERT_TRUE(s.swinging);
   control::IkReference before, after;
   const double t0 = kFirst + 0.2, end = kFirst + 0.55;  // T_ss = 0.6 s
@@ -322,9 +328,7 @@ TEST(StepSchedule, AMovedLandingIsReachedSmoothlyAndTheNextLiftOffForgetsIt) {
 TEST(StepSchedule, AnAdvancedTouchDownRunsTheRestOfTheSwingFaster) {
   const FootstepPlan plan = threeSteps();
   const std::vector<SwingHeightProfile> profiles(plan.stepCount());
-  StepSchedule s = StepSchedule::atStance(plan, kFirst);
-  int calls = 0;
-  s.advance(kFirst, plan, profiles, kFirst, 0.0, OffsetLanding{Vec3::Zero(), &calls});
+  StepSchedule s = liftedOff(plan, profiles);
   ASSERT_TRUE(s.swinging);
   EXPECT_DOUBLE_EQ(s.touchdownTime(), kFirst + 0.6);
   const double next = s.nextStepStart;

@@ -79,8 +79,8 @@ class GaitGenerator {
   void resetCom(const Vec2& com, const Vec2& comVel);
   /// The landing footstep of the step whose single support is in progress, or nullptr.
   const Footstep* landingInProgress() const {
-    const TimedStep* s = stepAt(time());
-    return s && time() - s->start < s->swing.singleSupportDuration - 1e-9 ? &s->swing.to : nullptr;
+    const TimedStep* s = singleSupportStep();
+    return s ? &s->swing.to : nullptr;
   }
 
   /// Current time t_k [s].
@@ -122,6 +122,8 @@ class GaitGenerator {
   void appendBox(std::size_t first);
   void buildQp();
   const TimedStep* stepAt(double t) const;
+  // The step whose single support is in progress at time(), or nullptr.
+  const TimedStep* singleSupportStep() const;
 
   GaitParams params_;
   double vmax_;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -411,6 +412,10 @@ class WalkLoop {
   sim::CentroidalMomentum momentum_;
   std::vector<Vec2> comShift_, comShiftRate_;
   double comShiftStart_ = 0.0;  // [s]
+  // The index in comShift_ of the MPC sample at t [s] (may lie outside it).
+  long comShiftIndex(double t) const {
+    return std::lround((t - comShiftStart_) / gait_.params().delta);
+  }
   std::vector<WalkLogRow> log_;
   WalkOutcome outcome_;
   WalkQualityMonitor quality_;
