@@ -203,6 +203,11 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Gain of the swing-foot feedback (measured sole against its reference; 0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--swing-tilt-feedback", req->loop.swingTiltFeedbackGain,
+                 "Gain of the swing sole's tilt feedback (the servos' deflection of its roll and "
+                 "pitch, measured, tilts the model's target the other way; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--swing-feedback-limit", req->loop.swingFeedbackLimit,
                  "Bound on the swing-foot feedback's target shift [m]")
       ->check(CLI::NonNegativeNumber)

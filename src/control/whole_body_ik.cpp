@@ -74,7 +74,14 @@ void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,
     model.frameJacobian(frames[i], jacobian6_);
     j1_.middleRows(6 * i, 6) = jacobian6_;
     const Vec3 ePos = f.position - pose.position;
-    const Vec3 eRot = rotationVector(rotationZ(f.yaw) * pose.rotation.transpose());
+    const Eigen::Matrix3d target =
+        f.tilt.isZero()
+            ? rotationZ(f.yaw)
+            : Eigen::Matrix3d(
+                  Eigen::AngleAxisd(f.tilt.norm(), Vec3(f.tilt.x(), f.tilt.y(), 0.0).normalized())
+                      .matrix() *
+                  rotationZ(f.yaw));
+    const Vec3 eRot = rotationVector(target * pose.rotation.transpose());
     *footErrors[i] = ePos;
     if (f.inContact) {
       r1_.segment<3>(6 * i) = s.contactGain * ePos;
@@ -85,6 +92,7 @@ void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,
     }
   }
   model.comJacobian(j1_.middleRows(12, 3));
+  for (const int i : settings_.postureOnlyJoints) j1_.col(6 + i).setZero();
   errors_.com = ref.comPosition - model.com();
   r1_.segment<3>(12) = ref.comVelocity + s.comGain * errors_.com;
 
@@ -173,6 +181,20 @@ void WholeBodyIk::solveLevels() {
   if (anyFixed_) v_ += fixed_;
 }
 
+void WholeBodyIk::limitRates(const KinematicModel& model, const Eigen::VectorXd& jointCommand,
+                             int i, double dt, double& lo, double& hi) const {
+  // The rates that keep joint i within its range minus the margin at the end of this step, and
+  // with a damper gain k, at most k times its distance to that bound (k = 1/dt: reach the bound at
+  // the end of the step); a joint already past the margin may always move back.
+  const double lower = model.jointLower(i) + settings_.jointLimitMargin;
+  const double upper = model.jointUpper(i) - settings_.jointLimitMargin;
+  const double q = jointCommand(i);
+  const double k =
+      settings_.jointLimitGain > 0.0 ? std::min(settings_.jointLimitGain, 1.0 / dt) : 1.0 / dt;
+  lo = std::min(0.0, -k * (q - lower));
+  hi = std::max(0.0, k * (upper - q));
+}
+
 const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::VectorXd& q,
                                           const Eigen::VectorXd& jointCommand,
                                           const IkReference& ref, double dt) {
@@ -180,7 +202,6 @@ const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::Ve
   std::fill(locked_.begin(), locked_.end(), 0);
   fixed_.setZero();
   anyFixed_ = false;
-  const double margin = settings_.jointLimitMargin;
   const bool perJoint = rateLimits_.size() == nj_;
   int lockedCount = 0, saturatedCount = 0;
   for (int iter = 0; iter <= settings_.maxLockIterations; ++iter) {
@@ -189,12 +210,15 @@ const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::Ve
     for (int i = 0; i < nj_ && iter < settings_.maxLockIterations; ++i) {
       if (locked_[static_cast<std::size_t>(i)]) continue;
       const double rate = v_(6 + i);
-      const double next = jointCommand(i) + rate * dt;
-      if ((rate > 0.0 && next > model.jointUpper(i) - margin) ||
-          (rate < 0.0 && next < model.jointLower(i) + margin)) {
-        // A joint about to leave its range is locked (rate 0).
-        locked_[static_cast<std::size_t>(i)] = 1;
-        fixed_(6 + i) = 0.0;
+      double lo = 0.0, hi = 0.0;
+      limitRates(model, jointCommand, i, dt, lo, hi);
+      if (rate > hi || rate < lo) {
+        // A joint that would run into its range's margin faster than the velocity damper allows
+        // is held at the damper's rate (rate 0 at the margin) and the others re-solved.
+        locked_[static_cast<std::size_t>(i)] = 2;
+        fixed_(6 + i) = rate > hi ? hi : lo;
+        anyFixed_ = anyFixed_ || fixed_(6 + i) != 0.0;
+        if (fixed_(6 + i) == 0.0) locked_[static_cast<std::size_t>(i)] = 1;
         ++lockedCount;
         changed = true;
       } else if (perJoint && std::abs(rate) > rateLimits_(i)) {
@@ -210,14 +234,14 @@ const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::Ve
     }
     if (!changed) break;
   }
-  // The re-solves move the free joints: one that would now leave its range (possible only if the
-  // iterations ran out) stops there.
+  // The re-solves move the free joints: one that would now run into its range (possible only if
+  // the iterations ran out) moves at the damper's rate.
   for (int i = 0; i < nj_; ++i) {
+    double lo = 0.0, hi = 0.0;
+    limitRates(model, jointCommand, i, dt, lo, hi);
     const double rate = v_(6 + i);
-    const double next = jointCommand(i) + rate * dt;
-    if ((rate > 0.0 && next > model.jointUpper(i) - margin) ||
-        (rate < 0.0 && next < model.jointLower(i) + margin)) {
-      v_(6 + i) = 0.0;
+    if (rate > hi || rate < lo) {
+      v_(6 + i) = std::clamp(rate, lo, hi);
       if (!locked_[static_cast<std::size_t>(i)]) ++lockedCount;
     }
   }

@@ -18,6 +18,18 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 
+// The controller's settings with the shoulder rolls (SHOULDER_R in their names) left out of the
+// level-1 tasks, if the walk keeps the arms close to the body.
+control::IkSettings ikSettingsFor(control::IkSettings s, const sim::RobotLayout& layout,
+                                  bool armsHoldPosture) {
+  if (!armsHoldPosture) return s;
+  for (int j = 0; j < layout.jointCount; ++j) {
+    const std::string& n = layout.jointNames[static_cast<std::size_t>(j)];
+    if (n.find("SHOULDER_R") != std::string::npos) s.postureOnlyJoints.push_back(j);
+  }
+  return s;
+}
+
 sim::SimulationOptions simulationOptions(const WalkLoopOptions& o, const Scenario& scenario) {
   sim::SimulationOptions s;
   s.timestep = o.physicsStep;
@@ -87,7 +99,8 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
       contactDetector_(detectorSettings(options.contactDetection, sim_.weight(), scenario.foot)),
       baseEstimator_(estimatorKinematics_, options.baseEstimator),
       gravity_(sim_.controllerModel(), sim_.layout()),
-      ik_(kinematics_, sim::nominalPosture(kinematics_), options.ik),
+      ik_(kinematics_, sim::nominalPosture(kinematics_),
+          ikSettingsFor(options.ik, sim_.layout(), options.armsHoldPosture)),
       gait_(plan_, gaitParams),
       footDamping_(options.footDampingSettings),
       stabilizer_(options.stabilizerSettings),
@@ -357,6 +370,10 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     if (k >= 0 && k < static_cast<long>(comShift_.size())) {
       const auto i = static_cast<std::size_t>(k);
       ref_.comPosition.head<2>() += comShift_[i] + comShiftRate_[i] * tau;
+      if (i < comHeightShift_.size()) {
+        ref_.comPosition.z() += comHeightShift_[i] + comHeightShiftRate_[i] * tau;
+        ref_.comVelocity.z() += comHeightShiftRate_[i];
+      }
     }
   }
   advanceStep(t);
@@ -365,6 +382,8 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
   // The swing foot follows the plan's trajectory phi^j, re-based to lift off from where the foot
   // actually stands and to land on the planned footstep f^(j+2); a foot on the ground holds the
   // pose it was measured at when it touched down.
+  ref_.left.tilt.setZero();
+  ref_.right.tilt.setZero();
   if (const control::FootReference* s = schedule_.footReferences(t, ref_)) {
     if (lateBy_ > 0.0) {
       // A late touch-down: the foot goes on down at the touch-down speed until it lands.
@@ -380,6 +399,10 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     if (options_.swingFeedbackGain > 0.0) {
       control::FootReference& f = schedule_.swing.from.foot == Foot::Left ? ref_.left : ref_.right;
       f.position += swingFeedback(schedule_.swing.from.foot, f.position);
+    }
+    if (options_.swingTiltFeedbackGain > 0.0) {
+      control::FootReference& f = schedule_.swing.from.foot == Foot::Left ? ref_.left : ref_.right;
+      f.tilt = swingTiltFeedback(schedule_.swing.from.foot);
     }
   }
   if (options_.stabilizer) {
@@ -450,6 +473,20 @@ Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
   const double norm = shift.norm();
   if (norm > options_.swingFeedbackLimit) shift *= options_.swingFeedbackLimit / norm;
   return shift;
+}
+
+Vec2 WalkLoop::swingTiltFeedback(Foot foot) {
+  // The servos' deflection of the swinging sole: the rotation from the measured sole to the
+  // controller model's. Its horizontal part (roll, pitch in the world) tilts the model's target
+  // the other way; it does not depend on the target (to first order), so a gain of 1 cancels it.
+  const std::size_t side = StepSchedule::side(foot);
+  kinematics_.setConfiguration(qModel_);
+  const Mat3 model = kinematics_.framePose(soleFrameOf(side)).rotation;
+  const Vec3 e = control::rotationVector(model * soles_[side].rotation.transpose());
+  Vec2 tilt = options_.swingTiltFeedbackGain * e.head<2>();
+  const double norm = tilt.norm();
+  if (norm > options_.swingTiltFeedbackLimit) tilt *= options_.swingTiltFeedbackLimit / norm;
+  return tilt;
 }
 
 void WalkLoop::advanceStep(double t) {
@@ -643,12 +680,17 @@ void WalkLoop::planZmpCompensation(double horizon) {
   const auto n = static_cast<std::size_t>(std::max(0.0, std::ceil((end - gait_.time()) / delta)));
   comShift_.assign(n, Vec2::Zero());
   comShiftRate_.assign(n, Vec2::Zero());
+  comHeightShift_.assign(n, 0.0);
+  comHeightShiftRate_.assign(n, 0.0);
   comShiftStart_ = gait_.time();
   if (n < 3) {
     comShift_.clear();
     comShiftRate_.clear();
+    comHeightShift_.clear();
+    comHeightShiftRate_.clear();
     return;
   }
+  std::vector<double> sag(n, 0.0);
   std::vector<MotionSample> motion(n);
   std::vector<Vec2> error(n);
   for (int iteration = 0; iteration < options_.compensationIterations; ++iteration) {
@@ -659,6 +701,7 @@ void WalkLoop::planZmpCompensation(double horizon) {
               motion[k].com = momentum_.com();
               motion[k].angularMomentum = momentum_.angularMomentum();
               motion[k].zmpReference = g.zmp;
+              sag[k] = std::min(0.0, motion[k].com.z() - g.com.z());
             });
     const std::vector<Vec2> zmp = multibodyZmp(motion, delta, kinematics_.totalMass());
     // Each error is clamped to kMaxZmpError: the roll-out's velocities jump where a joint locks
@@ -673,17 +716,42 @@ void WalkLoop::planZmpCompensation(double horizon) {
     const std::vector<Vec2> shift = zmpCancellingComShift(error, delta, eta_);
     for (std::size_t k = 0; k < n; ++k) comShift_[k] += shift[k];
   }
-  // The shift's rate (central differences); after replacePlan the shift fades out over the last
+  // The CoM height schedule: the last roll-out's sag, eroded (minimum over +-w samples) and then
+  // averaged over +-w samples: every average is over eroded values each below the sag at its
+  // centre, so the schedule never lies above the sag, and it starts descending w samples early.
+  if (options_.comHeightScheduleWindow > 0.0) {
+    const auto w = static_cast<std::size_t>(std::lround(options_.comHeightScheduleWindow / delta));
+    std::vector<double> eroded(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      double lowest = 0.0;
+      for (std::size_t i = k > w ? k - w : 0; i <= std::min(n - 1, k + w); ++i)
+        lowest = std::min(lowest, sag[i]);
+      eroded[k] = lowest;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      double sum = 0.0;
+      for (long i = static_cast<long>(k) - static_cast<long>(w); i <= static_cast<long>(k + w);
+           ++i) {
+        // Outside the roll-out the sag is zero (the motion before it, or after the end, at rest).
+        if (i >= 0 && i < static_cast<long>(n)) sum += eroded[static_cast<std::size_t>(i)];
+      }
+      comHeightShift_[k] = sum / static_cast<double>(2 * w + 1);
+    }
+  }
+  // The shifts' rates (central differences); after replacePlan the shifts fade out over the last
   // second of the horizon (a later replacePlan plans the next span).
   if (horizon > 0.0) {
     for (std::size_t k = 0; k < n; ++k) {
       const double remaining = static_cast<double>(n - 1 - k) * delta;
       comShift_[k] *= std::clamp(remaining / 1.0, 0.0, 1.0);
+      comHeightShift_[k] *= std::clamp(remaining / 1.0, 0.0, 1.0);
     }
   }
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(n - 1, k + 1);
     comShiftRate_[k] = (comShift_[b] - comShift_[a]) / (static_cast<double>(b - a) * delta);
+    comHeightShiftRate_[k] =
+        (comHeightShift_[b] - comHeightShift_[a]) / (static_cast<double>(b - a) * delta);
   }
 }
 
@@ -870,6 +938,10 @@ void WalkLoop::adjustStep() {
       const double fade = std::clamp(1.0 - static_cast<double>(k - k0) / 20.0, 0.0, 1.0);
       comShift_[static_cast<std::size_t>(k)] *= fade;
       comShiftRate_[static_cast<std::size_t>(k)] *= fade;
+      if (static_cast<std::size_t>(k) < comHeightShift_.size()) {
+        comHeightShift_[static_cast<std::size_t>(k)] *= fade;
+        comHeightShiftRate_[static_cast<std::size_t>(k)] *= fade;
+      }
     }
     ++outcome_.advancedTouchdowns;
     outcome_.maxTimingAdvance = std::max(outcome_.maxTimingAdvance, earlier);

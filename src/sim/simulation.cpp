@@ -72,8 +72,8 @@ ServoGains ServoGains::defaults(const RobotLayout& layout) {
       g.kp(i) = 1500.0;
       g.kd(i) = 60.0;
     } else {
-      g.kp(i) = 300.0;
-      g.kd(i) = 10.0;
+      g.kp(i) = 1000.0;
+      g.kd(i) = 30.0;
     }
   }
   return g;
@@ -119,6 +119,8 @@ Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
   jointSpeed_ = Eigen::VectorXd::Zero(layout_.jointCount);
   ctrlTorque_ = Eigen::VectorXd::Zero(layout_.jointCount);
   saturated_.assign(static_cast<std::size_t>(layout_.jointCount), 0);
+  released_.assign(static_cast<std::size_t>(layout_.jointCount), 0);
+  massDiagonal_ = Eigen::VectorXd::Zero(layout_.jointCount);
   savedQpos_.resize(model_->nq);
   savedQvel_.resize(model_->nv);
   savedWarmstart_.resize(model_->nv);
@@ -148,7 +150,8 @@ Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
 
 void Simulation::setServoGains(const ServoGains& gains) {
   gains_ = gains;
-  for (int j = 0; j < layout_.jointCount; ++j) model_->dof_damping[6 + j] = gains.kd(j);
+  // The servos' damping is integrated by servoStep itself (with the constraints), not by MuJoCo.
+  for (int j = 0; j < layout_.jointCount; ++j) model_->dof_damping[6 + j] = 0.0;
 }
 
 void Simulation::setState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
@@ -203,53 +206,88 @@ void Simulation::servoStep(const Eigen::VectorXd& qCommand, const Eigen::VectorX
   };
   for (int a = 0; a < m->nu; ++a) {
     const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
-    const double qd = d->qvel[6 + j];
-    const double pd = gains_.kp(j) * (qCommand(j) - d->qpos[7 + j]) + gains_.kd(j) * qdCommand(j) +
-                      (tauFeedforward != nullptr ? (*tauFeedforward)(j) : d->qfrc_bias[6 + j]);
-    ctrlTorque_(j) = pd;  // the law without its -kd qdot part
-    const auto [lo, hi] = bounds(j, qd);
-    const double explicitTau = pd - gains_.kd(j) * qd;
-    saturated_[static_cast<std::size_t>(j)] = explicitTau < lo || explicitTau > hi ? 1 : 0;
+    ctrlTorque_(j) = gains_.kp(j) * (qCommand(j) - d->qpos[7 + j]) + gains_.kd(j) * qdCommand(j) +
+                     (tauFeedforward != nullptr ? (*tauFeedforward)(j) : d->qfrc_bias[6 + j]);
   }
-  // An unsaturated joint: the actuator sends the law without its damping, and the joint's damping
-  // kd (dof_damping, integrated implicitly by MuJoCo's Euler step) adds -kd qdot_next, so that
-  // the applied torque is pd - kd qdot_next. A saturated joint: exactly the bound, no damping.
+  // The damping -kd qdot of an unsaturated joint is integrated implicitly, as applied torque
+  // pd - kd qdot_next (stable on light links). MuJoCo's own implicit damping (dof_damping in its
+  // Euler step) corrects the accelerations after the constraint solver, which computed the contact
+  // forces without it: with the legs' kd = 150 N m s/rad the stance foot then slid and twisted
+  // 6-8 mm per stance at a friction ratio of 0.1 (halved at a 1 ms step). Here the same implicit
+  // Euler step, M (v' - v) = h (f + pd - kd v'), is written as (M + h kd) (v' - v) = h (f + pd - kd
+  // v): the actuator sends pd - kd v and h kd is added to the joint's diagonal of the mass matrix
+  // before the constraints are projected, so that the contact forces are solved with the damping
+  // in. A saturated joint: exactly the bound on its side (saturated_: -1 the lower, +1 the upper),
+  // no damping. Which joints saturate is decided by the implicit torque, never by one evaluated
+  // with the present velocity: on a light link (an ankle roll) the present velocity's damping
+  // overestimates the torque many times, and a joint saturated on that estimate was driven to the
+  // opposite bound at the next step, bang-bang at 250 Hz (Rod 2: 9.8 rad/s at the ankle roll,
+  // 1.8 kN under the other foot). The first guess is the previous step's; each step is then
+  // integrated again until the guess is consistent: an unsaturated joint whose implicit torque came
+  // out beyond a bound saturates on that side, a saturated one whose implicit torque came out
+  // inside its bound is released (for one joint both rules lead to the unique solution of the
+  // clamped implicit law).
   std::copy(d->qpos, d->qpos + m->nq, savedQpos_.data());
   std::copy(d->qvel, d->qvel + m->nv, savedQvel_.data());
   std::copy(d->qacc_warmstart, d->qacc_warmstart + m->nv, savedWarmstart_.data());
+  for (int j = 0; j < nj; ++j) massDiagonal_(j) = d->qM[m->dof_Madr[6 + j]];
   const double time = d->time;
-  // Each re-integration saturates at least one more joint, so at most one per motor is needed
-  // for every applied torque to be within its bound (three did not suffice with light rotors:
-  // armature x0.5 gave 1.06x on Ditch 4).
-  const int maxRedos = m->nu;
+  const double h = m->opt.timestep;
+  // A joint changes its guess at most three times (saturated, released once, saturated again),
+  // so this bound is not reached; if it were, the joints beyond their bounds are saturated and
+  // the step integrated a last time, which stands.
+  const int maxRedos = 2 * m->nu;
+  std::fill(released_.begin(), released_.end(), 0);
   for (int attempt = 0;; ++attempt) {
     for (int a = 0; a < m->nu; ++a) {
       const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
       const auto [lo, hi] = bounds(j, savedQvel_(6 + j));
-      if (saturated_[static_cast<std::size_t>(j)] != 0) {
-        d->ctrl[a] = std::clamp(ctrlTorque_(j) - gains_.kd(j) * savedQvel_(6 + j), lo, hi);
-        m->dof_damping[6 + j] = 0.0;
+      const signed char side = saturated_[static_cast<std::size_t>(j)];
+      if (side != 0) {
+        d->ctrl[a] = side > 0 ? hi : lo;
+        d->qM[m->dof_Madr[6 + j]] = massDiagonal_(j);
       } else {
-        d->ctrl[a] = ctrlTorque_(j);
-        m->dof_damping[6 + j] = gains_.kd(j);
+        d->ctrl[a] = ctrlTorque_(j) - gains_.kd(j) * savedQvel_(6 + j);
+        d->qM[m->dof_Madr[6 + j]] = massDiagonal_(j) + h * gains_.kd(j);
       }
     }
+    mj_factorM(m, d);
+    mj_projectConstraint(m, d);
     mj_step2(m, d);
     // The torque each motor applied over the step, its implicit damping included.
     bool redo = false;
     for (int a = 0; a < m->nu; ++a) {
       const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
       const auto [lo, hi] = bounds(j, savedQvel_(6 + j));
-      const double applied = d->ctrl[a] - m->dof_damping[6 + j] * d->qvel[6 + j];
+      signed char& side = saturated_[static_cast<std::size_t>(j)];
+      const double law = ctrlTorque_(j) - gains_.kd(j) * d->qvel[6 + j];  // the law, implicit
+      const double applied = side != 0 ? d->ctrl[a] : law;
       motorTorque_(j) = applied;
-      if (saturated_[static_cast<std::size_t>(j)] == 0 &&
-          (applied < lo - 1e-9 || applied > hi + 1e-9)) {
-        saturated_[static_cast<std::size_t>(j)] = 1;
+      if (side == 0 && (applied < lo - 1e-9 || applied > hi + 1e-9)) {
+        side = applied > hi ? 1 : -1;
+        redo = true;
+      } else if (released_[static_cast<std::size_t>(j)] == 0 &&
+                 ((side > 0 && law < hi - 1e-9) || (side < 0 && law > lo + 1e-9))) {
+        // Released once per step at most: with the contacts' coupling, a joint could otherwise
+        // go back and forth between the two guesses.
+        side = 0;
+        released_[static_cast<std::size_t>(j)] = 1;
         redo = true;
       }
     }
-    if (!redo || attempt == maxRedos) break;
-    // Re-integrate the step from the state mj_step1 saw, with those joints saturated.
+    if (!redo || attempt > maxRedos) break;
+    if (attempt == maxRedos) {
+      // Out of redos (coupled joints that keep changing their guesses): no motor may leave its
+      // bounds, so every joint beyond them is saturated and the step integrated once more.
+      for (int a = 0; a < m->nu; ++a) {
+        const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
+        const auto [lo, hi] = bounds(j, savedQvel_(6 + j));
+        signed char& side = saturated_[static_cast<std::size_t>(j)];
+        if (side == 0 && (motorTorque_(j) < lo || motorTorque_(j) > hi))
+          side = motorTorque_(j) > hi ? 1 : -1;
+      }
+    }
+    // Re-integrate the step from the state mj_step1 saw, with the new guesses.
     ++redos_;
     std::copy(savedQpos_.data(), savedQpos_.data() + m->nq, d->qpos);
     std::copy(savedQvel_.data(), savedQvel_.data() + m->nv, d->qvel);

@@ -108,5 +108,59 @@ TEST_F(WholeBodyIkTest, JointLimitsAreRespected) {
   EXPECT_LT(q(7 + knee), kin_.jointLower(knee) + 0.05);
 }
 
+TEST_F(WholeBodyIkTest, JointsSlowDownBeforeTheirLimits) {
+  // The same stretch: the knee's rate toward its limit is at most the damper's gain times its
+  // distance to the limit (minus the margin), so it slows down smoothly instead of stopping.
+  IkSettings s;
+  s.jointLimitGain = 20.0;
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_), s);
+  IkReference ref = ref_;
+  ref.comPosition = Vec3(0, 0, 1.2);
+  Eigen::VectorXd q = q0_, next(q.size());
+  const int knee = kin_.jointIndex("R_KNEE_P");
+  const double bound = kin_.jointLower(knee) + s.jointLimitMargin;
+  double previousRate = 0.0, largestJump = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
+    const double rate = v(6 + knee);
+    EXPECT_GE(rate, -s.jointLimitGain * (q(7 + knee) - bound) - 1e-9) << k;
+    // Near the limit (the early transient far from it has the other joints' limits in it).
+    if (k > 0 && q(7 + knee) - bound < 0.1)
+      largestJump = std::max(largestJump, std::abs(rate - previousRate));
+    previousRate = rate;
+    kin_.integrate(q, v, 0.002, next);
+    q = next;
+  }
+  EXPECT_LT(q(7 + knee), bound + 0.01);  // it does reach the bound
+  // Within 0.1 rad of the bound no jump of the knee's rate from one step to the next larger than
+  // 0.2 rad/s (the former lock set it from its rate to zero in one step).
+  EXPECT_LT(largestJump, 0.2);
+}
+
+TEST_F(WholeBodyIkTest, PostureOnlyJointsTakeNoPartInTheLevelOneTasks) {
+  // The CoM moved sideways: with the shoulder rolls out of level 1 they follow the posture task
+  // (nominal posture: no motion from it here), with them in level 1 they help move the CoM.
+  IkSettings s;
+  const int lRoll = kin_.jointIndex("L_SHOULDER_R"), rRoll = kin_.jointIndex("R_SHOULDER_R");
+  IkReference ref = ref_;
+  ref.comVelocity = Vec3(0, 0.1, 0);
+  Eigen::VectorXd nominal = q0_.tail(kin_.jointCount());
+  WholeBodyIk free(kin_, nominal, s);
+  const Eigen::VectorXd vFree = free.solve(kin_, q0_, q0_.tail(kin_.jointCount()), ref, 0.002);
+  s.postureOnlyJoints = {lRoll, rRoll};
+  WholeBodyIk held(kin_, nominal, s);
+  const Eigen::VectorXd& v = held.solve(kin_, q0_, q0_.tail(kin_.jointCount()), ref, 0.002);
+  EXPECT_GT(std::abs(vFree(6 + lRoll)) + std::abs(vFree(6 + rRoll)), 1e-3);
+  EXPECT_LT(std::abs(v(6 + lRoll)), 1e-9);
+  EXPECT_LT(std::abs(v(6 + rRoll)), 1e-9);
+  // The CoM task is still met by the other joints.
+  Eigen::MatrixXd jc(3, kin_.nv());
+  kin_.setConfiguration(q0_);
+  kin_.comJacobian(jc);
+  EXPECT_LT(
+      (jc.topRows(2) * v - (ref.comVelocity + s.comGain * held.errors().com).head<2>()).norm(),
+      1e-5);
+}
+
 }  // namespace
 }  // namespace wos::control

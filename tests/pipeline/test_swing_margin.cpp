@@ -145,7 +145,7 @@ TEST(SwingMargin, SmoothProfileIsContinuousInVelocityAndAcceleration) {
   const Scenario s = testing::floorScenario();
   const ElevationMap map = buildElevationMap(s);
   SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.02);
-  step.singleSupportDuration = 0.7;  // 0.6 s is too short for the touch-down phase's limits
+  step.singleSupportDuration = 1.2;  // 0.6 s is too short for the touch-down phase's limits
   EXPECT_TRUE(
       smoothClearanceProfile(stepBetween(0.0, 0.0, 0.3, 0.0, 0.02), map, s.foot, {}, {}).z.empty());
   const SwingHeightProfile p = smoothClearanceProfile(step, map, s.foot, {}, {});

@@ -13,11 +13,11 @@
 ///                      level 1).
 /// Each task is closed-loop: reference velocity + gain x error, with the error measured at the
 /// configuration given to solve() (the state estimate while walking).
-/// Joint limits: joints whose command would leave its range (minus a margin) this step are
-/// locked, joints beyond their own rate limit (setJointRateLimits) are held at it, and the problem
-/// is solved again for the other joints (saturation in the null space); finally every rate is
-/// bounded by maxJointRate by scaling the whole solution.
-/// All memory is allocated at construction; solve() allocates nothing.
+/// Joint limits: joints that would run into their range (minus a margin) faster than a velocity
+/// damper allows (IkSettings::jointLimitGain) are held at the damper's rate, joints beyond their
+/// own rate limit (setJointRateLimits) are held at it, and the problem is solved again for the
+/// other joints (saturation in the null space); finally every rate is bounded by maxJointRate by
+/// scaling the whole solution. All memory is allocated at construction; solve() allocates nothing.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -34,6 +34,9 @@ struct FootReference {
   double yaw = 0.0;              ///< target yaw [rad] (roll and pitch are zero: flat foot)
   Vec3 velocity = Vec3::Zero();  ///< feed-forward velocity [m/s] (ignored in contact)
   double yawRate = 0.0;          ///< feed-forward yaw rate [rad/s] (ignored in contact)
+  /// Roll and pitch of the target in the world, as a rotation vector applied after the yaw
+  /// (x, y components; [rad]): zero for a flat foot, set by a tilt feedback of the swing sole.
+  Vec2 tilt = Vec2::Zero();
 };
 
 /// Everything the controller tracks in one control step.
@@ -66,8 +69,16 @@ struct IkSettings {
   double damping1 = 1e-8;          ///< damping of level 1 (added to J1 J1^T)
   double damping2 = 1e-6;          ///< damping of level 2 (added to the normal matrix)
   double jointLimitMargin = 0.01;  ///< distance kept from each joint limit [rad]
-  double maxJointRate = 10.0;      ///< bound on every joint rate [rad/s]
-  int maxLockIterations = 6;       ///< re-solves allowed for joint-limit locking
+  /// Velocity damper of the joint limits: a joint moves toward its limit (minus the margin) at
+  /// most at this gain times its distance to it, so that it slows down before it (0: a joint
+  /// about to leave its range reaches the margin at the end of the step) [1/s].
+  double jointLimitGain = 20.0;
+  /// Joints (0-based, after the floating base) left out of the level-1 tasks (feet and CoM): they
+  /// follow the level-2 tasks only (the walk puts the shoulder rolls here, so that the arms do not
+  /// swing out to move the CoM).
+  std::vector<int> postureOnlyJoints;
+  double maxJointRate = 10.0;  ///< bound on every joint rate [rad/s]
+  int maxLockIterations = 6;   ///< re-solves allowed for joint-limit locking
 };
 
 /// Task-space errors measured in the last solve().
@@ -108,6 +119,10 @@ class WholeBodyIk {
  private:
   void buildTasks(KinematicModel& model, const Eigen::VectorXd& q, const IkReference& ref);
   void solveLevels();
+  // The rates [lo, hi] joint i may have this step: within its range minus the margin, through
+  // the velocity damper (IkSettings::jointLimitGain) [rad/s].
+  void limitRates(const KinematicModel& model, const Eigen::VectorXd& jointCommand, int i,
+                  double dt, double& lo, double& hi) const;
 
   IkSettings settings_;
   int nv_, nj_, neckYaw_, neckPitch_;

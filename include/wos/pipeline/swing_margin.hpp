@@ -61,7 +61,7 @@ struct SwingProfileLimits {
   double maxAcceleration = 10.0;  ///< |d2z/dt2| [m/s^2]
   double maxJerk = 1000.0;        ///< |d3z/dt3| [m/s^3]
   double touchdownSpeed =
-      0.15;                     ///< descent speed at touch-down and bound over the last phase [m/s]
+      0.05;                     ///< descent speed at touch-down and bound over the last phase [m/s]
   double touchdownPhase = 0.1;  ///< fraction of T_ss at the end with descent <= touchdownSpeed [-]
   int samples = 100;            ///< intervals of the phase grid [-]
 };

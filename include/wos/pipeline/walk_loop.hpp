@@ -98,7 +98,9 @@ struct WalkLoopOptions {
   /// An early contact ends the step only with the sole this close to its planned landing [m]
   /// (farther, it is a tread edge or a riser met on the way: with none, Ditch 2 fell).
   double earlyTouchdownDistance = 0.02;
-  double maxLateTouchdown = 0.1;  ///< longest wait for a late touch-down [s]
+  /// Longest wait for a late touch-down [s] (at the 0.05 m/s touch-down speed, 0.25 s lowers the
+  /// foot by 1.1 cm after the grace).
+  double maxLateTouchdown = 0.25;
   /// A late foot is held at its landing pose this long before it goes on down [s]: the servos'
   /// lag (touch-downs measured 17-29 ms after T_ss on Rod 1 and Ditch 4).
   double lateTouchdownGrace = 0.03;
@@ -121,7 +123,7 @@ struct WalkLoopOptions {
   double landingShiftLead = 0.04;
   /// The kinematic controller's joint-rate bounds, as a fraction of each joint's speed limit [-]
   /// (a safety net: the retiming below keeps the plan's motion within retimeTarget).
-  double jointRateFraction = 1.0;
+  double jointRateFraction = 0.85;
   /// Joint-speed retiming: before walking, the motion is rolled out on the controller's model
   /// and every step whose joint rates exceed retimeTarget x the joints' speed limits gets a
   /// longer single support (at most x1.5 per round, up to maxSingleSupport), this many rounds
@@ -133,7 +135,18 @@ struct WalkLoopOptions {
   /// of the measured swing sole to its reference (the servos' tracking error, which the model's
   /// own swing foot does not see) [-]; 0: feed-forward only.
   double swingFeedbackGain = 1.0;
-  double swingFeedbackLimit = 0.05;              ///< bound on the norm of that target shift [m]
+  double swingFeedbackLimit = 0.05;  ///< bound on the norm of that target shift [m]
+  /// Gain of the swing sole's tilt feedback: the measured roll and pitch of the swinging sole
+  /// (the servos' tracking error, which the controller's model does not see) tilt the model's
+  /// sole target the other way, so that the foot lands flat (0: off).
+  double swingTiltFeedbackGain = 1.0;
+  /// The arms stay close to the body: the shoulder rolls are left out of the CoM task
+  /// (IkSettings::postureOnlyJoints), which otherwise swung them out by up to 0.33 rad and took an
+  /// elbow into a wall's top on the on-line Corridor and dynamic Maze. The other arm joints still
+  /// serve the CoM (with the whole arms left out, 20 instead of 24 of the 25 stored walks were
+  /// good).
+  bool armsHoldPosture = true;
+  double swingTiltFeedbackLimit = 0.05;          ///< bound on that target tilt [rad]
   control::IkSettings ik = defaultIkSettings();  ///< kinematic controller gains
   /// Foot damping control of the ankles' roll and pitch (control/foot_damping.hpp): the CoP of
   /// each loaded foot is kept inside its sole (see copReferenceFromZmp). Off by default: in the
@@ -160,6 +173,12 @@ struct WalkLoopOptions {
   /// CoM reference shifted so that it falls back onto IS-MPC's ZMP (the swing leg's reaction).
   bool multibodyZmpCompensation = true;
   int compensationIterations = 2;  ///< roll-outs, each correcting the residual of the previous
+  /// CoM height schedule: where the compensation's roll-out shows the CoM below its reference
+  /// (the IK's level-2 height yields where a leg cannot reach, stepping down), the reference is
+  /// lowered beforehand by a smooth lower envelope of that sag: its minimum over +-this window,
+  /// averaged over +-this window (so never above the sag). 0: off, the CoM height yields only
+  /// when the leg is stretched, and stops abruptly (Ditch: 1.87 x the weight) [s].
+  double comHeightScheduleWindow = 0.25;
   /// Span of the roll-out after replacePlan() [s] (the shift fades to zero over its last second).
   double compensationHorizon = 5.0;
 
@@ -175,7 +194,7 @@ struct WalkLoopOptions {
   static control::IkSettings defaultIkSettings() {
     control::IkSettings s;
     s.contactGain = 10.0;
-    s.comHeightWeight = 10.0;
+    s.comHeightWeight = 0.1;
     return s;
   }
 };
@@ -321,6 +340,8 @@ class WalkLoop {
   void advanceStep(double t);
   // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
+  /// The swing sole's target tilt (FootReference::tilt) from its measured roll and pitch.
+  Vec2 swingTiltFeedback(Foot foot);
   // The landed foot's pose for its anchor; offSchedule: early or late (contactSwitch), at the
   // sole's measured height instead of the patch's.
   Footstep measuredLanding(const SwingTrajectory& step, bool offSchedule = false);
@@ -411,6 +432,8 @@ class WalkLoop {
   // samples t = comShiftStart_ + k delta (empty: none).
   sim::CentroidalMomentum momentum_;
   std::vector<Vec2> comShift_, comShiftRate_;
+  // The CoM height schedule (comHeightScheduleWindow) and its rate at the same samples [m, m/s].
+  std::vector<double> comHeightShift_, comHeightShiftRate_;
   double comShiftStart_ = 0.0;  // [s]
   // The index in comShift_ of the MPC sample at t [s] (may lie outside it).
   long comShiftIndex(double t) const {

@@ -233,7 +233,10 @@ class Simulation {
   // Servo scratch (jointCount): the torque of each joint's PD law, whether it is saturated this
   // step, and the state before mj_step2 for a re-integration.
   Eigen::VectorXd ctrlTorque_;
-  std::vector<char> saturated_;
+  Eigen::VectorXd massDiagonal_;       ///< the joints' mass-matrix diagonal before the damping
+  std::vector<signed char> released_;  ///< per joint: released from saturation in this step
+  std::vector<signed char>
+      saturated_;  ///< per joint: -1 at the lower torque bound, +1 the upper, 0 free
   Eigen::VectorXd savedQpos_, savedQvel_, savedWarmstart_;
   long saturations_ = 0;
   long redos_ = 0;
