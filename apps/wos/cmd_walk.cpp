@@ -206,7 +206,7 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--swing-tilt-feedback", req->loop.swingTiltFeedbackGain,
                  "Gain of the swing sole's tilt feedback (the servos' deflection of its roll and "
                  "pitch, measured, tilts the model's target the other way; 0: off)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::NonNegativeNumber & finite())
       ->capture_default_str();
   app.add_option("--swing-feedback-limit", req->loop.swingFeedbackLimit,
                  "Bound on the swing-foot feedback's target shift [m]")
