@@ -81,6 +81,20 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       ->check(finite())
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
+  walk->add_option("--model-error", o->loop.modelErrorSeed,
+                   "Perturb the simulated robot's link masses (+-10 %) and centres of mass (up to "
+                   "1 cm) with this seed in every walk (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  walk->add_flag("--ground-truth-state", o->loop.groundTruthState,
+                 "The controller reads the simulator's exact state (default: its sensors through "
+                 "the estimator, as wos walk's)");
+  walk->add_option("--sensor-seed", o->loop.sensors.seed,
+                   "Seed of the simulated sensors' noise and biases")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  walk->add_flag("--stabilizer", o->loop.stabilizer,
+                 "The stabiliser on measured forces (as wos walk's --stabilizer)");
   walk->add_option("--jobs", o->jobs, "Parallel walks")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();

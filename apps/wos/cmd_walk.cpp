@@ -118,10 +118,11 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "1 cm) with this seed; the controller keeps the nominal model (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_flag("!--estimated-state", req->loop.groundTruthState,
-               "The controller sees what a robot sees: noisy IMU, encoders and foot force/torque "
-               "sensors, contact detection, a kinematic-inertial floating-base estimator "
-               "(default: the simulator's exact state; docs/sensing.md, \"In the loop\")");
+  app.add_flag("--ground-truth-state", req->loop.groundTruthState,
+               "The controller reads the simulator's exact state and contact forces (default: what "
+               "a robot sees: noisy IMU, encoders and foot force/torque sensors, contact "
+               "detection, a kinematic-inertial floating-base estimator; docs/sensing.md, \"In "
+               "the loop\")");
   app.add_option("--sensor-seed", req->loop.sensors.seed,
                  "Seed of the simulated sensors' noise and biases")
       ->check(CLI::NonNegativeNumber)

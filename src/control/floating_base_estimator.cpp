@@ -45,12 +45,15 @@ FloatingBaseEstimator::FloatingBaseEstimator(KinematicModel& model,
     : model_(model),
       settings_(settings),
       q_(Eigen::VectorXd::Zero(model.nq())),
-      comJacobian_(Eigen::MatrixXd::Zero(3, model.nv())) {
+      comJacobian_(Eigen::MatrixXd::Zero(3, model.nv())),
+      soleJacobian_(Eigen::MatrixXd::Zero(6, model.nv())),
+      rates_(Eigen::VectorXd::Zero(model.nv())) {
   const FloatingBaseEstimatorSettings& s = settings_;
   const auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
   if (!(s.attitudeGain >= 0.0) || !(s.biasGain >= 0.0) || !(s.maxBias >= 0.0) ||
       !(s.startupGain >= 0.0) || !(s.startupTime >= 0.0) || !positive(s.accelerationGate) ||
       !positive(s.accelerationNoise) || !positive(s.odometryNoise) ||
+      !(s.odometryVelocityNoise >= 0.0) || !std::isfinite(s.odometryVelocityNoise) ||
       !positive(s.initialPositionSigma) || !positive(s.initialVelocitySigma) ||
       !positive(s.gravity)) {
     throw std::invalid_argument("FloatingBaseEstimator: gains >= 0, noises and g > 0 required");
@@ -96,6 +99,7 @@ void FloatingBaseEstimator::reset(double time, const Eigen::VectorXd& q0,
     anchor_[i] = model_.framePose(soleFrameOf(i)).position;
   }
   odometry_ = position_;
+  odometryVelocity_.setZero();
   initialised_ = true;
   state_.q = q_;
   state_.v.setZero();
@@ -171,7 +175,11 @@ void FloatingBaseEstimator::update(double time, const ImuReading& imu,
   model_.setConfiguration(q_);
   const Vec3 modelBase = position_;
   Vec3 sum = Vec3::Zero();
+  Vec3 velocitySum = Vec3::Zero();
   int feet = 0;
+  rates_.head<3>().setZero();
+  rates_.segment<3>(3) = omega_;
+  rates_.tail(nj) = jointVelocity;
   for (std::size_t i = 0; i < 2; ++i) {
     if (!contact[i]) {
       anchored_[i] = false;
@@ -183,11 +191,16 @@ void FloatingBaseEstimator::update(double time, const ImuReading& imu,
       anchored_[i] = true;
     }
     sum += anchor_[i] - (sole - modelBase);
+    model_.frameJacobian(soleFrameOf(i), soleJacobian_);
+    velocitySum -= soleJacobian_.topRows<3>() * rates_;
     ++feet;
   }
-  // 3. Kalman update with the odometry position (once per instant: a repeated time only
-  // refreshes the kinematics and the latches).
-  if (feet > 0) odometry_ = sum / feet;
+  // 3. Kalman updates with the odometry position and velocity (once per instant: a repeated time
+  // only refreshes the kinematics and the latches).
+  if (feet > 0) {
+    odometry_ = sum / feet;
+    odometryVelocity_ = velocitySum / feet;
+  }
   if (feet > 0 && dt > 0.0) {
     const double innovationVariance = cov_(0, 0) + s.odometryNoise * s.odometryNoise;
     const Eigen::Vector2d gain = cov_.col(0) / innovationVariance;
@@ -196,8 +209,18 @@ void FloatingBaseEstimator::update(double time, const ImuReading& imu,
     velocity_ += gain(1) * innovation;
     const Eigen::Matrix2d cov = cov_;
     cov_ -= gain * cov.row(0);
+    if (s.odometryVelocityNoise > 0.0) {
+      const double varianceV = cov_(1, 1) + s.odometryVelocityNoise * s.odometryVelocityNoise;
+      const Eigen::Vector2d gainV = cov_.col(1) / varianceV;
+      const Vec3 innovationV = odometryVelocity_ - velocity_;
+      position_ += gainV(0) * innovationV;
+      velocity_ += gainV(1) * innovationV;
+      const Eigen::Matrix2d covV = cov_;
+      cov_ -= gainV * covV.row(1);
+    }
   } else if (feet == 0) {
     odometry_ = position_;
+    odometryVelocity_ = velocity_;
   }
   q_.head<3>() = position_;
   state_.q = q_;

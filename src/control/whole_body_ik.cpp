@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace wos::control {
 
@@ -50,7 +51,9 @@ WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nom
       v_(nv_),
       llt1_(kLevel1Rows),
       ldlt2_(nv_),
-      locked_(static_cast<std::size_t>(nj_), 0) {
+      locked_(static_cast<std::size_t>(nj_), 0),
+      lastRates_(Eigen::VectorXd::Zero(nj_)) {
+  setSettings(settings);
   if (nominal_.size() != nj_) nominal_ = Eigen::VectorXd::Zero(nj_);
   // Factorise once so that the decompositions' state is defined: Eigen leaves their status
   // uninitialised until compute(), and copying a WholeBodyIk (the walk loop's roll-outs) would
@@ -257,7 +260,32 @@ const Eigen::VectorXd& WholeBodyIk::solve(KinematicModel& model, const Eigen::Ve
     if (rate * scale > bound) scale = bound / rate;
   }
   if (scale < 1.0) v_ *= scale;
+  if (settings_.jointAccelerationLimit > 0.0) {
+    const double step = settings_.jointAccelerationLimit * dt;
+    for (int i = 0; i < nj_; ++i) {
+      double lo = 0.0, hi = 0.0;
+      limitRates(model, jointCommand, i, dt, lo, hi);
+      const double last = lastRates_(i);
+      v_(6 + i) = std::clamp(std::clamp(v_(6 + i), last - step, last + step), lo, hi);
+    }
+  }
+  lastRates_ = v_.tail(nj_);
   return v_;
+}
+
+void WholeBodyIk::setSettings(const IkSettings& s) {
+  if (!(s.jointAccelerationLimit >= 0.0) || !std::isfinite(s.jointAccelerationLimit))
+    throw std::invalid_argument("WholeBodyIk: jointAccelerationLimit must be finite and >= 0");
+  settings_ = s;
+}
+
+void WholeBodyIk::resetRates(const Eigen::VectorXd& rates) {
+  if (rates.size() == 0) {
+    lastRates_.setZero();
+    return;
+  }
+  if (rates.size() != nj_) throw std::invalid_argument("WholeBodyIk::resetRates: size");
+  lastRates_ = rates;
 }
 
 }  // namespace wos::control

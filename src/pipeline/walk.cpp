@@ -67,6 +67,7 @@ nlohmann::json qualityJson(const WalkQuality& q) {
           {"median_stance_slip_m", q.medianSlip},
           {"max_stance_slip_m", q.maxSlip},
           {"peak_foot_force_over_weight", q.peakNormalForce},
+          {"peak_foot_force_time_s", q.peakNormalForceTime},
           {"friction_ratio_p50", q.frictionP50},
           {"friction_ratio_p99", q.frictionP99},
           {"friction_ratio_max", q.frictionMax},

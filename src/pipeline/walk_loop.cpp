@@ -280,32 +280,16 @@ void WalkLoop::sense() {
   baseEstimator_.update(readings_, contact);
   for (int e = 0; e < events; ++e) {
     const control::ContactEvent& ev = contactDetector_.events()[static_cast<std::size_t>(e)];
-    if (ev.type != control::ContactEvent::Type::TouchDown) continue;
-    // Leg odometry from foot to foot: a touched-down sole is latched where the kinematics put it
-    // relative to the other foot, if that one stands (its latched pose), not where the filtered
-    // base puts it (the filter's lag would add to every step). It is flat on a patch of the
-    // known world: the one its step lands on (or the one it stands on), whose height replaces z.
-    const std::size_t side = StepSchedule::side(ev.foot), other = 1 - side;
-    const Foot otherFoot = other == 0 ? Foot::Left : Foot::Right;
-    const control::Frame frame = control::soleFrame(ev.foot);
-    const control::Frame otherFrame = control::soleFrame(otherFoot);
-    const control::Pose pose = estimatorKinematics_.framePose(frame);
-    Vec3 anchor = baseEstimator_.footAnchor(ev.foot);
-    double yaw = yawOf(pose.rotation);
-    if (contact[other] && baseEstimator_.anchored(otherFoot)) {
-      const control::Pose o = estimatorKinematics_.framePose(otherFrame);
-      // The offset between the soles, turned by the other foot's latched-yaw error.
-      const double dyaw = footYaw_[other] - yawOf(o.rotation);
-      const Eigen::Matrix2d turn = Eigen::Rotation2Dd(dyaw).toRotationMatrix();
-      const Vec3 latched = baseEstimator_.footAnchor(otherFoot);
-      anchor.head<2>() = latched.head<2>() + turn * (pose.position - o.position).head<2>();
-      yaw += dyaw;
-    }
-    anchor.z() = schedule_.swinging && schedule_.swing.from.foot == ev.foot
-                     ? schedule_.swing.to.position.z()
-                     : schedule_.anchor[side].position.z();
-    baseEstimator_.setFootAnchor(ev.foot, anchor);
-    footYaw_[side] = yaw;
+    if (ev.type == control::ContactEvent::Type::TouchDown) latchSole(ev.foot, contact, true);
+  }
+  if (options_.relatchLighterSole && contact[0] && contact[1] &&
+      baseEstimator_.anchored(Foot::Left) && baseEstimator_.anchored(Foot::Right)) {
+    // In double support the lighter sole may still slide (its load builds up or fades): it is
+    // re-latched where the kinematics put it relative to the more loaded one, so that its slide
+    // does not move the leg odometry's world.
+    const Foot lighter =
+        wrenches_[0].normalForce() < wrenches_[1].normalForce() ? Foot::Left : Foot::Right;
+    latchSole(lighter, contact, false);
   }
   if (options_.flatFootTiltGain > 0.0) flatFootTilt();
   estimate_ = baseEstimator_.state();
@@ -315,6 +299,44 @@ void WalkLoop::sense() {
     soles_[i].position = pose.position;
     soles_[i].rotation = pose.rotation;
   }
+}
+
+void WalkLoop::latchSole(Foot foot, const std::array<bool, 2>& contact, bool touchDown) {
+  // Leg odometry from foot to foot: a sole is latched where the kinematics put it relative to
+  // the other foot, if that one stands (its latched pose), not where the filtered base puts it
+  // (the filter's lag would add to every step). It is flat on a patch of the known world, whose
+  // height replaces z.
+  const std::size_t side = StepSchedule::side(foot), other = 1 - side;
+  const Foot otherFoot = other == 0 ? Foot::Left : Foot::Right;
+  const control::Frame frame = control::soleFrame(foot);
+  const control::Frame otherFrame = control::soleFrame(otherFoot);
+  const control::Pose pose = estimatorKinematics_.framePose(frame);
+  Vec3 anchor = baseEstimator_.footAnchor(foot);
+  double yaw = yawOf(pose.rotation);
+  if (contact[other] && baseEstimator_.anchored(otherFoot)) {
+    const control::Pose o = estimatorKinematics_.framePose(otherFrame);
+    // The offset between the soles, turned by the other foot's latched-yaw error.
+    const double dyaw = footYaw_[other] - yawOf(o.rotation);
+    const Eigen::Matrix2d turn = Eigen::Rotation2Dd(dyaw).toRotationMatrix();
+    const Vec3 latched = baseEstimator_.footAnchor(otherFoot);
+    anchor.head<2>() = latched.head<2>() + turn * (pose.position - o.position).head<2>();
+    anchor.z() = latched.z() + (pose.position - o.position).z();
+    yaw += dyaw;
+  }
+  if (!touchDown) {
+    anchor.z() = baseEstimator_.footAnchor(foot).z();  // a re-latch keeps its patch's height
+  } else if (schedule_.swinging && schedule_.swing.from.foot == foot) {
+    // Of the swing's two patches (the one it left, the one it lands on), the nearer to the
+    // kinematics' height: a swing foot that touches down again on its own patch at lift-off is
+    // not latched at the target's (6 cm up on Rod 1: the walk fell).
+    const double target = schedule_.swing.to.position.z();
+    const double from = schedule_.swing.from.position.z();
+    anchor.z() = std::abs(anchor.z() - target) <= std::abs(anchor.z() - from) ? target : from;
+  } else {
+    anchor.z() = schedule_.anchor[side].position.z();  // the patch it stands on
+  }
+  baseEstimator_.setFootAnchor(foot, anchor);
+  footYaw_[side] = yaw;
 }
 
 void WalkLoop::flatFootTilt() {
@@ -852,6 +874,7 @@ void WalkLoop::checkContacts() {
   if (reason != nullptr) {
     outcome_.fell = true;
     outcome_.fallReason = reason;
+    if (c.nonFootContact) outcome_.fallReason += " (" + sim_.geomName(c.nonFootGeom) + ")";
     outcome_.fallTime = time();
   }
 }

@@ -53,6 +53,7 @@ void WalkQualityMonitor::closeStance(std::size_t foot) {
 
 void WalkQualityMonitor::add(const WalkQualitySample& s) {
   const double dt = s.dt;
+  elapsed_ += dt;  // the sample is the state at the end of its physics step
   // Flights: both feet nearly unloaded while the plan has a foot in support.
   const bool anySupport = s.plannedSupport[0] || s.plannedSupport[1];
   const double unloaded = thresholds_.flightForceFraction * weight_;
@@ -71,7 +72,10 @@ void WalkQualityMonitor::add(const WalkQualitySample& s) {
   // Stance slip: the sole centre's horizontal path while the foot supports and is loaded.
   const double loaded = thresholds_.loadedFraction * weight_;
   for (std::size_t i = 0; i < 2; ++i) {
-    peakForce_ = std::max(peakForce_, s.footForceZ[i]);
+    if (s.footForceZ[i] > peakForce_) {
+      peakForce_ = s.footForceZ[i];
+      peakForceTime_ = elapsed_;
+    }
     const bool stance = s.plannedSupport[i] && s.supportNormal[i] >= loaded;
     if (stance) {
       if (stanceOpen_[i]) {
@@ -142,6 +146,7 @@ WalkQuality WalkQualityMonitor::result() const {
     q.maxSlip = slips.back();
   }
   q.peakNormalForce = peakForce_ / weight_;
+  q.peakNormalForceTime = peakForceTime_;
   const double width = kFrictionRange / kFrictionBins;
   q.frictionP50 = histogramQuantile(frictionHistogram_, frictionSamples_, 0.5, width);
   q.frictionP99 = histogramQuantile(frictionHistogram_, frictionSamples_, 0.99, width);

@@ -405,6 +405,7 @@ ContactReport Simulation::contacts() const {
     if (robotGeom == layout_.footGeom[0]) foot = 0;
     if (robotGeom == layout_.footGeom[1]) foot = 1;
     if (foot < 0) {
+      if (!r.nonFootContact) r.nonFootGeom = robotGeom;
       r.nonFootContact = true;
       continue;
     }
@@ -499,6 +500,16 @@ int Simulation::nv() const {
 
 int Simulation::geomCount() const {
   return model_->ngeom;
+}
+
+std::string Simulation::geomName(int i) const {
+  const mjModel* m = model_.get();
+  if (i < 0 || i >= m->ngeom) return "geom " + std::to_string(i);
+  const char* g = mj_id2name(m, mjOBJ_GEOM, i);
+  if (g != nullptr && *g != '\0') return g;
+  const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[i]);
+  if (b != nullptr && *b != '\0') return std::string("a geom of ") + b;
+  return "geom " + std::to_string(i);
 }
 
 Eigen::VectorXd Simulation::referenceConfiguration() const {

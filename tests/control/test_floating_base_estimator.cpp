@@ -324,6 +324,45 @@ TEST_F(FloatingBaseEstimatorTest, TracksTheBaseMovedAndTurnedOverAFixedFoot) {
   EXPECT_GT(eb.position, 0.05);
 }
 
+TEST_F(FloatingBaseEstimatorTest, LegKinematicsVelocityKeepsAnOdometryJumpOutOfTheVelocity) {
+  // The sway of the test above with realistic noise; at 3 s the left sole's anchor is moved by
+  // 5 mm (a re-latch, as the walk loop's at each touch-down). The base velocity from the leg
+  // kinematics (odometryVelocityNoise > 0) keeps the jump out of the velocity estimate, where
+  // the position filter alone turns it into a velocity spike through its gain K_2.
+  BaseMotion m;
+  m.p0 = q0_.head<3>();
+  m.r0 = baseRotation(q0_);
+  m.amplitude = Vec3(0.015, 0.02, -0.01);
+  m.omega = kPi;
+  const std::vector<TruthSample> truth = leftFootFixed(m, 4.0);
+  const SyntheticNoise noise = SyntheticNoise::realistic();
+  const auto worstVelocityError = [&](const FloatingBaseEstimatorSettings& settings) {
+    FloatingBaseEstimator est(estKin_, settings);
+    est.reset(0.0, q0_, {true, false});
+    std::mt19937 rng(11);
+    ImuReading imu;
+    Eigen::VectorXd angles, rates;
+    double worst = 0.0;
+    for (std::size_t k = 1; k < truth.size(); ++k) {
+      const TruthSample& s = truth[k];
+      sense(s, noise, rng, imu, angles, rates);
+      est.update(s.t, imu, angles, rates, {true, false});
+      if (k == static_cast<std::size_t>(std::lround(3.0 / kDt)))
+        est.setFootAnchor(Foot::Left, est.footAnchor(Foot::Left) + Vec3(0.005, 0.0, 0.0));
+      if (s.t > 0.5) worst = std::max(worst, (est.velocity() - s.velocity).norm());
+    }
+    return worst;
+  };
+  FloatingBaseEstimatorSettings with;
+  FloatingBaseEstimatorSettings without;
+  without.odometryVelocityNoise = 0.0;
+  const double a = worstVelocityError(with), b = worstVelocityError(without);
+  ::testing::Test::RecordProperty("velocity_error_with_m_s", std::to_string(a));
+  ::testing::Test::RecordProperty("velocity_error_without_m_s", std::to_string(b));
+  EXPECT_LT(a, 0.03);
+  EXPECT_LT(a, 0.5 * b) << "with " << a << " m/s, without " << b << " m/s";
+}
+
 TEST_F(FloatingBaseEstimatorTest, OrientationConvergesFromATiltedInitialGuess) {
   // A still robot, the estimate started 0.1 rad off in roll and pitch (the feet latched at their
   // true positions). Without the start-up gain the linearised error follows
@@ -504,7 +543,10 @@ TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithi
   RecordProperty("max_settling_velocity_error_m_s", std::to_string(settling));
   EXPECT_LT(settling, 0.03);
   EXPECT_LT(e.position, 0.005);
-  EXPECT_LT(e.velocity, 0.005);
+  // 7 mm/s: the leg-kinematics velocity measurement brings the encoder rates' noise into v (2.6
+  // mm/s without it, 5.1 with it; docs/sensing.md), in exchange for no velocity spike at an
+  // odometry jump (LegKinematicsVelocityKeepsAnOdometryJumpOutOfTheVelocity).
+  EXPECT_LT(e.velocity, 0.007);
   EXPECT_LT(e.tilt, 0.004);
   EXPECT_LT(e.yaw, drift + 0.003);
   EXPECT_LT(e.com, 0.005);

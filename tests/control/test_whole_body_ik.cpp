@@ -137,6 +137,42 @@ TEST_F(WholeBodyIkTest, JointsSlowDownBeforeTheirLimits) {
   EXPECT_LT(largestJump, 0.2);
 }
 
+TEST_F(WholeBodyIkTest, JointAccelerationLimitBoundsTheRatesSteps) {
+  // A step of the CoM velocity reference (0 to 0.3 m/s sideways): without the bound the joint
+  // rates jump at once; with it each rate moves by at most the limit times dt per solve, and
+  // reaches the unbounded solution's rates within a few steps.
+  const double dt = 0.002;
+  IkSettings s;
+  IkReference ref = ref_;
+  ref.comVelocity = Vec3(0, 0.3, 0);
+  const Eigen::VectorXd joints = q0_.tail(kin_.jointCount());
+  WholeBodyIk free(kin_, sim::nominalPosture(kin_), s);
+  const Eigen::VectorXd vFree = free.solve(kin_, q0_, joints, ref, dt);
+  const double freeJump = vFree.tail(kin_.jointCount()).cwiseAbs().maxCoeff();
+  s.jointAccelerationLimit = 100.0;
+  WholeBodyIk bounded(kin_, sim::nominalPosture(kin_), s);
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(kin_.jointCount());
+  double largestStep = 0.0;
+  Eigen::VectorXd v;
+  for (int k = 0; k < 200; ++k) {
+    v = bounded.solve(kin_, q0_, joints, ref, dt);
+    largestStep =
+        std::max(largestStep, (v.tail(kin_.jointCount()) - previous).cwiseAbs().maxCoeff());
+    previous = v.tail(kin_.jointCount());
+  }
+  EXPECT_GT(freeJump, 0.5);  // the unbounded first step [rad/s]
+  EXPECT_LE(largestStep, 100.0 * dt + 1e-12);
+  EXPECT_LT((v.tail(kin_.jointCount()) - vFree.tail(kin_.jointCount())).cwiseAbs().maxCoeff(),
+            1e-6);
+  // resetRates() starts the bound from given rates; a negative limit is refused.
+  bounded.resetRates(vFree.tail(kin_.jointCount()));
+  const Eigen::VectorXd again = bounded.solve(kin_, q0_, joints, ref, dt);
+  EXPECT_LT((again - vFree).tail(kin_.jointCount()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_THROW(bounded.resetRates(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  s.jointAccelerationLimit = -1.0;
+  EXPECT_THROW(WholeBodyIk(kin_, sim::nominalPosture(kin_), s), std::invalid_argument);
+}
+
 TEST_F(WholeBodyIkTest, PostureOnlyJointsTakeNoPartInTheLevelOneTasks) {
   // The CoM moved sideways: with the shoulder rolls out of level 1 they follow the posture task
   // (nominal posture: no motion from it here), with them in level 1 they help move the CoM.

@@ -200,6 +200,9 @@ TEST(WalkLoop, LateTouchDownsAreWaitedFor) {
   WalkLoopOptions o;
   o.safeApexes = false;  // the swings as planned, against the true floor
   o.contactSwitch = true;
+  // The landings below are where the controller knows the soles to be: with the simulator's state
+  // that is where they are (the estimator would take the plan's 1 cm for the patch height).
+  o.groundTruthState = true;
   WalkLoop loop(s, robot(), plan, o);
   loop.run();
   const WalkOutcome& out = loop.outcome();
@@ -249,6 +252,12 @@ TEST(WalkLoop, FallIsDetected) {
   loop.run();
   EXPECT_TRUE(loop.outcome().fell);
   EXPECT_GT(loop.outcome().fallTime, 0.0);
+  // A part other than the feet that touches the world is named (a geom's name, or its body's).
+  const std::string& why = loop.outcome().fallReason;
+  if (why.rfind("a part other than the feet", 0) == 0) {
+    EXPECT_NE(why.find(" ("), std::string::npos) << why;
+    EXPECT_EQ(why.find("geom -1"), std::string::npos) << why;
+  }
 }
 
 TEST(WalkLoop, LogCsvHasOneRowPerMpcStep) {

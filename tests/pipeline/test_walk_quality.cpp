@@ -136,6 +136,7 @@ TEST(WalkQuality, PeakForceFrictionPercentilesAndRisers) {
   }
   const WalkQuality q = m.result();
   EXPECT_NEAR(q.peakNormalForce, 2.0, 1e-12);
+  EXPECT_NEAR(q.peakNormalForceTime, 501 * kDt, 1e-9);  // the end of sample 500's step
   EXPECT_NEAR(q.frictionP50, 0.1, 1e-3);
   EXPECT_NEAR(q.frictionP99, 0.6, 1e-3);
   EXPECT_NEAR(q.frictionMax, 0.6, 1e-12);

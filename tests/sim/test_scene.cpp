@@ -52,6 +52,24 @@ TEST(Robot, HeavySolesChangeTheSimulatedRobotOnly) {
   EXPECT_LT(sim.weight(), nominal.weight());
 }
 
+TEST(Robot, GeomsAreNamedForTheFallReport) {
+  // A named geom by its name, a nameless one by its body's, an invalid index as such.
+  const Simulation sim(testing::flatScenario(), testing::robotXml());
+  const mjModel* m = sim.model();
+  const int torso = mj_name2id(m, mjOBJ_GEOM, "torso");
+  ASSERT_GE(torso, 0);
+  EXPECT_EQ(sim.geomName(torso), "torso");
+  int nameless = -1;
+  for (int g = 0; g < m->ngeom && nameless < 0; ++g) {
+    if (mj_id2name(m, mjOBJ_GEOM, g) == nullptr && m->geom_bodyid[g] == m->geom_bodyid[torso])
+      nameless = g;
+  }
+  ASSERT_GE(nameless, 0);  // the torso body's capsules have no names
+  EXPECT_EQ(sim.geomName(nameless), "a geom of torso");
+  EXPECT_EQ(sim.geomName(-1), "geom -1");
+  EXPECT_EQ(sim.geomName(m->ngeom), "geom " + std::to_string(m->ngeom));
+}
+
 TEST(Scene, EveryPatchIsASolidBoxDownToTheBottom) {
   const Scenario s = testing::flatScenario(0.3);
   const ModelPtr m = loadModelFromXml(sceneXml(s, testing::robotXml()));

@@ -35,6 +35,10 @@
 ///                P <- F P F^T + q_a^2 [dt^3/3, dt^2/2; dt^2/2, dt] (F = [1, dt; 0, 1]),
 ///      update (a foot in contact): K = P H^T / (H P H^T + sigma_p^2), H = [1, 0],
 ///                x <- x + K (z - p),  P <- (I - K H) P.
+///    and (a foot in contact) the leg-kinematics velocity: the sole is still, so
+///      v_z = -J_sole,lin(q) (0, omega, q_dot)   (the base velocity that keeps it still),
+///    their mean a second measurement, H = [0, 1], noise sigma_v; without it the velocity would
+///    be the derivative of the odometry through the gain K_2, which amplifies every jump of it.
 ///    The three axes share one covariance (isotropic noise). With no foot in contact the state is
 ///    only predicted.
 /// Output: q = (p, quaternion of R, encoder angles), v = (v, omega (base frame), encoder rates) as
@@ -70,6 +74,9 @@ struct FloatingBaseEstimatorSettings {
   double accelerationNoise = 0.5;
   /// sigma_p: noise of the leg-odometry base position (encoders, link lengths, foot rolling) [m].
   double odometryNoise = 0.002;
+  /// sigma_v: noise of the leg-kinematics base velocity (encoder rates, servo deflection rates,
+  /// a sole rolling on its edge) [m/s] (0: no velocity measurement).
+  double odometryVelocityNoise = 0.05;
   double initialPositionSigma = 0.001;  ///< standard deviation of p at reset [m]
   double initialVelocitySigma = 0.01;   ///< standard deviation of v at reset [m/s]
   double gravity = kGravity;            ///< g [m/s^2]
@@ -131,6 +138,9 @@ class FloatingBaseEstimator final : public StateEstimator {
   /// The leg-odometry base position z of the last update (the mean over the feet in contact) [m];
   /// the predicted p when no foot was in contact.
   const Vec3& odometryPosition() const { return odometry_; }
+  /// The leg-kinematics base velocity v_z of the last update (the mean over the feet in contact)
+  /// [m/s]; the predicted v when no foot was in contact.
+  const Vec3& odometryVelocity() const { return odometryVelocity_; }
   /// The position variance P_11 of the filter (every axis) [m^2].
   double positionVariance() const { return cov_(0, 0); }
   /// The settings.
@@ -152,11 +162,14 @@ class FloatingBaseEstimator final : public StateEstimator {
   std::array<bool, 2> anchored_{false, false};
   std::array<Vec3, 2> anchor_{Vec3::Zero(), Vec3::Zero()};
   Vec3 odometry_ = Vec3::Zero();
+  Vec3 odometryVelocity_ = Vec3::Zero();
   double time_ = 0.0;
   double resetTime_ = 0.0;
   bool initialised_ = false;
-  Eigen::VectorXd q_;            // scratch configuration (nq)
-  Eigen::MatrixXd comJacobian_;  // 3 x nv
+  Eigen::VectorXd q_;             // scratch configuration (nq)
+  Eigen::MatrixXd comJacobian_;   // 3 x nv
+  Eigen::MatrixXd soleJacobian_;  // 6 x nv
+  Eigen::VectorXd rates_;         // scratch generalised velocity (nv)
   RobotStateEstimate state_;
 };
 

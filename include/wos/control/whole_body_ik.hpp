@@ -16,8 +16,11 @@
 /// Joint limits: joints that would run into their range (minus a margin) faster than a velocity
 /// damper allows (IkSettings::jointLimitGain) are held at the damper's rate, joints beyond their
 /// own rate limit (setJointRateLimits) are held at it, and the problem is solved again for the
-/// other joints (saturation in the null space); finally every rate is bounded by maxJointRate by
-/// scaling the whole solution. All memory is allocated at construction; solve() allocates nothing.
+/// other joints (saturation in the null space); every rate is bounded by maxJointRate by
+/// scaling the whole solution; finally, with IkSettings::jointAccelerationLimit, each joint rate
+/// moves from the previous solve()'s by at most that limit times dt (the changes of active set
+/// above, a lock or a scaling, are not passed to the servos as steps of velocity), inside the
+/// damper's bounds, which win. All memory is allocated at construction; solve() allocates nothing.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -78,7 +81,10 @@ struct IkSettings {
   /// swing out to move the CoM).
   std::vector<int> postureOnlyJoints;
   double maxJointRate = 10.0;  ///< bound on every joint rate [rad/s]
-  int maxLockIterations = 6;   ///< re-solves allowed for joint-limit locking
+  /// Bound on each joint rate's change from one solve() to the next, over its dt [rad/s^2] (0:
+  /// none). The first solve() starts from rest (resetRates()).
+  double jointAccelerationLimit = 0.0;
+  int maxLockIterations = 6;  ///< re-solves allowed for joint-limit locking
 };
 
 /// Task-space errors measured in the last solve().
@@ -110,11 +116,15 @@ class WholeBodyIk {
   const IkErrors& errors() const { return errors_; }
   /// The settings.
   const IkSettings& settings() const { return settings_; }
-  /// Replaces the settings (gains may change between phases).
-  void setSettings(const IkSettings& s) { settings_ = s; }
+  /// Replaces the settings (gains may change between phases); throws std::invalid_argument on a
+  /// negative or non-finite jointAccelerationLimit, as the constructor does.
+  void setSettings(const IkSettings& s);
   /// Per-joint rate limits (jointCount; +inf: none) [rad/s]: a joint beyond its limit is held at
   /// it while the others are re-solved. Empty: none (maxJointRate only).
   void setJointRateLimits(const Eigen::VectorXd& limits) { rateLimits_ = limits; }
+  /// The joint rates the acceleration bound starts from at the next solve() (jointCount, or
+  /// empty: rest) [rad/s].
+  void resetRates(const Eigen::VectorXd& rates = Eigen::VectorXd());
 
  private:
   void buildTasks(KinematicModel& model, const Eigen::VectorXd& q, const IkReference& ref);
@@ -139,6 +149,7 @@ class WholeBodyIk {
   Eigen::LDLT<Eigen::MatrixXd> ldlt2_;
   std::vector<char> locked_;
   Eigen::VectorXd rateLimits_;  // per joint [rad/s] (empty: none)
+  Eigen::VectorXd lastRates_;   // joint rates of the previous solve() (jointCount) [rad/s]
   IkErrors errors_;
 };
 

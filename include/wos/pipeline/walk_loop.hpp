@@ -75,10 +75,10 @@ struct WalkLoopOptions {
   /// floating base from a kinematic-inertial filter (control::FloatingBaseEstimator): the CoM for
   /// the DCM feedback, the soles' poses for the touch-down re-anchoring, the swing-foot feedback
   /// and the stabiliser, the wrenches for the stabiliser. true: the simulator's exact state and
-  /// contact forces: the default, because with the estimator the stored walks are worse or fall
-  /// (measured: docs/sensing.md, "In the loop"). Fall detection and the strict figures always
-  /// read the simulator.
-  bool groundTruthState = true;
+  /// contact forces (an option, for comparisons); false, the default: the sensors through the
+  /// contact detector and the floating-base estimator (measured: docs/sensing.md, "In the loop").
+  /// Fall detection and the strict figures always read the simulator.
+  bool groundTruthState = false;
   sim::RobotSensorsOptions sensors;                      ///< the sensors' noise figures and seed
   control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
   /// The support switch follows the detected contact (control::ContactDetector on the foot
@@ -109,6 +109,10 @@ struct WalkLoopOptions {
   /// estimate is an error of the estimated base orientation, removed at this rate (0: the IMU's
   /// complementary filter alone; measured in docs/sensing.md).
   double flatFootTiltGain = 20.0;
+  /// Leg odometry in double support: the lighter sole is re-latched at every control step where
+  /// the kinematics put it relative to the more loaded one (its slide while its load builds up
+  /// or fades does not move the estimate's world; docs/sensing.md).
+  bool relatchLighterSole = true;
   /// The contact detector's thresholds (its `weight` and `sole` are set from the robot).
   control::ContactDetectorSettings contactDetection;
   std::vector<Push> pushes;  ///< scripted pushes (wos walk --push)
@@ -195,6 +199,10 @@ struct WalkLoopOptions {
     control::IkSettings s;
     s.contactGain = 10.0;
     s.comHeightWeight = 0.1;
+    // The IK's active-set changes (a joint locked by its limit damper or rate limit, the
+    // solution scaled) stepped the servos' velocity feed-forward: 0.9 rad/s in 2 ms on a stance
+    // knee, a 2.1 x weight spike on its foot (Ditch 4); 100 rad/s^2 bounds such steps to 0.2 rad/s.
+    s.jointAccelerationLimit = 100.0;
     return s;
   }
 };
@@ -337,6 +345,9 @@ class WalkLoop {
   void sense();
   // The flat-foot attitude aid (WalkLoopOptions::flatFootTiltGain).
   void flatFootTilt();
+  // Latches a sole in contact for the leg odometry: relative to the other sole if it stands, on
+  // the nearest patch's height at a touch-down (touchDown), keeping its latched height otherwise.
+  void latchSole(Foot foot, const std::array<bool, 2>& contact, bool touchDown);
   void advanceStep(double t);
   // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;

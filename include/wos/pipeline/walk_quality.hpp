@@ -73,6 +73,7 @@ struct WalkQuality {
   double medianSlip = 0.0;            ///< median over the stances of the slip path [m]
   double maxSlip = 0.0;               ///< largest stance slip path [m]
   double peakNormalForce = 0.0;       ///< peak vertical force on one foot over m g [-]
+  double peakNormalForceTime = 0.0;   ///< when it happened: the sum of the samples' dt up to it [s]
   double frictionP50 = 0.0;           ///< median support friction ratio [-]
   double frictionP99 = 0.0;           ///< 99th percentile [-]
   double frictionMax = 0.0;           ///< maximum [-]
@@ -130,6 +131,8 @@ class WalkQualityMonitor {
   std::vector<double> stanceSlips_;  // reserved at construction
   std::size_t maxStances_;
   double peakForce_ = 0.0;
+  double peakForceTime_ = 0.0;
+  double elapsed_ = 0.0;  // time of the current sample since the first [s]
   // Friction.
   std::vector<long> frictionHistogram_;
   long frictionSamples_ = 0;

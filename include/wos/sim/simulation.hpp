@@ -65,6 +65,7 @@ struct ContactReport {
   /// True if frictionRatio was measured (the support contacts carry enough of the weight).
   bool frictionMeasured = false;
   bool nonFootContact = false;  ///< any contact between the world and a non-foot robot geom
+  int nonFootGeom = -1;         ///< the first such robot geom (Simulation::geomName) (-1: none)
   int footContacts = 0;         ///< number of foot contact points
 };
 
@@ -192,6 +193,8 @@ class Simulation {
   int nv() const;
   /// Number of geoms in the world (robot and scene).
   int geomCount() const;
+  /// The name of geom i, else that of its body, else "geom i".
+  std::string geomName(int i) const;
   /// The model's reference configuration (MuJoCo's qpos0, nq).
   Eigen::VectorXd referenceConfiguration() const;
   /// The range [rad] of the joint `name` shrunk by `margin` on both sides; false (and nothing
