@@ -12,6 +12,7 @@
 
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk_log.hpp"
+#include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
 #include "wos/sim/offscreen_renderer.hpp"
 #include "wos/viz/chart.hpp"
@@ -145,6 +146,11 @@ void RunOutputs::writeWalk(const Scenario& scenario, const FootstepPlan& planned
                            const WalkLoop& loop) const {
   writeLogCsv(path("log.csv"), loop.log());
   writeFootstepsJson(path("footsteps.json"), planned.footsteps, loop.outcome().landings);
+  nlohmann::json plan;
+  plan["scenario"] = scenario.name;
+  plan["footsteps"] = planning::footstepsToJson(planned);
+  plan["steps"] = planning::stepsToJson(planned, 21);
+  writeText("plan.json", plan.dump(1) + "\n");
   writeWalkPicture(scenario, planned, loop, path("walk.png"));
 }
 

@@ -52,7 +52,7 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
     s.maxLandingError = std::max(s.maxLandingError,
                                  (o.landings[i].position - plan.footsteps[i + 2].position).norm());
   }
-  s.reachedGoal = touchdownInGoal(o.landings, goal);
+  s.reachedGoal = touchdownInGoal(o.landings, goal, plan, kGoalLandingTolerance);
   s.quality = loop.quality();
   s.friction = loop.simulation().contactSettings().friction;
   s.success = s.reachedGoal && !s.fell && s.quality.passed;
@@ -91,6 +91,18 @@ void fillSummary(const WalkLoop& loop, const FootstepPlan& plan, const GoalRegio
 bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal) {
   for (const Footstep& f : landings) {
     if (goal.contains(f.xy())) return true;
+  }
+  return false;
+}
+
+bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal,
+                     const FootstepPlan& plan, double tolerance) {
+  if (touchdownInGoal(landings, goal)) return true;
+  for (std::size_t i = 0; i < landings.size() && i + 2 < plan.footsteps.size(); ++i) {
+    const Footstep& planned = plan.footsteps[i + 2];
+    if (goal.contains(planned.xy()) &&
+        (landings[i].position - planned.position).head<2>().norm() <= tolerance)
+      return true;
   }
   return false;
 }

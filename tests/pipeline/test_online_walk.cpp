@@ -14,6 +14,7 @@
 
 #include "wos/pipeline/online_walk.hpp"
 #include "wos/pipeline/walk.hpp"
+#include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
 #include "wos_test_temp.hpp"
 
@@ -129,6 +130,16 @@ TEST(OnlineWalkSlow, WalksToAGoalBeyondTheInitialMap) {
     EXPECT_TRUE(goal.contains(Vec2(last["x"], last["y"]))) << report.endReason;
     const auto& landed = steps["landed"].back();
     EXPECT_LT((Vec2(landed["x"], landed["y"]) - goal.center).norm(), goal.radius + 0.02);
+  }
+  // plan.json: the executed plan, as wos walk --plan reads it.
+  {
+    nlohmann::json planned, steps;
+    std::ifstream(fs::path(r.walk.runDirectory) / "plan.json") >> planned;
+    std::ifstream(fs::path(r.walk.runDirectory) / "footsteps.json") >> steps;
+    const FootstepPlan back = planning::planFromJson(planned, "plan.json");
+    EXPECT_EQ(back.footsteps.size(), steps["planned"].size());
+    EXPECT_EQ(back.steps.size() + 2, back.footsteps.size());
+    EXPECT_EQ(planned["scenario"], smallWorld().name);
   }
   EXPECT_GE(s.stepsTaken, 15);  // 4.6 m at <= 0.24 m per step, footsteps alternating
 

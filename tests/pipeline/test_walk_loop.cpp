@@ -281,6 +281,17 @@ TEST(Walk, TouchdownInGoal) {
   EXPECT_TRUE(touchdownInGoal({f}, g));
   f.position = Vec3(1.5, 0.3, 0);
   EXPECT_FALSE(touchdownInGoal({f}, g));
+  // The plan's goal footstep 0.5 mm inside the edge, its landing 1 mm beside it and outside: the
+  // plan was executed to the goal; a landing 2 cm off is not.
+  FootstepPlan plan;
+  plan.footsteps.resize(3);
+  plan.footsteps[2].position = Vec3(1.4995, 0.0, 0.0);
+  Footstep landed;
+  landed.position = Vec3(1.5005, 0.0, 0.0);
+  EXPECT_FALSE(touchdownInGoal({landed}, g));
+  EXPECT_TRUE(touchdownInGoal({landed}, g, plan, kGoalLandingTolerance));
+  landed.position = Vec3(1.5195, 0.0, 0.0);
+  EXPECT_FALSE(touchdownInGoal({landed}, g, plan, kGoalLandingTolerance));
 }
 
 }  // namespace

@@ -27,8 +27,9 @@ class RunOutputs {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   /// Writes `text` to file `name`; throws wos::InputError naming the file if it cannot.
   void writeText(const std::string& name, const std::string& text) const;
-  /// log.csv, footsteps.json (`planned` against the loop's measured touch-downs) and walk.png of
-  /// a finished (or fallen) loop in `scenario`'s world.
+  /// log.csv, footsteps.json (`planned` against the loop's measured touch-downs), plan.json
+  /// (`planned`'s footsteps and steps, as `wos walk --plan` reads them: a run that planned can be
+  /// walked again) and walk.png of a finished (or fallen) loop in `scenario`'s world.
   void writeWalk(const Scenario& scenario, const FootstepPlan& planned, const WalkLoop& loop) const;
 
  private:

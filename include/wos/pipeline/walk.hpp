@@ -92,6 +92,13 @@ struct WalkSummary {
 
 /// Whether a footstep list has a measured touch-down in the goal region of the scenario.
 bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal);
+/// The same, or a landing within `tolerance` [m] of the planned footstep it executes (landings[i]
+/// of plan.footsteps[i + 2]) when that footstep is in the goal: a plan whose goal footstep lies
+/// 0.5 mm inside the goal's edge is reached by a landing 1 mm off it.
+bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& goal,
+                     const FootstepPlan& plan, double tolerance);
+/// The landing tolerance of touchdownInGoal for the walks' success [m].
+inline constexpr double kGoalLandingTolerance = 0.01;
 
 /// Walks one given plan in one scenario (no planning) and fills the summary; writes nothing.
 WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
