@@ -202,22 +202,8 @@ void FloatingBaseEstimator::update(double time, const ImuReading& imu,
     odometryVelocity_ = velocitySum / feet;
   }
   if (feet > 0 && dt > 0.0) {
-    const double innovationVariance = cov_(0, 0) + s.odometryNoise * s.odometryNoise;
-    const Eigen::Vector2d gain = cov_.col(0) / innovationVariance;
-    const Vec3 innovation = odometry_ - position_;
-    position_ += gain(0) * innovation;
-    velocity_ += gain(1) * innovation;
-    const Eigen::Matrix2d cov = cov_;
-    cov_ -= gain * cov.row(0);
-    if (s.odometryVelocityNoise > 0.0) {
-      const double varianceV = cov_(1, 1) + s.odometryVelocityNoise * s.odometryVelocityNoise;
-      const Eigen::Vector2d gainV = cov_.col(1) / varianceV;
-      const Vec3 innovationV = odometryVelocity_ - velocity_;
-      position_ += gainV(0) * innovationV;
-      velocity_ += gainV(1) * innovationV;
-      const Eigen::Matrix2d covV = cov_;
-      cov_ -= gainV * covV.row(1);
-    }
+    measure(0, odometry_, s.odometryNoise);
+    if (s.odometryVelocityNoise > 0.0) measure(1, odometryVelocity_, s.odometryVelocityNoise);
   } else if (feet == 0) {
     odometry_ = position_;
     odometryVelocity_ = velocity_;
@@ -228,6 +214,18 @@ void FloatingBaseEstimator::update(double time, const ImuReading& imu,
   // the CoM Jacobian unchanged.
   state_.com = model_.com() + (position_ - modelBase);
   finishState(time, jointVelocity);
+}
+
+void FloatingBaseEstimator::measure(int component, const Vec3& z, double sigma) {
+  // H = e_component^T on x = (p, v): K = P H^T / (H P H^T + sigma^2), x <- x + K (z - H x),
+  // P <- (I - K H) P, per axis with the shared P.
+  const double innovationVariance = cov_(component, component) + sigma * sigma;
+  const Eigen::Vector2d gain = cov_.col(component) / innovationVariance;
+  const Vec3 innovation = z - (component == 0 ? position_ : velocity_);
+  position_ += gain(0) * innovation;
+  velocity_ += gain(1) * innovation;
+  const Eigen::Matrix2d cov = cov_;
+  cov_ -= gain * cov.row(component);
 }
 
 void FloatingBaseEstimator::finishState(double time, const Eigen::VectorXd& jointVelocity) {

@@ -134,6 +134,16 @@ class FloatingBaseEstimatorTest : public ::testing::Test {
       leftLeg_.push_back(truthKin_.jointIndex(name));
   }
 
+  // The waist swaying 3 cm forward, 4 cm sideways, 2 cm down at 0.5 Hz from q0, not turning.
+  BaseMotion sway() const {
+    BaseMotion m;
+    m.p0 = q0_.head<3>();
+    m.r0 = baseRotation(q0_);
+    m.amplitude = Vec3(0.015, 0.02, -0.01);
+    m.omega = kPi;
+    return m;
+  }
+
   // The motion with the left sole held at its pose in q0 by the left leg's joints (Newton's
   // method on the sole's 6-D error), every other joint at q0; samples every kDt over [0, duration].
   std::vector<TruthSample> leftFootFixed(const BaseMotion& m, double duration) {
@@ -292,11 +302,7 @@ TEST_F(FloatingBaseEstimatorTest, TracksTheBaseMovedAndTurnedOverAFixedFoot) {
   // The waist sways 3 cm forward, 4 cm sideways, 2 cm down at 0.5 Hz and rolls, pitches and yaws
   // by up to 0.1, 0.1, 0.2 rad at 0.4 Hz while the left sole stays put; realistic sensor noise
   // and biases (gyro bias 5e-4 rad/s about z).
-  BaseMotion m;
-  m.p0 = q0_.head<3>();
-  m.r0 = baseRotation(q0_);
-  m.amplitude = Vec3(0.015, 0.02, -0.01);
-  m.omega = kPi;
+  BaseMotion m = sway();
   m.angleAmplitude = Vec3(0.05, 0.05, 0.1);
   m.angleOmega = 0.8 * kPi;
   const std::vector<TruthSample> truth = leftFootFixed(m, 6.0);
@@ -329,12 +335,7 @@ TEST_F(FloatingBaseEstimatorTest, LegKinematicsVelocityKeepsAnOdometryJumpOutOfT
   // 5 mm (a re-latch, as the walk loop's at each touch-down). The base velocity from the leg
   // kinematics (odometryVelocityNoise > 0) keeps the jump out of the velocity estimate, where
   // the position filter alone turns it into a velocity spike through its gain K_2.
-  BaseMotion m;
-  m.p0 = q0_.head<3>();
-  m.r0 = baseRotation(q0_);
-  m.amplitude = Vec3(0.015, 0.02, -0.01);
-  m.omega = kPi;
-  const std::vector<TruthSample> truth = leftFootFixed(m, 4.0);
+  const std::vector<TruthSample> truth = leftFootFixed(sway(), 4.0);
   const SyntheticNoise noise = SyntheticNoise::realistic();
   const auto worstVelocityError = [&](const FloatingBaseEstimatorSettings& settings) {
     FloatingBaseEstimator est(estKin_, settings);

@@ -150,6 +150,8 @@ class FloatingBaseEstimator final : public StateEstimator {
   static std::size_t index(Foot f) { return f == Foot::Left ? 0 : 1; }
   void writeConfiguration(const Eigen::VectorXd& jointPosition);
   void finishState(double time, const Eigen::VectorXd& jointVelocity);
+  // One Kalman measurement z of the position (component 0) or the velocity (1), noise sigma.
+  void measure(int component, const Vec3& z, double sigma);
 
   KinematicModel& model_;
   FloatingBaseEstimatorSettings settings_;
