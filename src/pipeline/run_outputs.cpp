@@ -143,14 +143,19 @@ void RunOutputs::writeText(const std::string& name, const std::string& text) con
 }
 
 void RunOutputs::writeWalk(const Scenario& scenario, const FootstepPlan& planned,
-                           const WalkLoop& loop) const {
+                           const WalkLoop& loop, const std::string& inputPlan) const {
   writeLogCsv(path("log.csv"), loop.log());
   writeFootstepsJson(path("footsteps.json"), planned.footsteps, loop.outcome().landings);
-  nlohmann::json plan;
-  plan["scenario"] = scenario.name;
-  plan["footsteps"] = planning::footstepsToJson(planned);
-  plan["steps"] = planning::stepsToJson(planned, 21);
-  writeText("plan.json", plan.dump(1) + "\n");
+  std::error_code ec;
+  const bool planIsInput =
+      !inputPlan.empty() && std::filesystem::equivalent(inputPlan, dir_ / "plan.json", ec);
+  if (!planIsInput) {
+    nlohmann::json plan;
+    plan["scenario"] = scenario.name;
+    plan["footsteps"] = planning::footstepsToJson(planned);
+    plan["steps"] = planning::stepsToJson(planned, 21);
+    writeText("plan.json", plan.dump(1) + "\n");
+  }
   writeWalkPicture(scenario, planned, loop, path("walk.png"));
 }
 

@@ -246,7 +246,7 @@ WalkSummary runWalk(const WalkRequest& request) {
 
   // 4. Outputs.
   outputs.writeText("summary.json", summaryJson(summary, request));
-  outputs.writeWalk(scenario, *plan, loop);
+  outputs.writeWalk(scenario, *plan, loop, request.planPath);
   return summary;
 }
 

@@ -1,12 +1,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "walk_test_util.hpp"
 #include "wos/pipeline/walk.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/pipeline/walk_loop.hpp"
+#include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos_test_temp.hpp"
 
 #include "wos_test_alloc.hpp"
 
@@ -292,6 +297,44 @@ TEST(Walk, TouchdownInGoal) {
   EXPECT_TRUE(touchdownInGoal({landed}, g, plan, kGoalLandingTolerance));
   landed.position = Vec3(1.5195, 0.0, 0.0);
   EXPECT_FALSE(touchdownInGoal({landed}, g, plan, kGoalLandingTolerance));
+}
+
+TEST(Walk, RunWritesThePlanWalkedButNotOverItsInputPlan) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::tempDir("WalkRunPlan");
+  const fs::path scenario = dir / "floor.yaml";
+  { std::ofstream(scenario) << toYaml(testing::floorScenario()); }
+  const FootstepPlan plan = testing::straightPlan(2, 0.1, 0.05, [](double) { return 0.0; });
+  nlohmann::json input;
+  input["footsteps"] = planning::footstepsToJson(plan);
+  input["steps"] = planning::stepsToJson(plan, 5);
+  input["note"] = "the user's plan";
+  const auto readJson = [](const fs::path& p) {
+    nlohmann::json j;
+    std::ifstream(p) >> j;
+    return j;
+  };
+  WalkRequest r;
+  r.scenarioPath = scenario.string();
+  r.snapshots = 0;
+  r.video = false;
+  // A plan read from elsewhere: the run directory gets plan.json, the plan walked.
+  { std::ofstream(dir / "input.json") << input.dump(); }
+  r.planPath = (dir / "input.json").string();
+  r.runDirectory = (dir / "elsewhere").string();
+  fs::remove(dir / "elsewhere" / "plan.json");
+  runWalk(r);
+  const FootstepPlan back =
+      planning::planFromJson(readJson(dir / "elsewhere" / "plan.json"), "plan.json");
+  EXPECT_EQ(back.footsteps.size(), plan.footsteps.size());
+  EXPECT_EQ(back.steps.size(), plan.steps.size());
+  // The run directory's own plan.json as the input: left as it is.
+  fs::create_directories(dir / "inplace");
+  { std::ofstream(dir / "inplace" / "plan.json") << input.dump(); }
+  r.planPath = (dir / "inplace" / "plan.json").string();
+  r.runDirectory = (dir / "inplace").string();
+  runWalk(r);
+  EXPECT_EQ(readJson(dir / "inplace" / "plan.json"), input);
 }
 
 }  // namespace

@@ -29,8 +29,10 @@ class RunOutputs {
   void writeText(const std::string& name, const std::string& text) const;
   /// log.csv, footsteps.json (`planned` against the loop's measured touch-downs), plan.json
   /// (`planned`'s footsteps and steps, as `wos walk --plan` reads them: a run that planned can be
-  /// walked again) and walk.png of a finished (or fallen) loop in `scenario`'s world.
-  void writeWalk(const Scenario& scenario, const FootstepPlan& planned, const WalkLoop& loop) const;
+  /// walked again) and walk.png of a finished (or fallen) loop in `scenario`'s world. plan.json is
+  /// left as it is when it is `inputPlan`, the file the plan was read from (it holds the plan).
+  void writeWalk(const Scenario& scenario, const FootstepPlan& planned, const WalkLoop& loop,
+                 const std::string& inputPlan = {}) const;
 
  private:
   std::filesystem::path dir_;
