@@ -98,6 +98,11 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Planner's body-cylinder radius r_b for this robot [m] (<= 0: the paper's)")
       ->check(finite())
       ->capture_default_str();
+  app.add_option("--support-body-radius", req->supportBodyRadius,
+                 "Planner's support body disc r_s about each landing for this robot [m] (the "
+                 "torso over the support foot; <= 0: off, as in the paper)")
+      ->check(finite())
+      ->capture_default_str();
   app.add_option("--footprint-margin", req->footprintMargin,
                  "Off-line planner's enlarged footprint (R1, R3) for the plan to be walked [m] "
                  "(< 0: wos plan's default, 0; on-line: --set footprint_margin=...)")
@@ -198,6 +203,11 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--com-height-weight", req->loop.ik.comHeightWeight,
                  "Level-2 weight of the CoM height in the whole-body IK (0: level 1)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--swing-tilt-weight", req->loop.ik.swingTiltWeight,
+                 "Level-2 weight of the swing sole's roll and pitch in the whole-body IK (0: "
+                 "level 1, the sole held flat whatever the ankle's range)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--swing-feedback", req->loop.swingFeedbackGain,

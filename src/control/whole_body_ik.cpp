@@ -18,6 +18,7 @@ Eigen::Matrix3d rotationZ(double yaw) {
 
 namespace {
 constexpr int kLevel1Rows = 15;
+constexpr int kLevel2TaskRows = 8;  // waist 3, neck 2, CoM height 1, swing sole tilt 2
 }  // namespace
 
 WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nominalPosture,
@@ -31,19 +32,19 @@ WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nom
       jacobian6_(6, nv_),
       j1_(kLevel1Rows, nv_),
       j1Free_(kLevel1Rows, nv_),
-      j2_(6 + nj_, nv_),
-      j2Free_(6 + nj_, nv_),
+      j2_(kLevel2TaskRows + nj_, nv_),
+      j2Free_(kLevel2TaskRows + nj_, nv_),
       r1_(kLevel1Rows),
-      r2_(6 + nj_),
-      w2_(6 + nj_),
+      r2_(kLevel2TaskRows + nj_),
+      w2_(kLevel2TaskRows + nj_),
       r1w_(kLevel1Rows),
-      r2w_(6 + nj_),
+      r2w_(kLevel2TaskRows + nj_),
       fixed_(Eigen::VectorXd::Zero(nv_)),
       g1_(kLevel1Rows, kLevel1Rows),
       y1_(kLevel1Rows, nv_),
       n1_(nv_, nv_),
-      a2_(6 + nj_, nv_),
-      a2w_(6 + nj_, nv_),
+      a2_(kLevel2TaskRows + nj_, nv_),
+      a2w_(kLevel2TaskRows + nj_, nv_),
       h2_(nv_, nv_),
       v1_(nv_),
       b2_(nv_),
@@ -99,7 +100,8 @@ void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,
   errors_.com = ref.comPosition - model.com();
   r1_.segment<3>(12) = ref.comVelocity + s.comGain * errors_.com;
 
-  // Level 2: waist orientation (rows 0-2), neck (3-4), posture (5..), CoM height (last).
+  // Level 2: waist orientation (rows 0-2), neck (3-4), posture (5..), CoM height (5 + nj), swing
+  // sole tilt (6 + nj, 7 + nj).
   j2_.setZero();
   model.frameJacobian(Frame::Pelvis, jacobian6_);
   j2_.topRows(3) = jacobian6_.bottomRows(3);
@@ -134,6 +136,25 @@ void WholeBodyIk::buildTasks(KinematicModel& model, const Eigen::VectorXd& q,
     w2_(comZ) = s.comHeightWeight;
     j1_.row(14).setZero();
     r1_(14) = 0.0;
+  }
+  const int tilt = 6 + nj_;  // level-2 rows of the swing sole's roll and pitch
+  r2_.segment<2>(tilt).setZero();
+  w2_.segment<2>(tilt).setZero();
+  if (s.swingTiltWeight > 0.0) {
+    // The swing sole's rotations about the world x and y axes move to level 2; their level-1
+    // rows are void (the first foot not in contact; both in contact: none).
+    for (int i = 0; i < 2; ++i) {
+      if (feet[i]->inContact) continue;
+      for (int k = 0; k < 2; ++k) {
+        const int row = 6 * i + 3 + k;
+        j2_.row(tilt + k) = j1_.row(row);
+        r2_(tilt + k) = r1_(row);
+        w2_(tilt + k) = s.swingTiltWeight;
+        j1_.row(row).setZero();
+        r1_(row) = 0.0;
+      }
+      break;
+    }
   }
 }
 

@@ -132,6 +132,7 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["seed"] = r.seed;
   j["plan"] = r.planPath;
   j["body_radius_m"] = r.bodyRadius;
+  j["support_body_radius_m"] = r.supportBodyRadius;
   j["footprint_margin_m"] = r.footprintMargin;
   j["planned"] = s.planned;
   j["success"] = s.success;
@@ -199,8 +200,9 @@ WalkSummary runWalk(const WalkRequest& request) {
     planning::PlannerParameters params = planning::makeParameters(
         planning::parseCriterion(request.criterion), request.plannerParams, {});
     if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
+    params.rS = std::max(0.0, request.supportBodyRadius);
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
-    params.validate("--body-radius/--footprint-margin");
+    params.validate("--body-radius/--support-body-radius/--footprint-margin");
     planning::FootstepPlanner planner(params, request.seed);
     const planning::PlanningProblem problem = planning::PlanningProblem::fromScenario(scenario);
     if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||

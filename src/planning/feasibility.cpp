@@ -309,10 +309,17 @@ bool FeasibilityChecker::bodyCollisionFree(const Footstep& a, const Footstep& b)
   const Vec2 m = 0.5 * (a.xy() + b.xy());
   const double top = 0.5 * (a.position.z() + b.position.z()) + params_.zB;
   const CellIndex c0 = map_->index(m);
-  if (gridAt(maxBody_, c0.ix, c0.iy, kInfF) < top) return true;
-  return map_->forEachCellInDisc(m, params_.rB, [&](const CellIndex& c) {
-    return obstacleZ(c.ix, c.iy) < top;  // NaN (unknown, blocking) fails
-  });
+  const bool midpointFree = gridAt(maxBody_, c0.ix, c0.iy, kInfF) < top ||
+                            map_->forEachCellInDisc(m, params_.rB, [&](const CellIndex& c) {
+                              return obstacleZ(c.ix, c.iy) < top;  // NaN (unknown, blocking) fails
+                            });
+  if (!midpointFree || params_.rS <= 0.0) return midpointFree;
+  // The support body disc about the landing b (the torso over b in the next single support).
+  const double topB = b.position.z() + params_.zS;
+  const CellIndex cb = map_->index(b.xy());
+  if (params_.rS <= params_.rB && gridAt(maxBody_, cb.ix, cb.iy, kInfF) < topB) return true;
+  return map_->forEachCellInDisc(b.xy(), params_.rS,
+                                 [&](const CellIndex& c) { return obstacleZ(c.ix, c.iy) < topB; });
 }
 
 SwingTrajectory FeasibilityChecker::trajectory(const Footstep& from, const Footstep& to,

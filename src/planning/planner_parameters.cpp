@@ -48,6 +48,8 @@ const std::vector<Key>& keys() {
       {"z_b", [](PlannerParameters& p) -> double& { return p.zB; }},
       {"h_b", [](PlannerParameters& p) -> double& { return p.hB; }},
       {"r_b", [](PlannerParameters& p) -> double& { return p.rB; }},
+      {"r_s", [](PlannerParameters& p) -> double& { return p.rS; }},
+      {"z_s", [](PlannerParameters& p) -> double& { return p.zS; }},
       {"footprint_margin", [](PlannerParameters& p) -> double& { return p.footprintMargin; }},
       {"height_tolerance", [](PlannerParameters& p) -> double& { return p.heightTolerance; }},
       {"weight_steps", [](PlannerParameters& p) -> double& { return p.weights.steps; }},
@@ -145,6 +147,8 @@ void PlannerParameters::validate(const std::string& source) const {
   nonNegative(zB, "z_b");
   positive(hB, "h_b");
   positive(rB, "r_b");
+  nonNegative(rS, "r_s");
+  nonNegative(zS, "z_s");
   nonNegative(footprintMargin, "footprint_margin");
   positive(heightTolerance, "height_tolerance");
   nonNegative(weights.steps, "weight_steps");

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "wos/control/whole_body_ik.hpp"
 #include "wos/sim/mujoco_kinematic_model.hpp"
 #include "wos/sim/standing.hpp"
@@ -84,6 +87,46 @@ TEST_F(WholeBodyIkTest, ClosedLoopConvergesToTheReference) {
   // integration error of 1000 steps moves it.
   EXPECT_LT((kin_.framePose(Frame::LeftSole).position - ref.left.position).norm(), 5e-4);
   EXPECT_LT(ik.errors().torso.norm(), 1e-3);  // upright waist
+}
+
+// The swing sole's roll and pitch in level 2 (IkSettings::swingTiltWeight): where a flat sole is
+// reachable it is still held flat; where it is not (the sole high behind the support leg, which
+// with a flat sole would need the ankle pitch beyond its range: Ditch seed 3's step up), the sole
+// tilts and the position and CoM tasks are still met, whereas with the tilt in level 1 they are
+// not.
+TEST_F(WholeBodyIkTest, SwingTiltInLevelTwoYieldsOnlyWhereTheSoleCannotBeFlat) {
+  const auto run = [&](double tiltWeight, const Vec3& target, Pose* foot) {
+    IkSettings s;
+    s.swingTiltWeight = tiltWeight;
+    WholeBodyIk ik(kin_, sim::nominalPosture(kin_), s);
+    IkReference ref = ref_;
+    ref.right.inContact = false;
+    ref.right.position = target;
+    Eigen::VectorXd q = q0_, next(q.size());
+    for (int k = 0; k < 1500; ++k) {  // 3 s at 2 ms
+      const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
+      kin_.integrate(q, v, 0.002, next);
+      q = next;
+    }
+    kin_.setConfiguration(q);
+    *foot = kin_.framePose(Frame::RightSole);
+    return (kin_.com() - ref.comPosition).norm();
+  };
+  Pose foot;
+  // Reachable flat: the same flat sole as with the tilt in level 1.
+  EXPECT_LT(run(0.01, Vec3(0.1, -0.1, 0.08), &foot), 1e-4);  // the walk's weight
+  EXPECT_LT((foot.position - Vec3(0.1, -0.1, 0.08)).norm(), 1e-4);
+  EXPECT_NEAR(foot.rotation(2, 2), 1.0, 1e-6);
+  // High behind the support leg.
+  const Vec3 high(-0.3, -0.1, 0.25);
+  Pose footLevel1, footLevel2;
+  const double comLevel1 = run(0.0, high, &footLevel1);
+  const double comLevel2 = run(0.01, high, &footLevel2);
+  // Level 1 cannot meet position, CoM and a flat sole at once: 1.7 cm of CoM error measured.
+  EXPECT_GT(comLevel1 + (footLevel1.position - high).norm(), 5e-3);
+  EXPECT_LT(comLevel2, 1e-4);
+  EXPECT_LT((footLevel2.position - high).norm(), 1e-4);
+  EXPECT_GT(std::acos(std::min(1.0, footLevel2.rotation(2, 2))), 0.05);  // 0.52 rad measured
 }
 
 TEST_F(WholeBodyIkTest, JointLimitsAreRespected) {

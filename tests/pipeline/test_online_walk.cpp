@@ -233,6 +233,7 @@ ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
   o.depthNoise = depthNoise;
   o.iterationsPerStep = 6000;
   o.planner.rB = WalkRequest{}.bodyRadius;  // what wos walk --online plans with
+  o.planner.rS = WalkRequest{}.supportBodyRadius;
   o.maxSimTime = 300.0;
   // The wall-time cap of a Fig. 17 stop's unlimited planning: generous, since CI runs two slow
   // tests at a time (with 30 s the on-line Corridor's one stop found no plan under that load).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -124,6 +125,31 @@ TEST(WalkLoopSlow, ClimbsAStep) {
   EXPECT_TRUE(touchdownInGoal(o.landings, s.goal));
 }
 
+// Every stored walk plan (data/plans/walks) holds R1-R3 with the body the walks plan with: the
+// midpoint cylinder r_b and the support body disc r_s about each landing, so that no stored walk
+// depends on the torso missing a wall the planner did not see.
+TEST(StoredWalkPlans, HoldTheBodyTheWalksPlanWith) {
+  planning::PlannerParameters params;
+  params.rB = WalkRequest{}.bodyRadius;
+  params.rS = WalkRequest{}.supportBodyRadius;
+  params.footprintMargin = WalkRequest{}.footprintMargin;
+  ASSERT_GT(params.rS, 0.0);
+  int plans = 0;
+  for (const char* scenario : {"rod", "ditch", "corridor", "maze", "spacious"})
+    for (int seed = 1; seed <= 6; ++seed) {
+      const std::string name = std::string(scenario) + "_seed" + std::to_string(seed) + ".json";
+      if (!std::filesystem::exists(std::string(WOS_SOURCE_DIR) + "/data/plans/walks/" + name))
+        continue;
+      const Scenario s =
+          loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/" + scenario + ".yaml");
+      const std::vector<std::string> violations = planning::ptest::checkPlan(
+          buildElevationMap(s), params, s.foot, loadPlan("walks/" + name));
+      EXPECT_TRUE(violations.empty()) << name << ": " << violations.front();
+      ++plans;
+    }
+  EXPECT_EQ(plans, 25);
+}
+
 // A paper scenario walked from a stored plan (data/plans/walks, the plans of the walk table in
 // docs/benchmarks.md), so that the test depends neither on planner timing nor on planner changes;
 // the plan is first checked for R1-R3 (with the body radius the walks plan with) by the planner
@@ -135,6 +161,7 @@ void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string
   const FootstepPlan plan = loadPlan("walks/" + planName);
   planning::PlannerParameters params;
   params.rB = WalkRequest{}.bodyRadius;
+  params.rS = WalkRequest{}.supportBodyRadius;
   params.footprintMargin = WalkRequest{}.footprintMargin;  // the stored plans' enlarged footprint
   const std::vector<std::string> violations =
       planning::ptest::checkPlan(buildElevationMap(s), params, s.foot, plan);
@@ -169,10 +196,11 @@ TEST(WalkScenario, RodFromAStoredPlanReachesTheGoal) {
 }
 
 TEST(WalkScenario, DitchFromAStoredPlanReachesTheGoal) {
-  // Ditch: 24 steps, down into the ditch (0.1 m) and out again. Landing tolerance 7 cm: the
-  // landings are measured at the planned end of the swing, when a foot stepping down may still be
-  // settling. (Seed 4, walked here until 2026-12-17, is not a good walk now: 1.91 x the weight
-  // under a foot stepping down; docs/benchmarks.md.)
+  // Ditch: 23 steps, down into the ditch (0.1 and 0.2 m) and out again, with a 0.1 m step up
+  // that drove the swing ankle into its limit while the swing sole's tilt was in the IK's level 1
+  // (1.81 x the weight; re-planned 2026-12-18 with the support body disc). Landing tolerance
+  // 7 cm: the landings are measured at the planned end of the swing, when a foot stepping down
+  // may still be settling.
   walksStoredPlanToTheGoal("ditch", "ditch_seed3.json", 0.07);
 }
 

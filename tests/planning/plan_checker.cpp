@@ -125,6 +125,14 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
                       std::to_string(c.iy) + ")");
         break;
       }
+    // The support body disc (r_s) about the landing f^j.
+    if (p.rS > 0)
+      for (const CellIndex& c : cellsUnderDisc(map, b.xy(), p.rS))
+        if (!(heightOf(map, c) < b.position.z() + p.zS)) {
+          bad.push_back(at(j) + "R3: support body disc hits cell (" + std::to_string(c.ix) + "," +
+                        std::to_string(c.iy) + ")");
+          break;
+        }
   }
   // R3 (i): the sole clears every cell along each swing trajectory, sampled at 1/4 cell.
   for (std::size_t j = 0; j < plan.steps.size(); ++j) {

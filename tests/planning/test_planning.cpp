@@ -177,6 +177,57 @@ TEST(Feasibility, BodyCylinderMatchesBruteForce) {
   EXPECT_GT(free, 100);
 }
 
+// The support body disc (r_s, z_s) about the landing: Corridor seed 5's geometry, a 1.2 m wall
+// 0.19 m beside the landing foot of a 0.3 m wide stance, which the midpoint cylinder (r_b 0.32)
+// misses; a 0.5 m crate there is below the arms (z_s 0.55) and does not count; r_s 0 is the paper.
+TEST(Feasibility, SupportBodyDiscCatchesAWallBesideTheLanding) {
+  for (const double height : {1.2, 0.5}) {
+    Scenario s = ptest::flatScenario(3.0, 3.0, 2.5);
+    // Wall face at y = 1.5 - 0.15 - 0.19 = 1.16 m (the landing b at y = 1.35).
+    s.patches.push_back({Vec2(1.5, 1.06), Vec2(2.0, 0.2), 0.0, height, "wall"});
+    auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+    PlannerParameters p;
+    p.rB = 0.32;
+    const Footstep a{Foot::Left, Vec3(1.5, 1.65, 0.0), 0}, b{Foot::Right, Vec3(1.5, 1.35, 0.0), 0};
+    EXPECT_TRUE(FeasibilityChecker(map, p, s.foot).bodyCollisionFree(a, b)) << height;
+    p.rS = 0.22;
+    EXPECT_EQ(FeasibilityChecker(map, p, s.foot).bodyCollisionFree(a, b), height < p.zS) << height;
+    // The disc is about the landing b only: a is the previous step's landing.
+    EXPECT_TRUE(FeasibilityChecker(map, p, s.foot)
+                    .bodyCollisionFree(Footstep{Foot::Right, Vec3(1.5, 1.45, 0.0), 0},
+                                       Footstep{Foot::Left, Vec3(1.5, 1.75, 0.0), 0}))
+        << height;
+  }
+}
+
+TEST(Feasibility, SupportBodyDiscMatchesBruteForce) {
+  Scenario s = randomBoxes(6);
+  for (Patch& patch : s.patches)
+    if (patch.height > 0.5) patch.height = 1.2;
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  PlannerParameters p;
+  p.rB = 0.25;
+  p.rS = 0.22;
+  const FeasibilityChecker ck(map, p, s.foot);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 3.0);
+  int free = 0, caughtByDisc = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Footstep a{Foot::Left, Vec3(u(rng), u(rng), 0.0), 0},
+        b{Foot::Right, Vec3(u(rng), u(rng), 0.0), 0};
+    bool mid = true, disc = true;
+    for (const auto& c : ptest::cellsUnderDisc(*map, 0.5 * (a.xy() + b.xy()), p.rB))
+      mid = mid && map->at(c) < p.zB;
+    for (const auto& c : ptest::cellsUnderDisc(*map, b.xy(), p.rS))
+      disc = disc && map->at(c) < p.zS;
+    ASSERT_EQ(ck.bodyCollisionFree(a, b), mid && disc) << b.xy().transpose();
+    free += mid && disc;
+    caughtByDisc += mid && !disc;
+  }
+  EXPECT_GT(free, 100);
+  EXPECT_GT(caughtByDisc, 10);
+}
+
 // Procedure 2 written naively: try h = h_min, h_min + dh, ... and test the same conservative
 // interval condition with brute-force cells. The poses come from SwingTrajectory::atPhase only
 // (the interval's mid pose and its half-travel from the poses at its ends).

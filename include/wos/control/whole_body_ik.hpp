@@ -9,8 +9,9 @@
 ///                      tracks its reference) and the CoM (3);
 ///   level 2 (6 + joints rows, weighted): upright waist with the stance's yaw (3), neck yaw and
 ///                      pitch setpoints (2, for gaze control), a nominal posture (every joint),
-///                      and, if IkSettings::comHeightWeight > 0, the CoM height (moved out of
-///                      level 1).
+///                      and, if IkSettings::comHeightWeight > 0, the CoM height, and if
+///                      IkSettings::swingTiltWeight > 0, the swing sole's roll and pitch (each
+///                      moved out of level 1).
 /// Each task is closed-loop: reference velocity + gain x error, with the error measured at the
 /// configuration given to solve() (the state estimate while walking).
 /// Joint limits: joints that would run into their range (minus a margin) faster than a velocity
@@ -69,6 +70,11 @@ struct IkSettings {
   /// the feet take precedence over the CoM height: where a foot cannot reach its target with the
   /// CoM at its reference height (stepping down, long steps between heights), the CoM yields.
   double comHeightWeight = 0.0;
+  /// Level-2 weight of the swing sole's roll and pitch; 0 keeps them in level 1. With a positive
+  /// weight the swing sole may tilt where holding it flat would drive its ankle into a limit (a
+  /// high swing close behind the support leg), instead of the hips, waist and arms being
+  /// rearranged at speed to hold it flat.
+  double swingTiltWeight = 0.0;
   double damping1 = 1e-8;          ///< damping of level 1 (added to J1 J1^T)
   double damping2 = 1e-6;          ///< damping of level 2 (added to the normal matrix)
   double jointLimitMargin = 0.01;  ///< distance kept from each joint limit [rad]
@@ -138,7 +144,7 @@ class WholeBodyIk {
   int nv_, nj_, neckYaw_, neckPitch_;
   Eigen::VectorXd nominal_;
   Eigen::MatrixXd jacobian6_;                  // 6 x nv scratch
-  Eigen::MatrixXd j1_, j1Free_, j2_, j2Free_;  // level Jacobians (15 x nv, m2 x nv)
+  Eigen::MatrixXd j1_, j1Free_, j2_, j2Free_;  // level Jacobians (15 x nv, (8 + nj) x nv)
   Eigen::VectorXd r1_, r2_, w2_;               // level targets and level-2 weights
   Eigen::VectorXd r1w_, r2w_;  // the targets less the fixed-rate joints' contribution
   Eigen::VectorXd fixed_;      // rates of the joints held at their rate limit (nv)

@@ -38,6 +38,11 @@ struct WalkRequest {
   /// ~0.1 m over the support foot; walking with 0.25 m, the elbows brush the walls of Corridor
   /// and Maze. <= 0: the planner's default.
   double bodyRadius = 0.32;
+  /// r_s of the planner's support body disc for this robot [m] (PlannerParameters::rS): in
+  /// single support the HRP-4-like robot's waist stands nearly over the support foot and its
+  /// shoulders reach 0.21 m either side of it; 0.22 m is that reach and 1 cm. The midpoint disc
+  /// alone let Corridor seed 5's right shoulder touch the long wall (docs/planner.md). <= 0: off.
+  double supportBodyRadius = 0.22;
   /// The planner's enlarged footprint (footprint_margin of R1 and R3, paper Sec. 3.2.1: "one
   /// typically uses an enlarged footprint" against positioning errors) for plans that are to be
   /// walked [m]: with the exact footprint the planner puts toes and heels within a cell of a riser,

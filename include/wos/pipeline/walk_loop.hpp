@@ -199,6 +199,15 @@ struct WalkLoopOptions {
     control::IkSettings s;
     s.contactGain = 10.0;
     s.comHeightWeight = 0.1;
+    // A swing sole held flat in level 1 drove Ditch seed 3's swing ankle pitch into its limit
+    // on a high step up close behind the support leg (traced); the IK then moved the waist and
+    // arms at speed (a shoulder pitch at 1.03 x its speed limit), and the support foot took
+    // 1.81 x the weight and slid 9 mm. In level 2 the sole tilts there instead (0.52 rad in
+    // WholeBodyIk's test) and is held flat wherever it can be. Its weight is below the CoM
+    // height's (0.1), so that the sole tilts before the CoM is lifted: with 1.0, three fresh Ditch
+    // plans still had the CoM pushed up 5 cm under a 0.18 m swing apex (a shoulder pitch at
+    // 1.13 x its speed limit, 1.87 x the weight); with 0.01 the four of them are good walks.
+    s.swingTiltWeight = 0.01;
     // The IK's active-set changes (a joint locked by its limit damper or rate limit, the
     // solution scaled) stepped the servos' velocity feed-forward: 0.9 rad/s in 2 ms on a stance
     // knee, a 2.1 x weight spike on its foot (Ditch 4); 100 rad/s^2 bounds such steps to 0.2 rad/s.

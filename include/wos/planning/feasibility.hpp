@@ -87,7 +87,8 @@ class FeasibilityChecker {
   /// [m]; nullopt if none.
   std::optional<double> swingApex(const Footstep& from, const Footstep& to) const;
   /// R3 (ii): the body cylinder B of the stance (a, b) is collision-free: every cell overlapping
-  /// the disc of radius r_b about the midpoint is lower than z_m + z_b.
+  /// the disc of radius r_b about the midpoint is lower than z_m + z_b; with r_s > 0, also every
+  /// cell within r_s of the landing b's centre is lower than b's height + z_s.
   bool bodyCollisionFree(const Footstep& a, const Footstep& b) const;
   /// The swing trajectory phi from `from` to `to` with apex `h` and the parameters' timing.
   SwingTrajectory trajectory(const Footstep& from, const Footstep& to, double h) const;

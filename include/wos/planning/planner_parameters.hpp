@@ -91,6 +91,14 @@ struct PlannerParameters {
   double zB = 0.3;  ///< z_b: height of B's base above the stance midpoint [m]
   double hB = 1.2;  ///< h_b: height of B (irrelevant in a world of stairs, kept for the record) [m]
   double rB = 0.25;  ///< r_b: radius of B [m]
+  /// r_s: radius of the support body disc [m], an extension of R3 (ii) (0: off, the paper's):
+  /// every landing footstep also needs every cell within r_s of its centre lower than its own
+  /// height + z_s, since in single support the torso stands over the support foot, not over the
+  /// stance's midpoint (docs/planner.md, "The support body disc").
+  double rS = 0.0;
+  /// z_s: height of the support body disc's base above the landing [m]: the lowest point of the
+  /// shoulders and arms (the HRP-4-like robot's hands hang 0.6 m above its soles when walking).
+  double zS = 0.55;
 
   // R1.
   double footprintMargin = 0.0;   ///< enlargement of the sole on every side for R1 and R3 [m]
