@@ -86,7 +86,7 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
   std::vector<pipeline::WalkLogRow> log;
   const pipeline::WalkSummary s = pipeline::walkPlan(p.world, robotXml, p.plan, loop, &log);
   if (summary != nullptr) *summary = s;
-  return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log);
+  return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log, loop);
 }
 
 JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option) : out_(path) {
@@ -127,8 +127,10 @@ double frictionQuantile(const std::vector<pipeline::WalkLogRow>& log, double q) 
 
 nlohmann::json walkRecord(const std::string& scenario, const std::string& scenarioFile, int seed,
                           const std::string& planPath, const pipeline::WalkSummary& s,
-                          const std::vector<pipeline::WalkLogRow>& log) {
+                          const std::vector<pipeline::WalkLogRow>& log,
+                          const pipeline::WalkLoopOptions& loop) {
   pipeline::WalkRequest request;
+  request.loop = loop;
   request.scenarioPath = scenarioFile;
   request.planPath = planPath;
   request.seed = static_cast<std::uint64_t>(seed);

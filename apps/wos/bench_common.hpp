@@ -88,10 +88,12 @@ double frictionQuantile(const std::vector<pipeline::WalkLogRow>& log, double q);
 
 /// One walk's record: summary.json's fields (pipeline::summaryJson) without the planner fields of
 /// a request, the scenario's name in "scenario" (its file in "scenario_file"), the plan's seed and
-/// path, and the friction percentiles of the log.
+/// path, and the friction percentiles of the log; the loop's fields ("state", "stabilizer",
+/// "sensor_seed", ...) are those of `loop`, the options the walk ran with.
 nlohmann::json walkRecord(const std::string& scenario, const std::string& scenarioFile, int seed,
                           const std::string& planPath, const pipeline::WalkSummary& s,
-                          const std::vector<pipeline::WalkLogRow>& log);
+                          const std::vector<pipeline::WalkLogRow>& log,
+                          const pipeline::WalkLoopOptions& loop);
 
 /// Reads JSON-lines files (empty lines skipped) and calls `each` on every line's value; throws
 /// InputError naming the file and `option` if one cannot be read, or the file and the line if a

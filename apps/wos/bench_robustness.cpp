@@ -39,6 +39,7 @@ struct Options {
   std::size_t limit = 0, fresh = 0, pushNth = 4;
   std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
+  bool stabilizer = false;  // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
 };
 
 // A plan of a sweep's list: a walkable plan, or a fresh one the planner did not find.
@@ -101,18 +102,21 @@ PushTiming pushTiming(const WalkablePlan& p, const std::string& robotXml, std::s
 struct PushedWalk {
   pipeline::WalkSummary summary;
   std::vector<pipeline::WalkLogRow> log;
+  pipeline::WalkLoopOptions options;  // the options it ran with
 };
 
 PushedWalk pushedWalk(const WalkablePlan& p, const std::string& robotXml,
-                      const pipeline::Push& push, double after) {
+                      const pipeline::Push& push, double after, bool stabilizer) {
   pipeline::WalkLoopOptions o;
   o.pushes = {push};
+  o.stabilizer = stabilizer;
+  PushedWalk w;
+  w.options = o;
   pipeline::WalkLoop loop(p.world, robotXml, p.plan, o);
   const double stop = push.start + push.duration + after;
   const auto t0 = std::chrono::steady_clock::now();
   while (loop.time() < stop - 1e-9 && loop.stepMpc()) {
   }
-  PushedWalk w;
   w.summary.planned = true;
   w.summary.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   pipeline::fillSummary(loop, p.plan, p.world.goal, w.summary);
@@ -138,13 +142,14 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   const ImpulseBisection b = bisectImpulse(o.maxImpulse, o.resolution, [&](double impulse) {
     const Vec2 f = world * impulse / o.pushDuration;
     push.force = Vec3(f.x(), f.y(), 0.0);
-    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush);
+    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.stabilizer);
     const bool survived = !w.summary.fell;
     walks[impulse] = std::move(w);
     return survived;
   });
   const PushedWalk& best = walks.at(b.survived);
-  nlohmann::json j = walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, best.summary, best.log);
+  nlohmann::json j =
+      walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, best.summary, best.log, best.options);
   j["parameters"] = {
       {"direction", c.direction},
       {"frame", "support sole"},
@@ -281,6 +286,7 @@ int runRobustness(const Options& o) {
               r.plan < limited.size() ? storedSlots[r.plan] : freshSlots[r.plan - limited.size()];
           if (slot.planned) {
             pipeline::WalkLoopOptions loop;
+            loop.stabilizer = o.stabilizer;
             point.apply(loop);
             j = walkAndRecord(slot.walk, robotXml, loop);
           } else {
@@ -368,6 +374,9 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
   app->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  app->add_flag("--stabilizer", o->stabilizer,
+                "Every walk with the stabiliser on (docs/simulation.md, \"Stabiliser\"; off by "
+                "default)");
   app->add_option("--tables", o->tables,
                   "Only rebuild robustness.md and impulse.png in --out from these JSON-lines files")
       ->check(CLI::ExistingFile);

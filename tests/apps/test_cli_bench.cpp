@@ -183,18 +183,31 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
                          "' --out '" + rebuilt.string() + "'"),
             0);
   EXPECT_EQ(readText(rebuilt / "robustness.md"), md);
+  // A record names the options its walk ran with, not the defaults' (the sensing sweep's first
+  // point is the ground truth; the default state is the estimated one).
+  const fs::path sensingOut = dir / "sensing";
+  fs::remove_all(sensingOut);
+  ASSERT_EQ(test::runWos(base + " --sweep sensing --shard 0/2 --out '" + sensingOut.string() + "'"),
+            0);
+  const auto sensing = readLines(sensingOut / "robustness.jsonl");
+  ASSERT_EQ(sensing.size(), 1u);
+  EXPECT_EQ(sensing[0]["point"], "ground truth");
+  EXPECT_EQ(sensing[0]["state"], "ground truth");
+  EXPECT_FALSE(sensing[0]["stabilizer"].get<bool>());
   // One bisection of the push sweep on a range of one grid step: 1 N s survived, censored.
   const fs::path pushOut = dir / "push";
   fs::remove_all(pushOut);
   ASSERT_EQ(test::runWos(base +
                          " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
-                         "--shard 0/12 --out '" +
+                         "--stabilizer --shard 0/12 --out '" +
                          pushOut.string() + "'"),
             0);
   const auto pushes = readLines(pushOut / "robustness.jsonl");
   ASSERT_EQ(pushes.size(), 1u);
   const nlohmann::json& p = pushes[0];
   EXPECT_EQ(p["sweep"], "push");
+  EXPECT_TRUE(p["stabilizer"].get<bool>());  // --stabilizer
+  EXPECT_EQ(p["state"], "estimated");
   EXPECT_EQ(p["parameters"]["direction"], "+x");
   EXPECT_DOUBLE_EQ(p["parameters"]["phase"].get<double>(), 0.25);
   EXPECT_EQ(p["parameters"]["terrain"], "flat");
