@@ -208,6 +208,7 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--swing-tilt-weight", req->loop.ik.swingTiltWeight,
                  "Level-2 weight of the swing sole's roll and pitch in the whole-body IK (0: "
                  "level 1, the sole held flat whatever the ankle's range)")
+      ->check(finite())
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--swing-feedback", req->loop.swingFeedbackGain,
