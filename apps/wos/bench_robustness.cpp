@@ -64,8 +64,7 @@ PlanSlot planFresh(const std::string& scenario, int seed, std::uint64_t iteratio
   planning::PlannerParameters params =
       planning::makeParameters(planning::Criterion::Steps, "recommended", {});
   const pipeline::WalkRequest defaults;
-  params.rB = defaults.bodyRadius;
-  params.rS = defaults.supportBodyRadius;
+  pipeline::applyBodyModel(defaults, params);
   params.footprintMargin = defaults.footprintMargin;
   planning::FootstepPlanner planner(params, static_cast<std::uint64_t>(seed));
   const planning::PlanningProblem problem =

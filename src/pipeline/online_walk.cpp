@@ -502,8 +502,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   options.loop = wr.loop;
   options.seed = wr.seed;
   options.planner.setCriterion(planning::parseCriterion(wr.criterion));
-  if (wr.bodyRadius > 0.0) options.planner.rB = wr.bodyRadius;
-  options.planner.rS = std::max(0.0, wr.supportBodyRadius);
+  applyBodyModel(wr, options.planner);
 
   std::unique_ptr<OnlineWalk> walk;
   try {

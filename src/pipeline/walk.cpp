@@ -176,6 +176,11 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   return j.dump(2) + "\n";
 }
 
+void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params) {
+  if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
+  params.rS = std::max(0.0, request.supportBodyRadius);
+}
+
 WalkSummary runWalk(const WalkRequest& request) {
   const Scenario scenario = loadScenario(request.scenarioPath);
   const std::string robotXml =
@@ -199,8 +204,7 @@ WalkSummary runWalk(const WalkRequest& request) {
   } else {
     planning::PlannerParameters params = planning::makeParameters(
         planning::parseCriterion(request.criterion), request.plannerParams, {});
-    if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
-    params.rS = std::max(0.0, request.supportBodyRadius);
+    applyBodyModel(request, params);
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
     params.validate("--body-radius/--support-body-radius/--footprint-margin");
     planning::FootstepPlanner planner(params, request.seed);

@@ -28,6 +28,18 @@ class WholeBodyIkTest : public ::testing::Test {
     ref_.left.position = Vec3(0, 0.1, 0);
     ref_.right.position = Vec3(0, -0.1, 0);
   }
+  // Runs `ik` closed-loop on `ref` from q0_ for `steps` control steps of 2 ms; returns the
+  // configuration reached, also set on kin_.
+  Eigen::VectorXd settle(WholeBodyIk& ik, const IkReference& ref, int steps) {
+    Eigen::VectorXd q = q0_, next(q.size());
+    for (int k = 0; k < steps; ++k) {
+      const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
+      kin_.integrate(q, v, 0.002, next);
+      q = next;
+    }
+    kin_.setConfiguration(q);
+    return q;
+  }
   sim::ModelPtr model_;
   sim::RobotLayout layout_;
   sim::MujocoKinematicModel kin_;
@@ -71,13 +83,7 @@ TEST_F(WholeBodyIkTest, ClosedLoopConvergesToTheReference) {
   ref.right.position = Vec3(0.1, -0.1, 0.08);
   ref.right.yaw = 0.2;
   ref.comPosition = Vec3(0.01, 0.07, 0.74);
-  Eigen::VectorXd q = q0_, next(q.size());
-  for (int k = 0; k < 1000; ++k) {  // 2 s at 2 ms
-    const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
-    kin_.integrate(q, v, 0.002, next);
-    q = next;
-  }
-  kin_.setConfiguration(q);
+  settle(ik, ref, 1000);  // 2 s
   EXPECT_LT((kin_.com() - ref.comPosition).norm(), 1e-4);
   const Pose foot = kin_.framePose(Frame::RightSole);
   EXPECT_LT((foot.position - ref.right.position).norm(), 1e-4);
@@ -102,13 +108,7 @@ TEST_F(WholeBodyIkTest, SwingTiltInLevelTwoYieldsOnlyWhereTheSoleCannotBeFlat) {
     IkReference ref = ref_;
     ref.right.inContact = false;
     ref.right.position = target;
-    Eigen::VectorXd q = q0_, next(q.size());
-    for (int k = 0; k < 1500; ++k) {  // 3 s at 2 ms
-      const Eigen::VectorXd& v = ik.solve(kin_, q, q.tail(kin_.jointCount()), ref, 0.002);
-      kin_.integrate(q, v, 0.002, next);
-      q = next;
-    }
-    kin_.setConfiguration(q);
+    settle(ik, ref, 1500);  // 3 s
     *foot = kin_.framePose(Frame::RightSole);
     return (kin_.com() - ref.comPosition).norm();
   };

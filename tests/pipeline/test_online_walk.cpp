@@ -232,8 +232,7 @@ ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
   OnlineOptions o;
   o.depthNoise = depthNoise;
   o.iterationsPerStep = 6000;
-  o.planner.rB = WalkRequest{}.bodyRadius;  // what wos walk --online plans with
-  o.planner.rS = WalkRequest{}.supportBodyRadius;
+  applyBodyModel(WalkRequest{}, o.planner);  // what wos walk --online plans with
   o.maxSimTime = 300.0;
   // The wall-time cap of a Fig. 17 stop's unlimited planning: generous, since CI runs two slow
   // tests at a time (with 30 s the on-line Corridor's one stop found no plan under that load).

@@ -30,6 +30,15 @@ FootstepPlan loadPlan(const std::string& name) {
   return planning::planFromJson(nlohmann::json::parse(sim::readTextFile(path)), path);
 }
 
+// The planner parameters `wos walk` plans with: its body model (r_b, r_s) and its enlarged
+// footprint (the stored plans' too).
+planning::PlannerParameters walkPlannerParameters() {
+  planning::PlannerParameters p;
+  applyBodyModel(WalkRequest{}, p);
+  p.footprintMargin = WalkRequest{}.footprintMargin;
+  return p;
+}
+
 // A primitive of the paper's catalogue relative to the support foot: forward dx, lateral dy
 // (towards the swing side) [m], yaw dtheta (towards the swing side) [rad].
 struct Primitive {
@@ -129,10 +138,7 @@ TEST(WalkLoopSlow, ClimbsAStep) {
 // midpoint cylinder r_b and the support body disc r_s about each landing, so that no stored walk
 // depends on the torso missing a wall the planner did not see.
 TEST(StoredWalkPlans, HoldTheBodyTheWalksPlanWith) {
-  planning::PlannerParameters params;
-  params.rB = WalkRequest{}.bodyRadius;
-  params.rS = WalkRequest{}.supportBodyRadius;
-  params.footprintMargin = WalkRequest{}.footprintMargin;
+  const planning::PlannerParameters params = walkPlannerParameters();
   ASSERT_GT(params.rS, 0.0);
   int plans = 0;
   for (const char* scenario : {"rod", "ditch", "corridor", "maze", "spacious"})
@@ -159,12 +165,8 @@ void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string
   const Scenario s =
       loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/" + scenarioName + ".yaml");
   const FootstepPlan plan = loadPlan("walks/" + planName);
-  planning::PlannerParameters params;
-  params.rB = WalkRequest{}.bodyRadius;
-  params.rS = WalkRequest{}.supportBodyRadius;
-  params.footprintMargin = WalkRequest{}.footprintMargin;  // the stored plans' enlarged footprint
   const std::vector<std::string> violations =
-      planning::ptest::checkPlan(buildElevationMap(s), params, s.foot, plan);
+      planning::ptest::checkPlan(buildElevationMap(s), walkPlannerParameters(), s.foot, plan);
   ASSERT_TRUE(violations.empty()) << violations.front();
   ASSERT_TRUE(touchdownInGoal({plan.footsteps.back()}, s.goal));
   const WalkSummary w = walkPlan(s, robot(), plan, WalkLoopOptions{});

@@ -14,6 +14,7 @@
 #include "wos/core/footstep_plan.hpp"
 #include "wos/pipeline/run_outputs.hpp"
 #include "wos/pipeline/walk_loop.hpp"
+#include "wos/planning/planner_parameters.hpp"
 
 namespace wos::pipeline {
 
@@ -111,6 +112,11 @@ WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
                      std::vector<WalkLogRow>* log = nullptr);
 
 /// The whole pipeline: plan, walk, write RUN_DIR. Throws wos::InputError on bad input.
+/// Sets the planner's body model for the walking robot from `request` (docs/planner.md,
+/// "Feasibility"): r_b = bodyRadius if > 0 (else `params`' own), r_s = supportBodyRadius (<= 0:
+/// off). The off-line and on-line walks, and the campaigns that plan as they do, all use it.
+void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params);
+
 WalkSummary runWalk(const WalkRequest& request);
 
 /// summary.json's text.
