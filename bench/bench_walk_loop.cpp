@@ -30,8 +30,8 @@ FootstepPlan storedPlan() {
   return planning::planFromJson(j, path);
 }
 
-// 0: ground truth (the default); 1: estimated state (sensors, contact detector, floating-base
-// estimator); 2: 1 + the stabiliser; 3: 2 + step adjustment.
+// 0: ground truth; 1: estimated state (sensors, contact detector, floating-base estimator; the
+// default); 2: 1 + the stabiliser; 3: 2 + step adjustment.
 pipeline::WalkLoopOptions options(int configuration) {
   pipeline::WalkLoopOptions o;
   o.groundTruthState = configuration == 0;

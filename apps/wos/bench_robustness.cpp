@@ -39,7 +39,16 @@ struct Options {
   std::size_t limit = 0, fresh = 0, pushNth = 4;
   std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
-  bool stabilizer = false;  // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
+  bool stabilizer = false;      // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
+  bool stepAdjustment = false;  // every walk with step adjustment (WalkLoopOptions::stepAdjustment)
+
+  // The loop options every walk of the campaign starts from.
+  pipeline::WalkLoopOptions loop() const {
+    pipeline::WalkLoopOptions l;
+    l.stabilizer = stabilizer;
+    l.stepAdjustment = stepAdjustment;
+    return l;
+  }
 };
 
 // A plan of a sweep's list: a walkable plan, or a fresh one the planner did not find.
@@ -105,10 +114,10 @@ struct PushedWalk {
 };
 
 PushedWalk pushedWalk(const WalkablePlan& p, const std::string& robotXml,
-                      const pipeline::Push& push, double after, bool stabilizer) {
-  pipeline::WalkLoopOptions o;
+                      const pipeline::Push& push, double after,
+                      const pipeline::WalkLoopOptions& base) {
+  pipeline::WalkLoopOptions o = base;
   o.pushes = {push};
-  o.stabilizer = stabilizer;
   PushedWalk w;
   w.options = o;
   pipeline::WalkLoop loop(p.world, robotXml, p.plan, o);
@@ -141,7 +150,7 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   const ImpulseBisection b = bisectImpulse(o.maxImpulse, o.resolution, [&](double impulse) {
     const Vec2 f = world * impulse / o.pushDuration;
     push.force = Vec3(f.x(), f.y(), 0.0);
-    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.stabilizer);
+    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.loop());
     const bool survived = !w.summary.fell;
     walks[impulse] = std::move(w);
     return survived;
@@ -284,8 +293,7 @@ int runRobustness(const Options& o) {
           const PlanSlot& slot =
               r.plan < limited.size() ? storedSlots[r.plan] : freshSlots[r.plan - limited.size()];
           if (slot.planned) {
-            pipeline::WalkLoopOptions loop;
-            loop.stabilizer = o.stabilizer;
+            pipeline::WalkLoopOptions loop = o.loop();
             point.apply(loop);
             j = walkAndRecord(slot.walk, robotXml, loop);
           } else {
@@ -376,6 +384,9 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
   app->add_flag("--stabilizer", o->stabilizer,
                 "Every walk with the stabiliser on (docs/simulation.md, \"Stabiliser\"; off by "
                 "default)");
+  app->add_flag("--step-adjustment", o->stepAdjustment,
+                "Every walk with step adjustment on (docs/simulation.md, \"Step adjustment\"; off "
+                "by default)");
   app->add_option("--tables", o->tables,
                   "Only rebuild robustness.md and impulse.png in --out from these JSON-lines files")
       ->check(CLI::ExistingFile);

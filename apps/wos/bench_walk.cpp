@@ -95,6 +95,13 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       ->capture_default_str();
   walk->add_flag("--stabilizer", o->loop.stabilizer,
                  "The stabiliser on measured forces (as wos walk's --stabilizer)");
+  walk->add_option(
+          "--landing-lift-ramp", o->loop.swingLimits.landingLiftRamp,
+          "Smooth swing profiles: the minimum lift tapers to 0 over this much of the toe's "
+          "travel before the landing [m] (as wos walk's)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   walk->add_option("--jobs", o->jobs, "Parallel walks")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();

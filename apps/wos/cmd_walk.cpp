@@ -185,6 +185,13 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  app.add_option("--landing-lift-ramp", req->loop.swingLimits.landingLiftRamp,
+                 "Smooth swing profiles: the minimum lift h_min tapers to 0 over this much of the "
+                 "toe's travel before the landing [m] (0: held until the final descent; shorter "
+                 "single supports, measured to slip more: docs/simulation.md)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   app.add_option("--max-single-support", req->loop.maxSingleSupport,
                  "Longest single support the swing retiming may give a step [s]")
       ->check(finite())

@@ -173,14 +173,23 @@ SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const Ele
   // (first half) or reached (second half) while the foot moves horizontally, up to the
   // touch-down phase before the final vertical descent (the vertical phases only keep the sole
   // above its footstep).
+  // Towards the landing the lift tapers to 0 over the last lim.landingLiftRamp of the toe's
+  // travel (the sole still clears the map by `need`, and it stays above the landing's height).
   const double tv = SwingTrajectory::kVerticalPhase;
+  const double travel = (step.to.xy() - step.from.xy()).norm() +
+                        0.5 * foot.length * std::abs(angleDiff(step.to.theta, step.from.theta));
   std::vector<double> lower(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const double tau = static_cast<double>(k) / n;
     const double nk = need[static_cast<std::size_t>(k)];
     if (std::isinf(nk) && nk > 0) return out;  // unknown cells under the sweep
     const bool moving = tau >= tv - 1e-9 && tau <= 1.0 - tv + 1e-9;
-    const double lift = (tau <= 0.5 ? za : zb) + (moving ? o.hMin : 0.0);
+    double minLift = moving ? o.hMin : 0.0;
+    if (moving && tau > 0.5 && lim.landingLiftRamp > 0.0) {
+      const double left = (1.0 - SwingTrajectory::horizontalProgress(tau)) * travel;
+      minLift *= std::min(1.0, left / lim.landingLiftRamp);
+    }
+    const double lift = (tau <= 0.5 ? za : zb) + minLift;
     lower[static_cast<std::size_t>(k)] = std::max(lift, nk);
   }
   // Variables z_0..z_n; equalities: rest at lift-off (z_0 = z_1 = z_2 = z_a), touch-down at the

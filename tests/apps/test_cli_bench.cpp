@@ -199,14 +199,16 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   fs::remove_all(pushOut);
   ASSERT_EQ(test::runWos(base +
                          " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
-                         "--stabilizer --shard 0/12 --out '" +
+                         "--stabilizer --step-adjustment --shard 0/12 --out '" +
                          pushOut.string() + "'"),
             0);
   const auto pushes = readLines(pushOut / "robustness.jsonl");
   ASSERT_EQ(pushes.size(), 1u);
   const nlohmann::json& p = pushes[0];
   EXPECT_EQ(p["sweep"], "push");
-  EXPECT_TRUE(p["stabilizer"].get<bool>());  // --stabilizer
+  EXPECT_TRUE(p["stabilizer"].get<bool>());                            // --stabilizer
+  EXPECT_TRUE(p["step_adjustment"]["enabled"].get<bool>());            // --step-adjustment
+  EXPECT_FALSE(sensing[0]["step_adjustment"]["enabled"].get<bool>());  // off by default
   EXPECT_EQ(p["state"], "estimated");
   EXPECT_EQ(p["parameters"]["direction"], "+x");
   EXPECT_DOUBLE_EQ(p["parameters"]["phase"].get<double>(), 0.25);

@@ -146,8 +146,6 @@ TEST(SwingMargin, SmoothProfileIsContinuousInVelocityAndAcceleration) {
   const ElevationMap map = buildElevationMap(s);
   SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.02);
   step.singleSupportDuration = 1.2;  // 0.6 s is too short for the touch-down phase's limits
-  EXPECT_TRUE(
-      smoothClearanceProfile(stepBetween(0.0, 0.0, 0.3, 0.0, 0.02), map, s.foot, {}, {}).z.empty());
   const SwingHeightProfile p = smoothClearanceProfile(step, map, s.foot, {}, {});
   ASSERT_FALSE(p.z.empty());
   // Across every knot the rate and the curvature agree from both sides.
@@ -161,6 +159,43 @@ TEST(SwingMargin, SmoothProfileIsContinuousInVelocityAndAcceleration) {
   const double end = 1.0 - SwingTrajectory::kVerticalPhase - SwingProfileLimits{}.touchdownPhase;
   for (double tau = 0.15; tau <= end; tau += 0.01) EXPECT_GE(p.height(tau), 0.02 - 1e-6);
   for (double tau = 0.0; tau <= 1.0; tau += 0.01) EXPECT_GE(p.height(tau), -1e-9);
+}
+
+TEST(SwingMargin, LiftTapersBeforeTheLandingSoAFlatStepKeepsItsSingleSupport) {
+  // A 0.3 m step on flat ground in the plan's 0.6 s: holding h_min (2 cm) until the final
+  // vertical descent, then descending no faster than 0.05 m/s over the last 10 %, does not fit
+  // (the retiming lengthens such steps to 0.96 s); with the lift tapering to 0 over the last
+  // 3 cm of the toe's travel (landingLiftRamp) it does, and the sole keeps that tapered lift.
+  const Scenario s = testing::floorScenario();
+  const ElevationMap map = buildElevationMap(s);
+  const SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.02);
+  const SwingProfileLimits held;  // the default: no taper
+  ASSERT_EQ(held.landingLiftRamp, 0.0);
+  EXPECT_TRUE(smoothClearanceProfile(step, map, s.foot, {}, held).z.empty());
+  SwingHeightProfile q;
+  EXPECT_GT(retimedClearanceProfile(step, map, s.foot, {}, held, 1.5, q), 0.9);
+  SwingProfileLimits lim;
+  lim.landingLiftRamp = 0.03;
+  const SwingHeightProfile p = smoothClearanceProfile(step, map, s.foot, {}, lim);
+  ASSERT_FALSE(p.z.empty());
+  const double tv = SwingTrajectory::kVerticalPhase;
+  int tapered = 0;
+  for (double tau = tv; tau <= 1.0 - tv; tau += 0.01) {
+    const double left = 0.3 * (1.0 - SwingTrajectory::horizontalProgress(tau));
+    const double lift = tau <= 0.5 ? 0.02 : 0.02 * std::min(1.0, left / lim.landingLiftRamp);
+    if (lift < 0.02 - 1e-9) ++tapered;
+    EXPECT_GE(p.height(tau), lift - 1e-6) << tau;
+  }
+  EXPECT_GT(tapered, 0);
+  // Still at rest at lift-off and at the touch-down speed at touch-down, within the limits.
+  const double T = step.singleSupportDuration;
+  EXPECT_NEAR(p.rate(0.0) / T, 0.0, 1e-9);
+  EXPECT_NEAR(p.rate(1.0) / T, -lim.touchdownSpeed, 1e-6);
+  const ProfileRates r = ratesOf(p, T);
+  EXPECT_LE(r.maxSpeed, 1.05 * lim.maxSpeed);
+  EXPECT_LE(r.maxAcceleration, 1.5 * lim.maxAcceleration);
+  for (double tau = 1.0 - lim.touchdownPhase + 0.01; tau <= 1.0; tau += 0.002)
+    EXPECT_GE(p.rate(tau) / T, -1.1 * lim.touchdownSpeed) << tau;
 }
 
 TEST(SwingMargin, RetimingLengthensASwingTheLimitsCannotFitInItsTime) {

@@ -63,7 +63,12 @@ struct SwingProfileLimits {
   double touchdownSpeed =
       0.05;                     ///< descent speed at touch-down and bound over the last phase [m/s]
   double touchdownPhase = 0.1;  ///< fraction of T_ss at the end with descent <= touchdownSpeed [-]
-  int samples = 100;            ///< intervals of the phase grid [-]
+  /// Before the touch-down the minimum lift h_min tapers linearly to 0 over this distance of the
+  /// toe's travel from the landing [m]; 0: h_min until the final vertical descent (which
+  /// lengthens a 0.6 s flat single support to 0.96 s). Off by default: measured with 0.03 m, the
+  /// shorter steps slipped more and struck risers (docs/simulation.md).
+  double landingLiftRamp = 0.0;
+  int samples = 100;  ///< intervals of the phase grid [-]
 };
 
 /// A clearance-hugging height profile for executing `step` (its horizontal motion unchanged), the
