@@ -25,6 +25,13 @@ int sampleCount(const SwingTrajectory& step, const FootGeometry& foot,
       8, static_cast<int>(std::ceil(SwingTrajectory::kMaxProgressRate * travel / o.sampleSpacing)));
 }
 
+// The travel of the toe from f^a to f^b: the centre's distance plus half the sole's length times
+// the turn [m].
+double toeTravel(const SwingTrajectory& step, const FootGeometry& foot) {
+  return (step.to.xy() - step.from.xy()).norm() +
+         0.5 * foot.length * std::abs(angleDiff(step.to.theta, step.from.theta));
+}
+
 }  // namespace
 
 std::vector<double> requiredSoleHeights(const SwingTrajectory& step, const ElevationMap& map,
@@ -32,7 +39,7 @@ std::vector<double> requiredSoleHeights(const SwingTrajectory& step, const Eleva
                                         int n) {
   const Vec2 a = step.from.xy(), dxy = step.to.xy() - a;
   const double dth = angleDiff(step.to.theta, step.from.theta);
-  const double span = dxy.norm() + 0.5 * foot.length * std::abs(dth);  // travel of the toe [m]
+  const double span = toeTravel(step, foot);
   // Each sample's rectangle is grown by half the spacing so that together they cover the sweep.
   const double grow = 0.5 * o.sampleSpacing;
   std::vector<double> need(static_cast<std::size_t>(n) + 1,
@@ -176,8 +183,7 @@ SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const Ele
   // Towards the landing the lift tapers to 0 over the last lim.landingLiftRamp of the toe's
   // travel (the sole still clears the map by `need`, and it stays above the landing's height).
   const double tv = SwingTrajectory::kVerticalPhase;
-  const double travel = (step.to.xy() - step.from.xy()).norm() +
-                        0.5 * foot.length * std::abs(angleDiff(step.to.theta, step.from.theta));
+  const double travel = toeTravel(step, foot);
   std::vector<double> lower(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const double tau = static_cast<double>(k) / n;
