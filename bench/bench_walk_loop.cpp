@@ -30,8 +30,9 @@ FootstepPlan storedPlan() {
   return planning::planFromJson(j, path);
 }
 
-// 0: ground truth; 1: estimated state (sensors, contact detector, floating-base estimator; the
-// default); 2: 1 + the stabiliser; 3: 2 + step adjustment.
+// 0: ground truth, no step adjustment; 1: estimated state (sensors, contact detector,
+// floating-base estimator), no step adjustment; 2: 1 + the stabiliser; 3: 2 + step adjustment
+// (with 1 + step adjustment the off-line default).
 pipeline::WalkLoopOptions options(int configuration) {
   pipeline::WalkLoopOptions o;
   o.groundTruthState = configuration == 0;

@@ -39,14 +39,16 @@ struct Options {
   std::size_t limit = 0, fresh = 0, pushNth = 4;
   std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
-  bool stabilizer = false;      // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
-  bool stepAdjustment = false;  // every walk with step adjustment (WalkLoopOptions::stepAdjustment)
+  bool stabilizer = false;     // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
+  bool stepAdjustment = true;  // every walk with step adjustment (WalkLoopOptions::stepAdjustment)
+  double supportTilt = 1.0;    // WalkLoopOptions::supportTiltCompensation of every walk
 
   // The loop options every walk of the campaign starts from.
   pipeline::WalkLoopOptions loop() const {
     pipeline::WalkLoopOptions l;
     l.stabilizer = stabilizer;
     l.stepAdjustment = stepAdjustment;
+    l.supportTiltCompensation = supportTilt;
     return l;
   }
 };
@@ -384,9 +386,15 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
   app->add_flag("--stabilizer", o->stabilizer,
                 "Every walk with the stabiliser on (docs/simulation.md, \"Stabiliser\"; off by "
                 "default)");
-  app->add_flag("--step-adjustment", o->stepAdjustment,
-                "Every walk with step adjustment on (docs/simulation.md, \"Step adjustment\"; off "
-                "by default)");
+  app->add_flag("--step-adjustment,!--no-step-adjustment", o->stepAdjustment,
+                "Step adjustment in every walk (docs/simulation.md, \"Step adjustment\"; on by "
+                "default)");
+  app->add_option("--support-tilt-compensation", o->supportTilt,
+                  "Every walk's swing target turned by the support sole's estimated tilt "
+                  "(wos walk --support-tilt-compensation; 0: off)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
   app->add_option("--tables", o->tables,
                   "Only rebuild robustness.md and impulse.png in --out from these JSON-lines files")
       ->check(CLI::ExistingFile);

@@ -151,16 +151,22 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "
                  "y, duration [s]); repeatable. Example: --push 5.2,0,60,0.1 (6 N s to the left)");
-  app.add_flag("--step-adjustment", req->loop.stepAdjustment,
-               "Experimental step adjustment: a DCM error beyond the ankle's reach in single "
-               "support moves the landing footstep (within reach, on its own patch) in the swing "
-               "and in IS-MPC; measured, it does not yet save a push (docs/simulation.md, \"Step "
-               "adjustment\")");
+  app.add_flag("--step-adjustment,!--no-step-adjustment", req->loop.stepAdjustment,
+               "Step adjustment (on by default off-line; off on-line): a DCM error beyond the "
+               "ankle's reach in single support moves the landing footstep (within reach, on its "
+               "own patch) and brings its touch-down forward, in the swing and in IS-MPC "
+               "(docs/simulation.md, \"Step adjustment\")");
   app.add_option("--step-adjustment-trigger", req->loop.stepAdjustmentSettings.trigger,
-                 "With --step-adjustment, the DCM error beyond the ankle's reach that moves a "
+                 "Step adjustment: the DCM error beyond the ankle's reach that moves a "
                  "landing [m]")
       ->check(finite())
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--step-adjustment-min-remaining", req->loop.stepAdjustmentSettings.minRemaining,
+                 "Step adjustment: no new landing move once the single support has less than "
+                 "this left [s]")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 5.0))
       ->capture_default_str();
   app.add_option("--step-adjustment-ankle-share", req->loop.stepAdjustmentSettings.ankleShare,
                  "Fraction of the CoP's reach in the sole left to the ankle before a landing moves")
@@ -230,6 +236,18 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--swing-feedback-limit", req->loop.swingFeedbackLimit,
                  "Bound on the swing-foot feedback's target shift [m]")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--support-tilt-compensation", req->loop.supportTiltCompensation,
+                 "Off-line: the swing target turns by the support sole's estimated tilt beyond "
+                 "--support-tilt-deadband, so that the swing foot reaches the ground (or a moved "
+                 "landing) while the support foot rolls on an edge (0: off; 1: all of it)")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  app.add_option("--support-tilt-deadband", req->loop.supportTiltDeadband,
+                 "Support sole tilt left uncompensated [rad]")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--joint-rate-fraction", req->loop.jointRateFraction,
                  "The kinematic controller holds every joint within this fraction of its speed "

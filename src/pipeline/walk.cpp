@@ -165,7 +165,8 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                           {"max_shift_m", s.maxLandingShift},
                           {"timing", r.loop.stepAdjustmentSettings.adaptTiming},
                           {"touchdowns_advanced", s.advancedTouchdowns},
-                          {"max_advance_s", s.maxTimingAdvance}};
+                          {"max_advance_s", s.maxTimingAdvance},
+                          {"support_tilt_compensation", r.loop.supportTiltCompensation}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;
   j["physics_step_s"] = r.loop.physicsStep;

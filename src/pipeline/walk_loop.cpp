@@ -113,6 +113,10 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
     throw std::invalid_argument("walk loop: control step x steps per MPC must equal delta");
   }
   if (plan.footsteps.size() < 2) throw std::invalid_argument("walk loop: plan has no stance");
+  if (!std::isfinite(options.supportTiltCompensation) || options.supportTiltCompensation < 0.0 ||
+      !std::isfinite(options.supportTiltDeadband) || options.supportTiltDeadband < 0.0)
+    throw std::invalid_argument(
+        "walk loop: supportTiltCompensation and supportTiltDeadband must be finite and >= 0");
   Stance stance{plan.footsteps[0], plan.footsteps[1]};
   const sim::StandingResult standing =
       sim::standingConfiguration(kinematics_, stance, gait_.state().com);
@@ -427,6 +431,8 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
       f.tilt = swingTiltFeedback(schedule_.swing.from.foot);
     }
   }
+  // The swing foot in the support sole's frame while that sole rolls on an edge.
+  if (options_.supportTiltCompensation > 0.0 && singleSupport) compensateSupportTilt(swingFoot);
   if (options_.stabilizer) {
     // The stabiliser's foot force difference control: the support soles' height offsets.
     const control::StabilizerOutput& so = stabilizer_.output();
@@ -495,6 +501,29 @@ Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
   const double norm = shift.norm();
   if (norm > options_.swingFeedbackLimit) shift *= options_.swingFeedbackLimit / norm;
   return shift;
+}
+
+void WalkLoop::compensateSupportTilt(Foot swingFoot) {
+  // The kinematic controller's model stands flat on its support sole (it integrates its own
+  // configuration); a real sole rolled on its edge turns the whole robot with it about that
+  // edge, and the swing foot misses the ground it aims at by the turn (5-8 cm after a sideways
+  // push). The turn: from the estimated support sole to the model's, roll and pitch only (the
+  // yaw is the odometry's).
+  const std::size_t support = 1 - StepSchedule::side(swingFoot);
+  kinematics_.setConfiguration(qModel_);
+  const Mat3 model = kinematics_.framePose(soleFrameOf(support)).rotation;
+  Vec3 e = control::rotationVector(model * soles_[support].rotation.transpose());
+  e.z() = 0.0;
+  const double tilt = e.norm();
+  if (tilt <= options_.supportTiltDeadband) return;
+  const double angle = options_.supportTiltCompensation * (tilt - options_.supportTiltDeadband);
+  const Mat3 turn = Eigen::AngleAxisd(angle, e / tilt).toRotationMatrix();
+  // The real robot is the model turned back by `turn` about the support sole: the world target,
+  // turned by it about the estimated support sole, is where the model's foot must go for the
+  // real one to reach the world target.
+  control::FootReference& f = swingFoot == Foot::Left ? ref_.left : ref_.right;
+  f.position += (turn - Mat3::Identity()) * (f.position - soles_[support].position);
+  f.velocity = turn * f.velocity;
 }
 
 Vec2 WalkLoop::swingTiltFeedback(Foot foot) {

@@ -199,16 +199,17 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   fs::remove_all(pushOut);
   ASSERT_EQ(test::runWos(base +
                          " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
-                         "--stabilizer --step-adjustment --shard 0/12 --out '" +
+                         "--stabilizer --no-step-adjustment --shard 0/12 --out '" +
                          pushOut.string() + "'"),
             0);
   const auto pushes = readLines(pushOut / "robustness.jsonl");
   ASSERT_EQ(pushes.size(), 1u);
   const nlohmann::json& p = pushes[0];
   EXPECT_EQ(p["sweep"], "push");
-  EXPECT_TRUE(p["stabilizer"].get<bool>());                            // --stabilizer
-  EXPECT_TRUE(p["step_adjustment"]["enabled"].get<bool>());            // --step-adjustment
-  EXPECT_FALSE(sensing[0]["step_adjustment"]["enabled"].get<bool>());  // off by default
+  EXPECT_TRUE(p["stabilizer"].get<bool>());                           // --stabilizer
+  EXPECT_FALSE(p["step_adjustment"]["enabled"].get<bool>());          // --no-step-adjustment
+  EXPECT_TRUE(sensing[0]["step_adjustment"]["enabled"].get<bool>());  // on by default
+  EXPECT_DOUBLE_EQ(sensing[0]["step_adjustment"]["support_tilt_compensation"].get<double>(), 1.0);
   EXPECT_EQ(p["state"], "estimated");
   EXPECT_EQ(p["parameters"]["direction"], "+x");
   EXPECT_DOUBLE_EQ(p["parameters"]["phase"].get<double>(), 0.25);

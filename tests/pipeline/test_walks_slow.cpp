@@ -210,6 +210,46 @@ TEST(WalkScenario, SpaciousFromAStoredPlanReachesTheGoal) {
   walksStoredPlanToTheGoal("spacious", "spacious_seed4.json");
 }
 
+TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
+  // Spacious 4, the single support of its 4th step (on the right foot), pushed for 0.1 s half-way
+  // through it towards the swing foot's side: 17 N s on the waist, the estimated state, friction
+  // 0.7. Step adjustment (on by default) moves the landing out and brings it forward, and the
+  // robot walks on to the goal; without it the robot falls (16, 17 and 18 N s measured alike:
+  // docs/benchmarks.md, 2026-12-22), and so it does with step adjustment but without the
+  // support-tilt compensation.
+  const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml");
+  const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
+  const std::size_t step = 3;  // the 4th step: f^4 -> f^6 over f^5
+  const WalkLoop probe(s, robot(), plan, WalkLoopOptions{});
+  const double start = probe.gaitGenerator().firstStepTime() + probe.plan().startTime(step + 1);
+  const double singleSupport = probe.plan().steps[step].singleSupportDuration;
+  const double heading = plan.footsteps[step + 1].theta;
+  ASSERT_EQ(plan.footsteps[step + 1].foot, Foot::Right);
+  // +y of the support sole's frame: towards the left, the swing foot's side.
+  const Vec2 towardSwing = Eigen::Rotation2Dd(heading) * Vec2(0.0, 1.0);
+  WalkLoopOptions with;
+  ASSERT_TRUE(with.stepAdjustment);  // the default
+  with.pushes.push_back({start + 0.5 * singleSupport,
+                         Vec3(170.0 * towardSwing.x(), 170.0 * towardSwing.y(), 0), 0.1});
+  WalkLoopOptions without = with;
+  without.stepAdjustment = false;
+  // Step adjustment without the swing's support-tilt compensation: the moved landing is missed.
+  WalkLoopOptions flat = with;
+  flat.supportTiltCompensation = 0.0;
+  const WalkSummary a = walkPlan(s, robot(), plan, with);
+  const WalkSummary b = walkPlan(s, robot(), plan, without);
+  const WalkSummary c = walkPlan(s, robot(), plan, flat);
+  EXPECT_FALSE(a.fell) << a.fallReason;
+  EXPECT_TRUE(a.reachedGoal);
+  EXPECT_GE(a.landingAdjustments, 1);
+  EXPECT_GT(a.maxLandingShift, 0.02);
+  EXPECT_GE(a.advancedTouchdowns, 1);
+  EXPECT_TRUE(b.fell) << "survived without step adjustment too";
+  EXPECT_EQ(b.landingAdjustments, 0);
+  EXPECT_TRUE(c.fell) << "survived without the support-tilt compensation too";
+  EXPECT_GE(c.landingAdjustments, 1);
+}
+
 TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {
   // Corridor: 39 steps along the walls and over its treads. (Seed 2 strikes a riser edge once.)
   walksStoredPlanToTheGoal("corridor", "corridor_seed4.json");

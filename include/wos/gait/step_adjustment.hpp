@@ -25,8 +25,9 @@ struct StepAdjustmentSettings {
   double trigger = 0.005;
   double ankleShare = 1.0;  ///< fraction of the CoP's reach left to the ankle [-]
   /// No new displacement once the single support has less than this left [s] (the swing foot
-  /// could not get there smoothly).
-  double minRemaining = 0.12;
+  /// could not get there smoothly; with 0.12 s, late moves turned pushes near the touch-down
+  /// that the early touch-down alone survives into falls: docs/benchmarks.md, 2026-12-22).
+  double minRemaining = 0.25;
   double maxShift = 0.25;  ///< bound on the landing's displacement from the plan's footstep [m]
   double minUpdate =
       0.005;  ///< a new displacement smaller than this from the current one is ignored [m]

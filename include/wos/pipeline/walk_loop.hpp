@@ -119,8 +119,9 @@ struct WalkLoopOptions {
   /// Step adjustment (gait/step_adjustment.hpp): in single support, a DCM error of the robot
   /// against IS-MPC's beyond stepAdjustmentSettings.trigger moves the landing footstep to cancel
   /// it, within the legs' reach and on the landing's own patch (R1 with landingMargin), and
-  /// closes IS-MPC's loop on the measured CoM (GaitGenerator::moveLanding, resetCom).
-  bool stepAdjustment = false;
+  /// closes IS-MPC's loop on the measured CoM (GaitGenerator::moveLanding, resetCom). On by
+  /// default off-line; the on-line walk has no map of footholds for it yet (OnlineWalk).
+  bool stepAdjustment = true;
   gait::StepAdjustmentSettings stepAdjustmentSettings;  ///< when and how far a landing moves
   double landingMargin = 0.02;  ///< a moved landing keeps its sole this far inside its patch [m]
   /// The swing foot reaches a moved landing this long before its touch-down [s].
@@ -140,6 +141,14 @@ struct WalkLoopOptions {
   /// own swing foot does not see) [-]; 0: feed-forward only.
   double swingFeedbackGain = 1.0;
   double swingFeedbackLimit = 0.05;  ///< bound on the norm of that target shift [m]
+  /// Support-tilt compensation of the swing foot (in single support): when the estimated
+  /// support sole is tilted against the controller model's (flat) one by more than
+  /// supportTiltDeadband, the swing target turns by that tilt (this fraction of what exceeds the
+  /// deadband) about the support sole, so that the real swing foot reaches the real ground, or
+  /// a moved landing, while the support foot rolls on an edge (0: off) [-]. It never acts in
+  /// the undisturbed stored walks (docs/simulation.md, "Step adjustment").
+  double supportTiltCompensation = 1.0;
+  double supportTiltDeadband = 0.01;  ///< support tilt left uncompensated [rad]
   /// Gain of the swing sole's tilt feedback: the measured roll and pitch of the swinging sole
   /// (the servos' tracking error, which the controller's model does not see) tilt the model's
   /// sole target the other way, so that the foot lands flat (0: off).
@@ -362,6 +371,8 @@ class WalkLoop {
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
   /// The swing sole's target tilt (FootReference::tilt) from its measured roll and pitch.
   Vec2 swingTiltFeedback(Foot foot);
+  /// Turns the swing target by the support sole's tilt (WalkLoopOptions::supportTiltCompensation).
+  void compensateSupportTilt(Foot swingFoot);
   // The landed foot's pose for its anchor; offSchedule: early or late (contactSwitch), at the
   // sole's measured height instead of the patch's.
   Footstep measuredLanding(const SwingTrajectory& step, bool offSchedule = false);
