@@ -506,9 +506,9 @@ Vec3 WalkLoop::swingFeedback(Foot foot, const Vec3& reference) const {
 void WalkLoop::compensateSupportTilt(Foot swingFoot) {
   // The kinematic controller's model stands flat on its support sole (it integrates its own
   // configuration); a real sole rolled on its edge turns the whole robot with it about that
-  // edge, and the swing foot misses the ground it aims at by the turn (5-8 cm after a sideways
-  // push). The turn: from the estimated support sole to the model's, roll and pitch only (the
-  // yaw is the odometry's).
+  // edge, and the swing foot misses the ground it aims at by the turn (6 cm at the planned
+  // touch-down after 11 N s sideways on Spacious 4). The turn: from the estimated support sole to
+  // the model's, roll and pitch only (the yaw is the odometry's).
   const std::size_t support = 1 - StepSchedule::side(swingFoot);
   kinematics_.setConfiguration(qModel_);
   const Mat3 model = kinematics_.framePose(soleFrameOf(support)).rotation;
