@@ -37,6 +37,17 @@ std::size_t knownCells(const ElevationMap& m) {
   return n;
 }
 
+// The loop options as the on-line walk runs them. Step adjustment checks a moved landing
+// against the scenario's map, which the on-line robot does not know (it plans on what its camera
+// has seen): off, and with it the swing's support-tilt compensation, which without a moved
+// landing to reach measured no better than letting the rolled robot's swing foot touch down
+// early (docs/simulation.md, "Step adjustment").
+WalkLoopOptions onlineLoopOptions(WalkLoopOptions o) {
+  o.stepAdjustment = false;
+  o.supportTiltCompensation = 0.0;
+  return o;
+}
+
 // A plan made only of the stance `s`: the gait comes to rest over it.
 FootstepPlan restingPlan(const Stance& s) {
   FootstepPlan p;
@@ -52,13 +63,7 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
       planner_(options_.planner, options_.sensor, options_.seed),
       noiseRng_(options_.noiseSeed) {
   if (!(options_.cameraRate > 0.0)) throw std::invalid_argument("online walk: camera rate <= 0");
-  // Step adjustment checks a moved landing against the scenario's map, which the on-line robot
-  // does not know (it plans on what its camera has seen): off here, and with it the swing's
-  // support-tilt compensation, which without a moved landing to reach measured no better than
-  // letting the rolled robot's swing foot touch down early (docs/simulation.md, "Step
-  // adjustment").
-  options_.loop.stepAdjustment = false;
-  options_.loop.supportTiltCompensation = 0.0;
+  options_.loop = onlineLoopOptions(options_.loop);
   // The initial stance is the "limited exogenous knowledge" of Sec. 4.1: its heights come from
   // the true map, which is used for nothing else.
   const ElevationMap truth = buildElevationMap(scenario_, 0.0);
@@ -446,9 +451,8 @@ void drawMapPicture(const OnlineWalk& w, const ElevationMap& m, const std::strin
 }
 
 std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, const OnlineWalk& w) {
-  WalkRequest walk = r.walk;  // the loop as OnlineWalk runs it (no step adjustment on-line)
-  walk.loop.stepAdjustment = false;
-  walk.loop.supportTiltCompensation = 0.0;
+  WalkRequest walk = r.walk;
+  walk.loop = onlineLoopOptions(walk.loop);  // the loop as OnlineWalk runs it
   nlohmann::json j = nlohmann::json::parse(summaryJson(s, walk));
   const OnlineOptions& o = r.online;
   const OnlineReport& rep = w.report();
