@@ -30,13 +30,13 @@ FootstepPlan storedPlan() {
   return planning::planFromJson(j, path);
 }
 
-// 0: ground truth, no step adjustment; 1: estimated state (sensors, contact detector,
-// floating-base estimator), no step adjustment; 2: 1 + the stabiliser; 3: 2 + step adjustment
-// (with 1 + step adjustment the off-line default).
+// 0: ground truth, no stabiliser, no step adjustment; 1: estimated state (sensors, contact
+// detector, floating-base estimator), no stabiliser, no step adjustment; 2: 1 + the stabiliser;
+// 3: 2 + step adjustment (the off-line default since 2026-12-22).
 pipeline::WalkLoopOptions options(int configuration) {
   pipeline::WalkLoopOptions o;
   o.groundTruthState = configuration == 0;
-  o.stabilizer = configuration >= 2;
+  o.stabilizer = configuration >= 2;  // explicit: on by default
   o.stepAdjustment = configuration >= 3;
   return o;
 }

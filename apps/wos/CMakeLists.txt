@@ -7,7 +7,7 @@ target_include_directories(wos_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wos_bench_support PUBLIC wos::pipeline wos::planning wos::viz
                                                nlohmann_json::nlohmann_json fmt::fmt
                                         PRIVATE wos_warnings)
-add_executable(wos main.cpp bench_walk.cpp bench_robustness.cpp ${WOS_CMD_SOURCES})
+add_executable(wos main.cpp bench_walk.cpp bench_robustness.cpp loop_options.cpp ${WOS_CMD_SOURCES})
 target_include_directories(wos PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wos PRIVATE wos_bench_support wos_warnings CLI11::CLI11 spdlog::spdlog
                                   fmt::fmt)

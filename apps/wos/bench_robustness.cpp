@@ -19,6 +19,7 @@
 
 #include "bench_common.hpp"
 #include "command.hpp"
+#include "loop_options.hpp"
 #include "parallel_runs.hpp"
 #include "robustness.hpp"
 #include "wos/core/error.hpp"
@@ -39,14 +40,18 @@ struct Options {
   std::size_t limit = 0, fresh = 0, pushNth = 4;
   std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
-  bool stabilizer = false;     // every walk with the stabiliser on (WalkLoopOptions::stabilizer)
+  pipeline::WalkLoopOptions base;  // the stabiliser's and swing feedback's options of every walk
   bool stepAdjustment = true;  // every walk with step adjustment (WalkLoopOptions::stepAdjustment)
   double supportTilt = 1.0;    // WalkLoopOptions::supportTiltCompensation of every walk
 
   // The loop options every walk of the campaign starts from.
   pipeline::WalkLoopOptions loop() const {
     pipeline::WalkLoopOptions l;
-    l.stabilizer = stabilizer;
+    l.stabilizer = base.stabilizer;
+    l.stabilizerSettings = base.stabilizerSettings;
+    l.swingFeedbackGain = base.swingFeedbackGain;
+    l.swingTiltFeedbackGain = base.swingTiltFeedbackGain;
+    l.swingFeedbackLimit = base.swingFeedbackLimit;
     l.stepAdjustment = stepAdjustment;
     l.supportTiltCompensation = supportTilt;
     return l;
@@ -96,6 +101,7 @@ struct PushTiming {
   double start = 0.0;        // [s]
   double singleSupport = 0;  // [s]
   double heading = 0.0;      // yaw of the step's support sole, as planned [rad]
+  double mass = 0.0;         // the robot's mass [kg]
 };
 
 PushTiming pushTiming(const WalkablePlan& p, const std::string& robotXml, std::size_t nth) {
@@ -105,6 +111,7 @@ PushTiming pushTiming(const WalkablePlan& p, const std::string& robotXml, std::s
   t.start = loop.gaitGenerator().firstStepTime() + loop.plan().startTime(t.step + 1);
   t.singleSupport = loop.plan().steps[t.step].singleSupportDuration;
   t.heading = p.plan.footsteps[t.step + 1].theta;  // step k: f^k -> f^(k+2) over f^(k+1)
+  t.mass = loop.robotMass();
   return t;
 }
 
@@ -134,6 +141,35 @@ PushedWalk pushedWalk(const WalkablePlan& p, const std::string& robotXml,
       w.summary.wallTime > 0.0 ? w.summary.simTime / w.summary.wallTime : 0.0;
   w.log = loop.log();
   return w;
+}
+
+// The unpushed walk's state when a push begins, and the LIPM bound on the push it can take
+// without a step (lipmPushBound): its DCM from the last log row at or before `start` (the true
+// CoM and a backward difference of it), the support sole as measured, omega from the CoM's height
+// above that sole.
+nlohmann::json pushBoundRecord(const std::vector<pipeline::WalkLogRow>& log, double start,
+                               const WalkablePlan& p, const PushTiming& timing, const Vec2& world,
+                               double duration) {
+  std::size_t k = 0;
+  while (k + 1 < log.size() && log[k + 1].t <= start + 1e-9) ++k;
+  if (k == 0 || log[k].t > start + 1e-9) return nullptr;
+  const pipeline::WalkLogRow& r = log[k];
+  const double dt = r.t - log[k - 1].t;
+  if (!(dt > 0.0)) return nullptr;
+  const Foot support = p.plan.footsteps[timing.step + 1].foot;
+  const Vec3& sole = support == Foot::Left ? r.leftFoot : r.rightFoot;
+  const double height = r.comTrue.z() - sole.z();
+  if (!(height > 0.0)) return nullptr;
+  const double omega = std::sqrt(kGravity / height);
+  const Vec3 velocity = (r.comTrue - log[k - 1].comTrue) / dt;
+  const Vec2 dcm = r.comTrue.head<2>() + velocity.head<2>() / omega;
+  const double margin = supportMargin(dcm, sole.head<2>(), timing.heading,
+                                      0.5 * p.world.foot.length, 0.5 * p.world.foot.width, world);
+  return {{"dcm_margin_m", margin},
+          {"omega_per_s", omega},
+          {"mass_kg", timing.mass},
+          {"state_time_s", r.t},
+          {"impulse_ns", lipmPushBound(margin, timing.mass, omega, duration)}};
 }
 
 bool flatPlan(const FootstepPlan& plan) {
@@ -177,6 +213,9 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
       {"resolution_ns", o.resolution},
       {"stop_after_push_s", o.afterPush}};
   j["point"] = fmt::format("{} {:.0f} %", c.direction, 100.0 * c.phase);
+  // Every trial walks the same until the push begins.
+  j["lipm_bound"] =
+      pushBoundRecord(walks.begin()->second.log, push.start, p, timing, world, o.pushDuration);
   j["survived_impulse_ns"] = b.survived;
   j["first_fall_impulse_ns"] = b.firstFall;
   j["first_fall_reason"] =
@@ -383,9 +422,8 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
   app->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
-  app->add_flag("--stabilizer", o->stabilizer,
-                "Every walk with the stabiliser on (docs/simulation.md, \"Stabiliser\"; off by "
-                "default)");
+  addStabilizerOptions(*app, o->base);
+  addSwingFeedbackOptions(*app, o->base);
   app->add_flag("--step-adjustment,!--no-step-adjustment", o->stepAdjustment,
                 "Step adjustment in every walk (docs/simulation.md, \"Step adjustment\"; on by "
                 "default)");

@@ -4,6 +4,7 @@
 
 #include "bench_common.hpp"
 #include "command.hpp"
+#include "loop_options.hpp"
 #include "parallel_runs.hpp"
 
 #include <fmt/format.h>
@@ -93,8 +94,8 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
                    "Seed of the simulated sensors' noise and biases")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  walk->add_flag("--stabilizer", o->loop.stabilizer,
-                 "The stabiliser on measured forces (as wos walk's --stabilizer)");
+  addStabilizerOptions(*walk, o->loop);
+  addSwingFeedbackOptions(*walk, o->loop);
   walk->add_option(
           "--landing-lift-ramp", o->loop.swingLimits.landingLiftRamp,
           "Smooth swing profiles: the minimum lift tapers to 0 over this much of the toe's "

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "loop_options.hpp"
 #include "wos/core/error.hpp"
 #include "wos/pipeline/online_walk.hpp"
 #include "wos/pipeline/walk.hpp"
@@ -225,19 +226,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--swing-feedback", req->loop.swingFeedbackGain,
-                 "Gain of the swing-foot feedback (measured sole against its reference; 0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--swing-tilt-feedback", req->loop.swingTiltFeedbackGain,
-                 "Gain of the swing sole's tilt feedback (the servos' deflection of its roll and "
-                 "pitch, measured, tilts the model's target the other way; 0: off)")
-      ->check(CLI::NonNegativeNumber & finite())
-      ->capture_default_str();
-  app.add_option("--swing-feedback-limit", req->loop.swingFeedbackLimit,
-                 "Bound on the swing-foot feedback's target shift [m]")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  addSwingFeedbackOptions(app, req->loop);
   CLI::Option* supportTiltOption =
       app.add_option(
              "--support-tilt-compensation", req->loop.supportTiltCompensation,
@@ -262,11 +251,10 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "Rounds of the joint-speed retiming before walking (0: none)")
       ->check(CLI::Range(0, 10))
       ->capture_default_str();
-  app.add_flag("--stabilizer", req->loop.stabilizer,
-               "The stabiliser on measured forces (DCM feedback to a desired ZMP, ankle "
-               "admittance on each sole's CoP, foot force difference control; docs/stabilizer.md)");
+  addStabilizerOptions(app, req->loop);
   app.add_flag("--foot-damping", req->loop.footDamping,
-               "Foot damping control of the ankles (experimental; docs/simulation.md)");
+               "Foot damping control of the ankles (experimental, with --no-stabilizer; "
+               "docs/simulation.md)");
   app.add_option("--roll-damping", req->loop.footDampingSettings.rollDamping,
                  "Foot damping D of the ankle roll [N m s/rad]")
       ->check(CLI::PositiveNumber)
@@ -317,6 +305,9 @@ std::function<int()> setupWalk(CLI::App& app) {
           supportTiltOption]() {
     try {
       for (const std::string& text : *pushes) req->loop.pushes.push_back(parsePush(text));
+      if (req->loop.footDamping && req->loop.stabilizer)
+        throw InputError("command line", "--foot-damping",
+                         "acts on the ankles the stabiliser drives: add --no-stabilizer", "");
     } catch (const InputError& e) {
       spdlog::error("{}", e.what());
       return static_cast<int>(kBadInput);

@@ -133,6 +133,28 @@ std::size_t pushStep(const FootstepPlan& plan, std::size_t nth) {
   return plan.steps.size() - 1;
 }
 
+double supportMargin(const Vec2& dcm, const Vec2& soleCentre, double yaw, double halfLength,
+                     double halfWidth, const Vec2& unit) {
+  const Vec2 ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));
+  // The support function of the rectangle: its centre's projection plus the half sizes times
+  // the absolute projections of its axes.
+  const double farthest = unit.dot(soleCentre) + halfLength * std::abs(unit.dot(ex)) +
+                          halfWidth * std::abs(unit.dot(ey));
+  return farthest - unit.dot(dcm);
+}
+
+double lipmPushBound(double margin, double mass, double omega, double duration) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!(positive(mass) && positive(omega) && positive(duration) && std::isfinite(margin)))
+    throw std::invalid_argument(
+        "robustness: the push bound needs a finite margin and positive "
+        "mass, omega and duration");
+  if (margin <= 0.0) return 0.0;
+  const double wt = omega * duration;
+  // T e^(wT) / (e^(wT) - 1), with expm1 for short pushes.
+  return mass * omega * omega * margin * duration * std::exp(wt) / std::expm1(wt);
+}
+
 ImpulseBisection bisectImpulse(double maxImpulse, double resolution,
                                const std::function<bool(double)>& survives) {
   if (!(std::isfinite(maxImpulse) && std::isfinite(resolution) && resolution > 0.0 &&
@@ -291,6 +313,16 @@ std::string impulseCell(const nlohmann::json& r) {
   return r.at("censored").get<bool>() ? fmt::format(">= {:.1f}", s) : fmt::format("{:.1f}", s);
 }
 
+// The LIPM bound of a push record and the survived impulse's share of it.
+std::string boundCell(const nlohmann::json& r) {
+  if (!r.contains("lipm_bound") || !r.at("lipm_bound").is_object()) return "-";
+  const double bound = r.at("lipm_bound").at("impulse_ns").get<double>();
+  // A share of a bound below 1 N s says nothing (the DCM is at the edge already).
+  if (!(bound >= 1.0)) return fmt::format("{:.1f}", bound);
+  return fmt::format("{:.1f} ({:.0f} %)", bound,
+                     100.0 * r.at("survived_impulse_ns").get<double>() / bound);
+}
+
 std::string pushTables(const std::vector<nlohmann::json>& rows) {
   std::string t =
       "### Pushes: the largest impulse survived [N s]\n\n"
@@ -321,6 +353,31 @@ std::string pushTables(const std::vector<nlohmann::json>& rows) {
         const auto c = d->second.find(phase);
         t += fmt::format(" {} |",
                          c == d->second.end() ? std::string("not run") : impulseCell(*c->second));
+      }
+      t += "\n";
+    }
+  }
+  t += "\nThe linear inverted pendulum's bound on the same pushes without a step [N s] "
+       "(lipmPushBound: the largest impulse after which the DCM of the unpushed walk at the push's "
+       "start, pushed, ends the push no farther than the support sole's farthest point in the "
+       "push's direction, the ZMP held there; no angular momentum about the CoM, constant CoM "
+       "height); in brackets, the survived impulse as a share of it. A step that widens the "
+       "support in that direction, or a change of angular "
+       "momentum, is the only way past it. Towards the support foot's outer side (-y for a right "
+       "support foot, +y for a left one) no step of the other foot widens the support unless it "
+       "crosses over:\n\n"
+       "| plan | support foot | direction | 25 % | 50 % | 75 % |\n"
+       "|---|---|---|---:|---:|---:|\n";
+  for (const std::string& plan : plans) {
+    for (const char* dir : {"+x", "-x", "+y", "-y"}) {
+      const auto d = grid[plan].find(dir);
+      if (d == grid[plan].end()) continue;
+      const nlohmann::json& any = d->second.begin()->second->at("parameters");
+      t += fmt::format("| {} | {} | {} |", plan, any.value("support_foot", std::string("-")), dir);
+      for (const double phase : {0.25, 0.5, 0.75}) {
+        const auto c = d->second.find(phase);
+        t += fmt::format(" {} |",
+                         c == d->second.end() ? std::string("not run") : boundCell(*c->second));
       }
       t += "\n";
     }
@@ -381,13 +438,25 @@ bool drawImpulsePlot(const std::vector<nlohmann::json>& records, const std::stri
   std::vector<std::string> plans;
   std::map<std::string, std::map<std::string, std::map<double, double>>> grid;
   std::map<std::string, std::string> subtitle;
+  // plan -> the support foot's outer side ("-y" for a right foot, "+y" for a left one) -> phase
+  // -> the LIPM bound there: the pushes no step of the other foot helps with.
+  std::map<std::string, std::pair<std::string, std::map<double, double>>> outerBound;
   for (const nlohmann::json& r : rows) {
     if (r.at("sweep").get<std::string>() != "push") continue;
     const std::string plan = planName(r);
     if (grid.count(plan) == 0) plans.push_back(plan);
     const nlohmann::json& p = r.at("parameters");
-    grid[plan][p.at("direction").get<std::string>()][100.0 * p.at("phase").get<double>()] =
+    const std::string direction = p.at("direction").get<std::string>();
+    grid[plan][direction][100.0 * p.at("phase").get<double>()] =
         r.at("survived_impulse_ns").get<double>();
+    const std::string foot = p.value("support_foot", std::string());
+    const std::string outer = foot == "R" ? "-y" : foot == "L" ? "+y" : "";
+    if (!outer.empty() && direction == outer && r.contains("lipm_bound") &&
+        r.at("lipm_bound").is_object()) {
+      outerBound[plan].first = outer;
+      outerBound[plan].second[100.0 * p.at("phase").get<double>()] =
+          r.at("lipm_bound").at("impulse_ns").get<double>();
+    }
     subtitle[plan] = fmt::format("{} ({}), step {}{}", plan, p.at("terrain").get<std::string>(),
                                  p.at("push_step").get<int>(),
                                  p.contains("support_foot")
@@ -410,7 +479,8 @@ bool drawImpulsePlot(const std::vector<nlohmann::json>& records, const std::stri
   chart.setCaption(
       "Survived: no fall until 3 s after the push ends. 40 N s is the top of the range (a "
       "survived 40 is a lower bound). Dotted: issue 13's target, 15 N s in every direction and "
-      "phase.");
+      "phase. Thin: the linear inverted pendulum's bound without a step towards the support "
+      "foot's outer side, where no step of the other foot widens the support.");
   const std::vector<std::vector<double>> dashes{{}, {6.0, 4.0}, {2.0, 3.0}, {8.0, 3.0, 2.0, 3.0}};
   const std::vector<std::string> names{" (forward)", " (backward)", " (left)", " (right)"};
   for (const std::string& plan : plans) {
@@ -433,6 +503,17 @@ bool drawImpulsePlot(const std::vector<nlohmann::json>& records, const std::stri
         panel.addSeries(std::string("push ") + dir + names[i], x, y, style);
       }
       ++i;
+    }
+    const auto b = outerBound.find(plan);
+    if (b != outerBound.end()) {
+      std::vector<double> x, y;
+      for (const auto& [phase, impulse] : b->second.second) {
+        x.push_back(phase);
+        y.push_back(impulse);
+      }
+      const std::size_t k = b->second.first == "+y" ? 2 : 3;
+      viz::LineStyle style = viz::LineStyle::dashed(viz::categorical(k), 1.0, 1.5, 2.5);
+      panel.addSeries("LIPM bound " + b->second.first, x, y, style);
     }
     panel.addLevel(15.0, "target 15 N s",
                    viz::LineStyle::dashed(viz::palette::kInk, 1.0, 2.0, 3.0));

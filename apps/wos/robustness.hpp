@@ -78,6 +78,26 @@ struct ImpulseBisection {
   std::vector<std::pair<double, bool>> trials;  ///< (impulse [N s], survived), in order
 };
 
+/// How far [m] the point `dcm` (world x, y) lies behind the farthest point of a sole rectangle
+/// in the horizontal direction `unit` (world, unit length): max over the rectangle's corners of
+/// unit . corner, minus unit . dcm (negative when the point is beyond it). The rectangle is
+/// centred at `soleCentre`, turned by `yaw` [rad], with half sizes `halfLength` along its x and
+/// `halfWidth` along its y [m].
+double supportMargin(const Vec2& dcm, const Vec2& soleCentre, double yaw, double halfLength,
+                     double halfWidth, const Vec2& unit);
+
+/// The largest impulse [N s] of a push of constant force lasting `duration` [s] that a linear
+/// inverted pendulum of `mass` [kg] and natural frequency `omega` [1/s] can take while its ZMP
+/// stays within a support `margin` [m] beyond its divergent component of motion (DCM) along
+/// the push: the DCM obeys xi' = omega (xi - z) + F / (m omega), so with the ZMP z held at that
+/// farthest point the DCM ends the push on it when
+/// F T = m omega^2 margin T e^(omega T) / (e^(omega T) - 1) (m omega margin for a short push).
+/// No step that widens the support in that direction, no angular momentum about the CoM and a
+/// constant CoM height are assumed: a bound for the ankle strategy alone. 0 for margin <= 0.
+/// Throws std::invalid_argument unless mass, omega and duration are finite and > 0 and margin
+/// is finite.
+double lipmPushBound(double margin, double mass, double omega, double duration);
+
 /// The largest impulse in [0, maxImpulse] on the grid k * resolution that `survives`, by
 /// bisection: maxImpulse first (survived: censored, done), then midpoints of [survived, fell]
 /// until they are one grid step apart; 0 is tried only if nothing above it was survived. A

@@ -174,6 +174,15 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["state"] = r.loop.groundTruthState ? "ground truth" : "estimated";
   j["sensor_seed"] = r.loop.sensors.seed;
   j["stabilizer"] = r.loop.stabilizer;
+  const control::StabilizerSettings& st = r.loop.stabilizerSettings;
+  j["stabilizer_settings"] = {{"dcm_feedback", st.enableDcmFeedback},
+                              {"ankle_roll_admittance", st.ankleRollAdmittance},
+                              {"ankle_pitch_admittance", st.anklePitchAdmittance},
+                              {"force_difference_admittance", st.forceDifferenceAdmittance},
+                              {"com_admittance", st.enableComAdmittance}};
+  j["swing_feedback"] = {{"gain", r.loop.swingFeedbackGain},
+                         {"tilt_gain", r.loop.swingTiltFeedbackGain},
+                         {"limit_m", r.loop.swingFeedbackLimit}};
   return j.dump(2) + "\n";
 }
 

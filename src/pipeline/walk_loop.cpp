@@ -113,6 +113,9 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
     throw std::invalid_argument("walk loop: control step x steps per MPC must equal delta");
   }
   if (plan.footsteps.size() < 2) throw std::invalid_argument("walk loop: plan has no stance");
+  if (options.stabilizer && options.footDamping)
+    throw std::invalid_argument(
+        "walk loop: the stabiliser and foot damping act on the same ankle joints; turn one off");
   if (!std::isfinite(options.supportTiltCompensation) || options.supportTiltCompensation < 0.0 ||
       !std::isfinite(options.supportTiltDeadband) || options.supportTiltDeadband < 0.0)
     throw std::invalid_argument(

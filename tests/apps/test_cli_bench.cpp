@@ -193,20 +193,23 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   ASSERT_EQ(sensing.size(), 1u);
   EXPECT_EQ(sensing[0]["point"], "ground truth");
   EXPECT_EQ(sensing[0]["state"], "ground truth");
-  EXPECT_FALSE(sensing[0]["stabilizer"].get<bool>());
+  EXPECT_TRUE(sensing[0]["stabilizer"].get<bool>());  // on by default
+  EXPECT_DOUBLE_EQ(sensing[0]["swing_feedback"]["gain"].get<double>(), 2.0);
   // One bisection of the push sweep on a range of one grid step: 1 N s survived, censored.
   const fs::path pushOut = dir / "push";
   fs::remove_all(pushOut);
   ASSERT_EQ(test::runWos(base +
                          " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
-                         "--stabilizer --no-step-adjustment --shard 0/12 --out '" +
+                         "--no-stabilizer --swing-feedback 1.5 --no-step-adjustment --shard 0/12 "
+                         "--out '" +
                          pushOut.string() + "'"),
             0);
   const auto pushes = readLines(pushOut / "robustness.jsonl");
   ASSERT_EQ(pushes.size(), 1u);
   const nlohmann::json& p = pushes[0];
   EXPECT_EQ(p["sweep"], "push");
-  EXPECT_TRUE(p["stabilizer"].get<bool>());                           // --stabilizer
+  EXPECT_FALSE(p["stabilizer"].get<bool>());                          // --no-stabilizer
+  EXPECT_DOUBLE_EQ(p["swing_feedback"]["gain"].get<double>(), 1.5);   // --swing-feedback
   EXPECT_FALSE(p["step_adjustment"]["enabled"].get<bool>());          // --no-step-adjustment
   EXPECT_TRUE(sensing[0]["step_adjustment"]["enabled"].get<bool>());  // on by default
   EXPECT_DOUBLE_EQ(sensing[0]["step_adjustment"]["support_tilt_compensation"].get<double>(), 1.0);
@@ -222,6 +225,14 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   EXPECT_EQ(p["trials"].size(), 1u);
   EXPECT_FALSE(p["fell"].get<bool>());
   EXPECT_TRUE(p["quality"].contains("peak_foot_force_over_weight"));
+  // The LIPM bound from the unpushed state at the push's start: forward, the DCM lies inside
+  // the sole (a positive margin below its half length), omega near IS-MPC's eta.
+  ASSERT_TRUE(p["lipm_bound"].is_object()) << p.dump();
+  EXPECT_GT(p["lipm_bound"]["dcm_margin_m"].get<double>(), 0.0);
+  EXPECT_LT(p["lipm_bound"]["dcm_margin_m"].get<double>(), 0.25);
+  EXPECT_NEAR(p["lipm_bound"]["omega_per_s"].get<double>(), 3.6, 0.3);
+  EXPECT_NEAR(p["lipm_bound"]["mass_kg"].get<double>(), 38.05, 0.5);
+  EXPECT_GT(p["lipm_bound"]["impulse_ns"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(pushOut / "impulse.png"));
   EXPECT_NE(readText(pushOut / "robustness.md").find("| Rod 7 | flat | 2 | +x | >= 1.0 |"),
             std::string::npos)

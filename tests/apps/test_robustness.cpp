@@ -3,6 +3,7 @@
 // lines of several shards.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 
 #include "bench_common.hpp"
 #include "robustness.hpp"
+#include "wos/core/angles.hpp"
 #include "wos/core/error.hpp"
 #include "wos_test_temp.hpp"
 
@@ -128,6 +130,49 @@ FootstepPlan planAt(const std::vector<double>& heights) {
   return p;
 }
 
+TEST(Robustness, SupportMarginIsTheDistanceToTheSolesFarthestPoint) {
+  const Vec2 c(1.0, 2.0);
+  // A sole along the world's x: 0.125 ahead, 0.065 to the side.
+  EXPECT_NEAR(supportMargin(c, c, 0.0, 0.125, 0.065, Vec2(1, 0)), 0.125, 1e-12);
+  EXPECT_NEAR(supportMargin(c, c, 0.0, 0.125, 0.065, Vec2(0, -1)), 0.065, 1e-12);
+  EXPECT_NEAR(supportMargin(c + Vec2(0.0, 0.02), c, 0.0, 0.125, 0.065, Vec2(0, -1)), 0.085, 1e-12);
+  EXPECT_NEAR(supportMargin(c + Vec2(0.0, -0.1), c, 0.0, 0.125, 0.065, Vec2(0, -1)), -0.035, 1e-12);
+  // Turned by 90 degrees, its length lies along the world's y.
+  EXPECT_NEAR(supportMargin(c, c, 0.5 * kPi, 0.125, 0.065, Vec2(0, 1)), 0.125, 1e-12);
+  // Diagonally, the farthest point is a corner.
+  const Vec2 d = Vec2(1, 1).normalized();
+  EXPECT_NEAR(supportMargin(c, c, 0.0, 0.125, 0.065, d), (0.125 + 0.065) / std::sqrt(2.0), 1e-12);
+}
+
+TEST(Robustness, LipmPushBoundIsWhereTheDcmEndsThePushOnTheEdge) {
+  const double m = 38.0, w = 3.6, T = 0.1, margin = 0.08;
+  const double bound = lipmPushBound(margin, m, w, T);
+  // A short push: m omega margin; a longer one is helped by the ZMP at the edge meanwhile.
+  EXPECT_NEAR(lipmPushBound(margin, m, w, 1e-6), m * w * margin, 1e-4);
+  EXPECT_GT(bound, m * w * margin);
+  EXPECT_EQ(lipmPushBound(0.0, m, w, T), 0.0);
+  EXPECT_EQ(lipmPushBound(-0.01, m, w, T), 0.0);
+  EXPECT_THROW(lipmPushBound(margin, 0.0, w, T), std::invalid_argument);
+  EXPECT_THROW(lipmPushBound(std::nan(""), m, w, T), std::invalid_argument);
+  EXPECT_THROW(lipmPushBound(margin, m, w, -1.0), std::invalid_argument);
+  // The pendulum integrated: CoM c, ZMP held at the edge z = margin, pushed by F = I / T from
+  // rest at 0 (so its DCM starts `margin` behind the edge). At the bound the DCM ends the push
+  // on the edge; 2 % more and it ends beyond it and diverges; 2 % less and it comes back.
+  const auto dcmAfter = [&](double impulse, double until) {
+    double c = 0.0, v = 0.0;
+    const double dt = 1e-5, f = impulse / T;
+    for (double t = 0.0; t < until; t += dt) {
+      const double a = w * w * (c - margin) + (t < T ? f / m : 0.0);
+      v += a * dt;
+      c += v * dt;
+    }
+    return c + v / w;
+  };
+  EXPECT_NEAR(dcmAfter(bound, T), margin, 2e-4);
+  EXPECT_GT(dcmAfter(1.02 * bound, 1.0), margin + 0.005);
+  EXPECT_LT(dcmAfter(0.98 * bound, 1.0), margin - 0.005);
+}
+
 TEST(Robustness, PushedStepIsTheNthOrTheFirstStepUpFromIt) {
   EXPECT_EQ(pushStep(planAt({0, 0, 0, 0, 0, 0, 0, 0}), 4), 3u);
   EXPECT_EQ(pushStep(planAt({0, 0, 0, 0}), 4), 1u);  // shorter: the last step
@@ -169,11 +214,8 @@ nlohmann::json pushRecordOf(std::size_t index, const std::string& direction, dou
   r["sweep"] = "push";
   r["scenario"] = "spacious";
   r["seed"] = 4;
-  r["parameters"] = {{"direction", direction},
-                     {"phase", phase},
-                     {"terrain", "flat"},
-                     {"push_step", 4},
-                     {"push_start_s", 5.2}};
+  r["parameters"] = {{"direction", direction}, {"phase", phase},          {"terrain", "flat"},
+                     {"push_step", 4},         {"support_foot", "right"}, {"push_start_s", 5.2}};
   r["survived_impulse_ns"] = survived;
   r["first_fall_impulse_ns"] = survived + 0.5;
   r["first_fall_reason"] = "a part other than the feet touched the world";
@@ -192,7 +234,14 @@ TEST(Robustness, TablesRebuildFromTheJsonLinesOfShards) {
       << pushRecordOf(10, "+x", 0.25, 12.5).dump() << "\n\n";
     b << walkRecordOf(1, "mu=0.6", false, true, 0.2).dump() << "\n"
       << walkRecordOf(0, "mu=1", false, true, 0.18).dump() << "\n"
-      << pushRecordOf(11, "-y", 0.75, 7.0).dump() << "\n";
+      <<
+        [] {
+          nlohmann::json r = pushRecordOf(11, "-y", 0.75, 7.0);
+          r["lipm_bound"] = {{"impulse_ns", 10.0}, {"dcm_margin_m", 0.06}};
+          return r;
+        }()
+            .dump()
+      << "\n";
   }
   std::vector<nlohmann::json> records;
   readJsonLines({(dir / "s0.jsonl").string(), (dir / "s1.jsonl").string()}, "--tables",
@@ -217,6 +266,12 @@ TEST(Robustness, TablesRebuildFromTheJsonLinesOfShards) {
   EXPECT_NE(md.find("| Spacious 4 | flat | 4 | -y | not run | not run | 7.0 |"), std::string::npos)
       << md;
   EXPECT_NE(md.find("13.0 (a part other than the feet touched the world)"), std::string::npos)
+      << md;
+  // The LIPM bounds: the survived impulse's share where a record has one, "-" where not.
+  EXPECT_NE(md.find("| Spacious 4 | right | -y | not run | not run | 10.0 (70 %) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| Spacious 4 | right | +x | - | not run | not run |"), std::string::npos)
       << md;
   // The same records in another order give the same tables.
   std::reverse(records.begin(), records.end());

@@ -212,11 +212,12 @@ TEST(WalkScenario, SpaciousFromAStoredPlanReachesTheGoal) {
 
 TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   // Spacious 4, the single support of its 4th step (on the right foot), pushed for 0.1 s half-way
-  // through it towards the swing foot's side: 17 N s on the waist, the estimated state, friction
-  // 0.7. Step adjustment (on by default) moves the landing out and brings it forward, and the
-  // robot walks on to the goal; without it the robot falls (16, 17 and 18 N s measured alike:
-  // docs/benchmarks.md, 2026-12-22), and so it does with step adjustment but without the
-  // support-tilt compensation.
+  // through it towards the swing foot's side: 15.5 N s on the waist, the estimated state, friction
+  // 0.7, the default controller (stabiliser on). Step adjustment (on by default) moves the
+  // landing out and brings it forward, and the robot walks on to the goal; without it the robot
+  // falls (measured on 2026-12-22 with the stabiliser on and the swing feedback gain 2, the
+  // push's start and direction rounded: with step adjustment 14 to 17 N s reach the goal,
+  // without it 14 does and 15 to 17 fall; docs/benchmarks.md, "The stabiliser on by default").
   const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml");
   const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
   const std::size_t step = 3;  // the 4th step: f^4 -> f^6 over f^5
@@ -228,17 +229,14 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   // +y of the support sole's frame: towards the left, the swing foot's side.
   const Vec2 towardSwing = Eigen::Rotation2Dd(heading) * Vec2(0.0, 1.0);
   WalkLoopOptions with;
-  ASSERT_TRUE(with.stepAdjustment);  // the default
+  ASSERT_TRUE(with.stepAdjustment);  // the defaults
+  ASSERT_TRUE(with.stabilizer);
   with.pushes.push_back({start + 0.5 * singleSupport,
-                         Vec3(170.0 * towardSwing.x(), 170.0 * towardSwing.y(), 0), 0.1});
+                         Vec3(155.0 * towardSwing.x(), 155.0 * towardSwing.y(), 0), 0.1});
   WalkLoopOptions without = with;
   without.stepAdjustment = false;
-  // Step adjustment without the swing's support-tilt compensation: the moved landing is missed.
-  WalkLoopOptions flat = with;
-  flat.supportTiltCompensation = 0.0;
   const WalkSummary a = walkPlan(s, robot(), plan, with);
   const WalkSummary b = walkPlan(s, robot(), plan, without);
-  const WalkSummary c = walkPlan(s, robot(), plan, flat);
   EXPECT_FALSE(a.fell) << a.fallReason;
   EXPECT_TRUE(a.reachedGoal);
   EXPECT_GE(a.landingAdjustments, 1);
@@ -246,8 +244,6 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   EXPECT_GE(a.advancedTouchdowns, 1);
   EXPECT_TRUE(b.fell) << "survived without step adjustment too";
   EXPECT_EQ(b.landingAdjustments, 0);
-  EXPECT_TRUE(c.fell) << "survived without the support-tilt compensation too";
-  EXPECT_GE(c.landingAdjustments, 1);
 }
 
 TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {

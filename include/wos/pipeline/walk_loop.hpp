@@ -138,8 +138,11 @@ struct WalkLoopOptions {
   WalkQualityThresholds quality;  ///< the strict definition of a good walk
   /// Swing-foot feedback: the controller's swing-foot target moves by this gain times the error
   /// of the measured swing sole to its reference (the servos' tracking error, which the model's
-  /// own swing foot does not see) [-]; 0: feed-forward only.
-  double swingFeedbackGain = 1.0;
+  /// own swing foot does not see) [-]; 0: feed-forward only. 2 since 2026-12-22 (was 1): the
+  /// stabiliser's ankle offsets, which the model does not see, moved landings by a few mm more,
+  /// onto risers and a torso onto a wall; 3 made the heavy-sole variant stamp (docs/benchmarks.md,
+  /// "The stabiliser on by default").
+  double swingFeedbackGain = 2.0;
   double swingFeedbackLimit = 0.05;  ///< bound on the norm of that target shift [m]
   /// Support-tilt compensation of the swing foot (in single support): when the estimated
   /// support sole is tilted against the controller model's (flat) one by more than
@@ -169,9 +172,11 @@ struct WalkLoopOptions {
   /// The stabiliser on measured forces (control::Stabilizer, docs/stabilizer.md): its ankle
   /// admittance tracks each loaded sole's desired CoP (from the DCM feedback's desired ZMP, the
   /// wrench distributed over the feet), its foot force difference control adjusts the support
-  /// soles' heights in double support. Off by default (measured: docs/benchmarks.md). When on, it
-  /// replaces foot damping; the CoM-shift DCM feedback (dcmFeedbackGain) stays.
-  bool stabilizer = false;
+  /// soles' heights in double support. On by default since 2026-12-22, with swingFeedbackGain 2
+  /// (measured: docs/benchmarks.md, "The stabiliser on by default"). It and foot damping act on
+  /// the same ankle joints: the constructor refuses both at once. The CoM-shift DCM feedback
+  /// (dcmFeedbackGain) stays.
+  bool stabilizer = true;
   /// Its gains and switches: lipm_walking_controller's HRP-4 values but the ankle admittance,
   /// 0.002 rad/(N m s) instead of 0.01 (with 0.01 Rod seed 1 fell after 2 steps; measured,
   /// docs/benchmarks.md).
@@ -328,6 +333,8 @@ class WalkLoop {
   double time() const { return sim_.time(); }
   /// Time at which the run ends if nothing fails [s].
   double endTime() const { return endTime_; }
+  /// Total mass of the controller's robot model [kg].
+  double robotMass() const { return kinematics_.totalMass(); }
 
   // ---- the on-line case (paper Sec. 4.1, Fig. 14; pipeline::OnlineWalk) ----
   /// Replaces the steps of plan() that have not begun by those of `next`, whose initial stance

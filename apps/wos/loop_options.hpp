@@ -1,0 +1,20 @@
+#pragma once
+/// @file loop_options.hpp
+/// Command-line options of the walk loop that `wos walk`, `wos bench walk` and
+/// `wos bench robustness` share, declared once.
+
+#include <CLI/CLI.hpp>
+
+#include "wos/pipeline/walk_loop.hpp"
+
+namespace wos::cli {
+
+/// Adds --stabilizer and the stabiliser's switches and gains (docs/stabilizer.md) to `app`,
+/// writing into `loop.stabilizer` and `loop.stabilizerSettings`.
+void addStabilizerOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
+
+/// Adds --swing-feedback, --swing-tilt-feedback and --swing-feedback-limit (the swing foot's
+/// feedback on its measured pose, docs/simulation.md) to `app`, writing into `loop`.
+void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
+
+}  // namespace wos::cli
