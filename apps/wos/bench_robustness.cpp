@@ -40,22 +40,9 @@ struct Options {
   std::size_t limit = 0, fresh = 0, pushNth = 4;
   std::uint64_t freshIterations = 80000;
   double maxImpulse = 40.0, resolution = 0.5, pushDuration = 0.1, afterPush = 3.0;
-  pipeline::WalkLoopOptions base;  // the stabiliser's and swing feedback's options of every walk
-  bool stepAdjustment = true;  // every walk with step adjustment (WalkLoopOptions::stepAdjustment)
-  double supportTilt = 1.0;    // WalkLoopOptions::supportTiltCompensation of every walk
-
-  // The loop options every walk of the campaign starts from.
-  pipeline::WalkLoopOptions loop() const {
-    pipeline::WalkLoopOptions l;
-    l.stabilizer = base.stabilizer;
-    l.stabilizerSettings = base.stabilizerSettings;
-    l.swingFeedbackGain = base.swingFeedbackGain;
-    l.swingTiltFeedbackGain = base.swingTiltFeedbackGain;
-    l.swingFeedbackLimit = base.swingFeedbackLimit;
-    l.stepAdjustment = stepAdjustment;
-    l.supportTiltCompensation = supportTilt;
-    return l;
-  }
+  // The loop options every walk of the campaign starts from: the defaults with the command
+  // line's stabiliser, swing feedback and step adjustment options.
+  pipeline::WalkLoopOptions base;
 };
 
 // A plan of a sweep's list: a walkable plan, or a fresh one the planner did not find.
@@ -188,7 +175,7 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   const ImpulseBisection b = bisectImpulse(o.maxImpulse, o.resolution, [&](double impulse) {
     const Vec2 f = world * impulse / o.pushDuration;
     push.force = Vec3(f.x(), f.y(), 0.0);
-    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.loop());
+    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.base);
     const bool survived = !w.summary.fell;
     walks[impulse] = std::move(w);
     return survived;
@@ -334,7 +321,7 @@ int runRobustness(const Options& o) {
           const PlanSlot& slot =
               r.plan < limited.size() ? storedSlots[r.plan] : freshSlots[r.plan - limited.size()];
           if (slot.planned) {
-            pipeline::WalkLoopOptions loop = o.loop();
+            pipeline::WalkLoopOptions loop = o.base;
             point.apply(loop);
             j = walkAndRecord(slot.walk, robotXml, loop);
           } else {
@@ -424,15 +411,7 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
   app->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
   addStabilizerOptions(*app, o->base);
   addSwingFeedbackOptions(*app, o->base);
-  app->add_flag("--step-adjustment,!--no-step-adjustment", o->stepAdjustment,
-                "Step adjustment in every walk (docs/simulation.md, \"Step adjustment\"; on by "
-                "default)");
-  app->add_option("--support-tilt-compensation", o->supportTilt,
-                  "Every walk's swing target turned by the support sole's estimated tilt "
-                  "(wos walk --support-tilt-compensation; 0: off)")
-      ->check(finite())
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
+  addStepAdjustmentOptions(*app, o->base);
   app->add_option("--tables", o->tables,
                   "Only rebuild robustness.md and impulse.png in --out from these JSON-lines files")
       ->check(CLI::ExistingFile);

@@ -103,13 +103,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       ->check(finite())
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
-  walk->add_option("--support-tilt-compensation", o->loop.supportTiltCompensation,
-                   "The swing target turned by the support sole's estimated tilt (as wos walk's)")
-      ->check(finite())
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
-  walk->add_flag("--step-adjustment,!--no-step-adjustment", o->loop.stepAdjustment,
-                 "Step adjustment (on by default, as wos walk's)");
+  addStepAdjustmentOptions(*walk, o->loop);
   walk->add_option("--jobs", o->jobs, "Parallel walks")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();

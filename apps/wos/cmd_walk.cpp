@@ -152,12 +152,7 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--push", *pushes,
                  "A push on the waist, T,FX,FY,DURATION (start [s], force [N] in the world's x and "
                  "y, duration [s]); repeatable. Example: --push 5.2,0,60,0.1 (6 N s to the left)");
-  CLI::Option* stepAdjustmentOption = app.add_flag(
-      "--step-adjustment,!--no-step-adjustment", req->loop.stepAdjustment,
-      "Step adjustment (on by default off-line; off on-line): a DCM error beyond the "
-      "ankle's reach in single support moves the landing footstep (within reach, on its "
-      "own patch) and brings its touch-down forward, in the swing and in IS-MPC "
-      "(docs/simulation.md, \"Step adjustment\")");
+  const StepAdjustmentOptions stepAdjustment = addStepAdjustmentOptions(app, req->loop);
   app.add_option("--step-adjustment-trigger", req->loop.stepAdjustmentSettings.trigger,
                  "Step adjustment: the DCM error beyond the ankle's reach that moves a "
                  "landing [m]")
@@ -227,15 +222,6 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   addSwingFeedbackOptions(app, req->loop);
-  CLI::Option* supportTiltOption =
-      app.add_option(
-             "--support-tilt-compensation", req->loop.supportTiltCompensation,
-             "Off-line: the swing target turns by the support sole's estimated tilt beyond "
-             "--support-tilt-deadband, so that the swing foot reaches the ground (or a moved "
-             "landing) while the support foot rolls on an edge (0: off; 1: all of it)")
-          ->check(finite())
-          ->check(CLI::Range(0.0, 2.0))
-          ->capture_default_str();
   app.add_option("--support-tilt-deadband", req->loop.supportTiltDeadband,
                  "Support sole tilt left uncompensated [rad]")
       ->check(finite())
@@ -301,8 +287,7 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "On-line: wall-time cap of the unlimited planning at a Fig. 17 stop [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  return [req, online, onlineFlag, localization, sets, pushes, stepAdjustmentOption,
-          supportTiltOption]() {
+  return [req, online, onlineFlag, localization, sets, pushes, stepAdjustment]() {
     try {
       for (const std::string& text : *pushes) req->loop.pushes.push_back(parsePush(text));
       if (req->loop.footDamping && req->loop.stabilizer)
@@ -313,7 +298,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       return static_cast<int>(kBadInput);
     }
     if (*onlineFlag) {
-      if (stepAdjustmentOption->count() > 0 || supportTiltOption->count() > 0)
+      if (stepAdjustment.stepAdjustment->count() > 0 || stepAdjustment.supportTilt->count() > 0)
         spdlog::warn(
             "--step-adjustment and --support-tilt-compensation are ignored on-line: the on-line "
             "walk has no map of footholds for step adjustment (docs/simulation.md, \"Step "

@@ -48,4 +48,24 @@ void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
       ->capture_default_str();
 }
 
+StepAdjustmentOptions addStepAdjustmentOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
+  StepAdjustmentOptions o;
+  o.stepAdjustment = app.add_flag(
+      "--step-adjustment,!--no-step-adjustment", loop.stepAdjustment,
+      "Step adjustment (on by default off-line; off on-line): a DCM error beyond the "
+      "ankle's reach in single support moves the landing footstep (within reach, on its "
+      "own patch) and brings its touch-down forward, in the swing and in IS-MPC "
+      "(docs/simulation.md, \"Step adjustment\")");
+  o.supportTilt =
+      app.add_option(
+             "--support-tilt-compensation", loop.supportTiltCompensation,
+             "Off-line: the swing target turns by the support sole's estimated tilt beyond "
+             "--support-tilt-deadband, so that the swing foot reaches the ground (or a moved "
+             "landing) while the support foot rolls on an edge (0: off; 1: all of it)")
+          ->check(finite())
+          ->check(CLI::Range(0.0, 2.0))
+          ->capture_default_str();
+  return o;
+}
+
 }  // namespace wos::cli

@@ -17,4 +17,14 @@ void addStabilizerOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 /// feedback on its measured pose, docs/simulation.md) to `app`, writing into `loop`.
 void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 
+/// The options addStepAdjustmentOptions adds, to tell whether the user gave them.
+struct StepAdjustmentOptions {
+  CLI::Option* stepAdjustment = nullptr;  ///< --step-adjustment / --no-step-adjustment
+  CLI::Option* supportTilt = nullptr;     ///< --support-tilt-compensation
+};
+
+/// Adds --step-adjustment / --no-step-adjustment and --support-tilt-compensation (off-line
+/// walks; docs/simulation.md, "Step adjustment") to `app`, writing into `loop`.
+StepAdjustmentOptions addStepAdjustmentOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
+
 }  // namespace wos::cli

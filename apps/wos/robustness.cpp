@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -341,22 +342,32 @@ std::string pushTables(const std::vector<nlohmann::json>& rows) {
     const nlohmann::json& p = r.at("parameters");
     grid[plan][p.at("direction").get<std::string>()][p.at("phase").get<double>()] = &r;
   }
-  for (const std::string& plan : plans) {
-    for (const char* dir : {"+x", "-x", "+y", "-y"}) {
-      const auto d = grid[plan].find(dir);
-      if (d == grid[plan].end()) continue;
-      const nlohmann::json& any = *d->second.begin()->second;
-      t += fmt::format("| {} | {} | {} | {} |", plan,
-                       any.at("parameters").at("terrain").get<std::string>(),
-                       any.at("parameters").at("push_step").get<int>(), dir);
-      for (const double phase : {0.25, 0.5, 0.75}) {
-        const auto c = d->second.find(phase);
-        t += fmt::format(" {} |",
-                         c == d->second.end() ? std::string("not run") : impulseCell(*c->second));
-      }
-      t += "\n";
-    }
-  }
+  // One row per plan and direction: `head` (the row's first cells, from any of its records'
+  // parameters), then `cell` of each phase's record.
+  const auto gridRows =
+      [&](const std::function<std::string(const std::string& plan, const nlohmann::json& parameters,
+                                          const char* direction)>& head,
+          const std::function<std::string(const nlohmann::json&)>& cell) {
+        for (const std::string& plan : plans) {
+          for (const char* dir : {"+x", "-x", "+y", "-y"}) {
+            const auto d = grid[plan].find(dir);
+            if (d == grid[plan].end()) continue;
+            t += head(plan, d->second.begin()->second->at("parameters"), dir);
+            for (const double phase : {0.25, 0.5, 0.75}) {
+              const auto c = d->second.find(phase);
+              t += fmt::format(" {} |",
+                               c == d->second.end() ? std::string("not run") : cell(*c->second));
+            }
+            t += "\n";
+          }
+        }
+      };
+  gridRows(
+      [](const std::string& plan, const nlohmann::json& p, const char* dir) {
+        return fmt::format("| {} | {} | {} | {} |", plan, p.at("terrain").get<std::string>(),
+                           p.at("push_step").get<int>(), dir);
+      },
+      impulseCell);
   t += "\nThe linear inverted pendulum's bound on the same pushes without a step [N s] "
        "(lipmPushBound: the largest impulse after which the DCM of the unpushed walk at the push's "
        "start, pushed, ends the push no farther than the support sole's farthest point in the "
@@ -368,20 +379,12 @@ std::string pushTables(const std::vector<nlohmann::json>& rows) {
        "crosses over:\n\n"
        "| plan | support foot | direction | 25 % | 50 % | 75 % |\n"
        "|---|---|---|---:|---:|---:|\n";
-  for (const std::string& plan : plans) {
-    for (const char* dir : {"+x", "-x", "+y", "-y"}) {
-      const auto d = grid[plan].find(dir);
-      if (d == grid[plan].end()) continue;
-      const nlohmann::json& any = d->second.begin()->second->at("parameters");
-      t += fmt::format("| {} | {} | {} |", plan, any.value("support_foot", std::string("-")), dir);
-      for (const double phase : {0.25, 0.5, 0.75}) {
-        const auto c = d->second.find(phase);
-        t += fmt::format(" {} |",
-                         c == d->second.end() ? std::string("not run") : boundCell(*c->second));
-      }
-      t += "\n";
-    }
-  }
+  gridRows(
+      [](const std::string& plan, const nlohmann::json& p, const char* dir) {
+        return fmt::format("| {} | {} | {} |", plan, p.value("support_foot", std::string("-")),
+                           dir);
+      },
+      boundCell);
   t += "\nEvery bisection (the walk figures are those of the walk at the survived impulse, which "
        "stops 3 s after the push):\n\n"
        "| plan | direction | phase | push start [s] | survived [N s] | first fall [N s] (reason) | "

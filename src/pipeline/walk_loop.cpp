@@ -413,6 +413,13 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
   // pose it was measured at when it touched down.
   ref_.left.tilt.setZero();
   ref_.right.tilt.setZero();
+  // The controller's model posed at q^r once for the sole comparisons below (swing tilt feedback,
+  // support-tilt compensation), only when one of them runs.
+  bool modelPosed = false;
+  const auto poseModel = [&] {
+    if (!modelPosed) kinematics_.setConfiguration(qModel_);
+    modelPosed = true;
+  };
   if (const control::FootReference* s = schedule_.footReferences(t, ref_)) {
     if (lateBy_ > 0.0) {
       // A late touch-down: the foot goes on down at the touch-down speed until it lands.
@@ -431,11 +438,15 @@ void WalkLoop::controlStep(const gait::GaitSample& g, double tau) {
     }
     if (options_.swingTiltFeedbackGain > 0.0) {
       control::FootReference& f = schedule_.swing.from.foot == Foot::Left ? ref_.left : ref_.right;
+      poseModel();
       f.tilt = swingTiltFeedback(schedule_.swing.from.foot);
     }
   }
   // The swing foot in the support sole's frame while that sole rolls on an edge.
-  if (options_.supportTiltCompensation > 0.0 && singleSupport) compensateSupportTilt(swingFoot);
+  if (options_.supportTiltCompensation > 0.0 && singleSupport) {
+    poseModel();
+    compensateSupportTilt(swingFoot);
+  }
   if (options_.stabilizer) {
     // The stabiliser's foot force difference control: the support soles' height offsets.
     const control::StabilizerOutput& so = stabilizer_.output();
@@ -513,9 +524,7 @@ void WalkLoop::compensateSupportTilt(Foot swingFoot) {
   // touch-down after 11 N s sideways on Spacious 4). The turn: from the estimated support sole to
   // the model's, roll and pitch only (the yaw is the odometry's).
   const std::size_t support = 1 - StepSchedule::side(swingFoot);
-  kinematics_.setConfiguration(qModel_);
-  const Mat3 model = kinematics_.framePose(soleFrameOf(support)).rotation;
-  Vec3 e = control::rotationVector(model * soles_[support].rotation.transpose());
+  Vec3 e = soleRotationToModel(support);
   e.z() = 0.0;
   const double tilt = e.norm();
   if (tilt <= options_.supportTiltDeadband) return;
@@ -529,14 +538,16 @@ void WalkLoop::compensateSupportTilt(Foot swingFoot) {
   f.velocity = turn * f.velocity;
 }
 
-Vec2 WalkLoop::swingTiltFeedback(Foot foot) {
+Vec3 WalkLoop::soleRotationToModel(std::size_t side) const {
+  const Mat3 model = kinematics_.framePose(soleFrameOf(side)).rotation;
+  return control::rotationVector(model * soles_[side].rotation.transpose());
+}
+
+Vec2 WalkLoop::swingTiltFeedback(Foot foot) const {
   // The servos' deflection of the swinging sole: the rotation from the measured sole to the
   // controller model's. Its horizontal part (roll, pitch in the world) tilts the model's target
   // the other way; it does not depend on the target (to first order), so a gain of 1 cancels it.
-  const std::size_t side = StepSchedule::side(foot);
-  kinematics_.setConfiguration(qModel_);
-  const Mat3 model = kinematics_.framePose(soleFrameOf(side)).rotation;
-  const Vec3 e = control::rotationVector(model * soles_[side].rotation.transpose());
+  const Vec3 e = soleRotationToModel(StepSchedule::side(foot));
   Vec2 tilt = options_.swingTiltFeedbackGain * e.head<2>();
   const double norm = tilt.norm();
   if (norm > options_.swingTiltFeedbackLimit) tilt *= options_.swingTiltFeedbackLimit / norm;

@@ -376,9 +376,14 @@ class WalkLoop {
   void advanceStep(double t);
   // The swing-foot feedback's shift of the controller's target (WalkLoopOptions) [m].
   Vec3 swingFeedback(Foot foot, const Vec3& reference) const;
-  /// The swing sole's target tilt (FootReference::tilt) from its measured roll and pitch.
-  Vec2 swingTiltFeedback(Foot foot);
-  /// Turns the swing target by the support sole's tilt (WalkLoopOptions::supportTiltCompensation).
+  /// The rotation vector from the estimated sole `side` to the controller model's [rad]; the
+  /// model must be posed at qModel_ (kinematics_.setConfiguration).
+  Vec3 soleRotationToModel(std::size_t side) const;
+  /// The swing sole's target tilt (FootReference::tilt) from its measured roll and pitch; the
+  /// model posed at qModel_.
+  Vec2 swingTiltFeedback(Foot foot) const;
+  /// Turns the swing target by the support sole's tilt (WalkLoopOptions::supportTiltCompensation);
+  /// the model posed at qModel_.
   void compensateSupportTilt(Foot swingFoot);
   // The landed foot's pose for its anchor; offSchedule: early or late (contactSwitch), at the
   // sole's measured height instead of the patch's.
