@@ -411,6 +411,7 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
   app->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
   addStabilizerOptions(*app, o->base);
   addSwingFeedbackOptions(*app, o->base);
+  addLocalizationOption(*app, o->base);
   addStepAdjustmentOptions(*app, o->base);
   app->add_option("--tables", o->tables,
                   "Only rebuild robustness.md and impulse.png in --out from these JSON-lines files")

@@ -96,6 +96,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       ->capture_default_str();
   addStabilizerOptions(*walk, o->loop);
   addSwingFeedbackOptions(*walk, o->loop);
+  addLocalizationOption(*walk, o->loop);
   walk->add_option(
           "--landing-lift-ramp", o->loop.swingLimits.landingLiftRamp,
           "Smooth swing profiles: the minimum lift tapers to 0 over this much of the toe's "

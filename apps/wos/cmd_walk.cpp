@@ -222,6 +222,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   addSwingFeedbackOptions(app, req->loop);
+  addLocalizationOption(app, req->loop);
   app.add_option("--support-tilt-deadband", req->loop.supportTiltDeadband,
                  "Support sole tilt left uncompensated [rad]")
       ->check(finite())
@@ -283,6 +284,10 @@ std::function<int()> setupWalk(CLI::App& app) {
                "On-line: noise-free depth images (the structured-light noise is on by default)");
   app.add_flag("!--no-gaze", online->online.gaze,
                "On-line: keep the neck still instead of looking at the subgoal (Sec. 4.4)");
+  app.add_flag(
+      "!--no-relocalize", online->online.relocalize,
+      "On-line: walk the plans in the leg odometry's own frame instead of correcting its "
+      "drift with the localization at every touch-down (no drift with --ground-truth-state)");
   app.add_option("--stop-planning-cap", online->online.stopPlanningCap,
                  "On-line: wall-time cap of the unlimited planning at a Fig. 17 stop [s]")
       ->check(CLI::PositiveNumber)

@@ -48,14 +48,32 @@ void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
       ->capture_default_str();
 }
 
+void addLocalizationOption(CLI::App& app, pipeline::WalkLoopOptions& loop) {
+  app.add_option("--localization-rate", loop.localizationRate,
+                 "Off-line: localization fixes of the head camera's world pose per second (the "
+                 "paper's A3; the simulator's pose); each touch-down takes the leg odometry's "
+                 "drift they measure out of the state estimate (0: none, the plan is walked in "
+                 "the drifting odometry frame) [1/s]")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+}
+
 StepAdjustmentOptions addStepAdjustmentOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
   StepAdjustmentOptions o;
   o.stepAdjustment = app.add_flag(
       "--step-adjustment,!--no-step-adjustment", loop.stepAdjustment,
       "Step adjustment (on by default off-line; off on-line): a DCM error beyond the "
       "ankle's reach in single support moves the landing footstep (within reach, on its "
-      "own patch) and brings its touch-down forward, in the swing and in IS-MPC "
-      "(docs/simulation.md, \"Step adjustment\")");
+      "own patch) and brings its touch-down forward, or, for what no landing takes, puts "
+      "the touch-down off, in the swing and in IS-MPC (docs/simulation.md, \"Step "
+      "adjustment\")");
+  app.add_option("--step-adjustment-max-delay", loop.stepAdjustmentSettings.maxDelay,
+                 "Step adjustment: the most a step's touch-down is put off for a DCM error "
+                 "towards the support foot's outer side, where no landing can go (0: never) [s]")
+      ->check(finite())
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
   o.supportTilt =
       app.add_option(
              "--support-tilt-compensation", loop.supportTiltCompensation,

@@ -17,6 +17,9 @@ void addStabilizerOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 /// feedback on its measured pose, docs/simulation.md) to `app`, writing into `loop`.
 void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 
+/// Adds --localization-rate (WalkLoopOptions::localizationRate), range-checked.
+void addLocalizationOption(CLI::App& app, pipeline::WalkLoopOptions& loop);
+
 /// The options addStepAdjustmentOptions adds, to tell whether the user gave them.
 struct StepAdjustmentOptions {
   CLI::Option* stepAdjustment = nullptr;  ///< --step-adjustment / --no-step-adjustment

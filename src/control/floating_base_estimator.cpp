@@ -119,6 +119,15 @@ void FloatingBaseEstimator::setFootAnchor(Foot foot, const Vec3& position) {
   anchored_[index(foot)] = true;
 }
 
+void FloatingBaseEstimator::translate(const Vec3& d) {
+  position_ += d;
+  odometry_ += d;
+  for (std::size_t i = 0; i < 2; ++i) anchor_[i] += d;
+  q_.head<3>() += d;
+  if (state_.q.size() >= 3) state_.q.head<3>() += d;
+  state_.com += d;
+}
+
 void FloatingBaseEstimator::writeConfiguration(const Eigen::VectorXd& jointPosition) {
   q_.head<3>() = position_;
   writeQuaternion(rotation_, q_);

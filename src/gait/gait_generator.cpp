@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -140,13 +141,28 @@ bool GaitGenerator::moveLanding(const Vec3& landing) {
 bool GaitGenerator::advanceTouchdown(double touchdown) {
   const TimedStep* s = singleSupportStep();
   if (!s) return false;
-  const auto j = static_cast<std::size_t>(s - steps_.data());
   const double planned = s->start + s->swing.singleSupportDuration;
   if (!(touchdown > time()) || touchdown >= planned) return touchdown == planned;
-  const double earlier = planned - touchdown;
-  steps_[j].swing.singleSupportDuration -= earlier;
-  for (std::size_t k = j + 1; k < steps_.size(); ++k) steps_[k].start -= earlier;
-  box_.truncate(touchdown);
+  return retimeTouchdown(touchdown);
+}
+
+bool GaitGenerator::delayTouchdown(double touchdown) {
+  const TimedStep* s = singleSupportStep();
+  if (!s) return false;
+  const double planned = s->start + s->swing.singleSupportDuration;
+  if (!std::isfinite(touchdown) || touchdown <= planned) return touchdown == planned;
+  return retimeTouchdown(touchdown);
+}
+
+bool GaitGenerator::retimeTouchdown(double touchdown) {
+  const TimedStep* s = singleSupportStep();
+  const auto j = static_cast<std::size_t>(s - steps_.data());
+  const double later = touchdown - (s->start + s->swing.singleSupportDuration);
+  steps_[j].swing.singleSupportDuration += later;
+  for (std::size_t k = j + 1; k < steps_.size(); ++k) steps_[k].start += later;
+  // The box rests on the support foot until the earlier of the two touch-downs either way; from
+  // there on it follows the new timing (a longer rest extends the hold: no new segment).
+  box_.truncate(std::min(touchdown, touchdown - later));
   appendBox(j);
   return true;
 }

@@ -38,6 +38,18 @@ void MovingBox::reset(const BoxPose& rest, double t0) {
 
 void MovingBox::holdUntil(double t1) {
   if (t1 <= endTime_) return;
+  // A hold that continues the last one extends it (a delayed touch-down adds no segment).
+  if (!segments_.empty()) {
+    BoxSegment& last = segments_.back();
+    const auto same = [](const BoxPose& a, const BoxPose& b) {
+      return a.center == b.center && a.yaw == b.yaw;
+    };
+    if (last.t1 == endTime_ && same(last.from, last.to) && same(last.to, endPose_)) {
+      last.t1 = t1;
+      endTime_ = t1;
+      return;
+    }
+  }
   segments_.push_back({endTime_, t1, endPose_, endPose_});
   endTime_ = t1;
 }

@@ -22,6 +22,7 @@ std::string StepAdjustmentSettings::validate() const {
   if (!(maxSpeedUp >= 1.0) || !std::isfinite(maxSpeedUp))
     return "maxSpeedUp must be finite and >= 1";
   if (bad(captureTolerance)) return "captureTolerance must be finite and >= 0";
+  if (bad(maxDelay)) return "maxDelay must be finite and >= 0";
   return {};
 }
 

@@ -45,6 +45,7 @@ std::size_t knownCells(const ElevationMap& m) {
 WalkLoopOptions onlineLoopOptions(WalkLoopOptions o) {
   o.stepAdjustment = false;
   o.supportTiltCompensation = 0.0;
+  o.localizationRate = 0.0;  // the fixes come from the walk's localization module
   return o;
 }
 
@@ -72,6 +73,16 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
   sensor_ = std::make_unique<sim::DepthSensor>(loop_->simulation(), "head_camera",
                                                options_.imageWidth, options_.imageHeight,
                                                options_.minRange, options_.maxRange);
+  {
+    // The optical frame in the head frame (both on the head link: a constant offset).
+    Eigen::Matrix3d r;
+    Vec3 p;
+    sensor_->opticalPose(loop_->simulation(), r, p);
+    const Eigen::Matrix3d head = loop_->simulation().frameRotation(control::Frame::Head);
+    opticalInHead_.rotation = head.transpose() * r;
+    opticalInHead_.position =
+        head.transpose() * (p - loop_->simulation().framePosition(control::Frame::Head));
+  }
   intrinsics_.width = sensor_->width();
   intrinsics_.height = sensor_->height();
   intrinsics_.fx = sensor_->fx();
@@ -170,6 +181,11 @@ void OnlineWalk::captureFrame() {
   perception::CameraPose truth;
   sensor_->opticalPose(sim, truth.rotation, truth.translation);
   cameraEstimate_ = localization_->estimate(truth, sim.time());
+  if (options_.relocalize) {
+    // The localized optical frame, carried to the head frame by their fixed offset.
+    const Eigen::Matrix3d head = cameraEstimate_.rotation * opticalInHead_.rotation.transpose();
+    loop_->relocalize(cameraEstimate_.translation - head * opticalInHead_.position, head);
+  }
   perception::depthToPointCloud(image_, intrinsics_, cameraEstimate_, options_.noise, cloud_);
   // The local map is centred 1.5 m ahead of the camera along its horizontal view direction.
   Vec2 ahead = cameraEstimate_.rotation.col(2).head<2>();
@@ -458,6 +474,7 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
   const OnlineReport& rep = w.report();
   j["online"] = true;
   j["localization"] = o.driftingLocalization ? "drift" : "truth";
+  j["relocalize"] = o.relocalize;
   j["iterations_per_step"] = o.iterationsPerStep;
   j["budget_s"] = o.iterationsPerStep > 0
                       ? 0.0

@@ -1,6 +1,7 @@
 #include "wos/pipeline/step_schedule.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace wos::pipeline {
@@ -71,6 +72,17 @@ void StepSchedule::landingShiftAt(double t, Vec2& shift, Vec2& rate) const {
 void StepSchedule::advanceTouchdown(double t, double touchdown) {
   const double planned = touchdownTime();
   if (!swinging || !(touchdown > t) || touchdown >= planned) return;
+  retimeTouchdown(t, touchdown);
+}
+
+void StepSchedule::delayTouchdown(double t, double touchdown) {
+  const double planned = touchdownTime();
+  if (!swinging || !std::isfinite(touchdown) || touchdown <= planned || planned <= t) return;
+  retimeTouchdown(t, touchdown);
+}
+
+void StepSchedule::retimeTouchdown(double t, double touchdown) {
+  const double planned = touchdownTime();
   const double local = swingTime(t);
   warpStart = t;
   warpLocal = local;

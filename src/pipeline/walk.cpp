@@ -47,11 +47,21 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.maxLandingShift = o.maxLandingShift;
   s.advancedTouchdowns = o.advancedTouchdowns;
   s.maxTimingAdvance = o.maxTimingAdvance;
+  s.delayedTouchdowns = o.delayedTouchdowns;
+  s.maxTimingDelay = o.maxTimingDelay;
   s.maxLandingError = 0.0;
   for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
     s.maxLandingError = std::max(s.maxLandingError,
                                  (o.landings[i].position - plan.footsteps[i + 2].position).norm());
   }
+  s.maxTrueLandingError = 0.0;
+  for (std::size_t i = 0; i < o.trueLandings.size() && i + 2 < plan.footsteps.size(); ++i) {
+    s.maxTrueLandingError =
+        std::max(s.maxTrueLandingError,
+                 (o.trueLandings[i].position - plan.footsteps[i + 2].position).norm());
+  }
+  s.relocalizations = o.relocalizations;
+  s.maxRelocalization = o.maxRelocalization;
   s.reachedGoal = touchdownInGoal(o.landings, goal, plan, kGoalLandingTolerance);
   s.quality = loop.quality();
   s.friction = loop.simulation().contactSettings().friction;
@@ -152,6 +162,11 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["riser_contact_time_s"] = s.riserContactTime;
   j["max_com_tracking_error_m"] = s.maxComTrackingError;
   j["max_landing_error_m"] = s.maxLandingError;
+  j["max_true_landing_error_m"] = s.maxTrueLandingError;
+  j["relocalizations"] = {{"count", s.relocalizations},
+                          {"max_m", s.maxRelocalization},
+                          {"rate_hz", r.loop.localizationRate},
+                          {"max_step_m", r.loop.maxRelocalizationStep}};
   j["qp_failures"] = s.qpFailures;
   j["touchdowns"] = {{"early", s.earlyTouchdowns},
                      {"late", s.lateTouchdowns},
@@ -166,6 +181,9 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                           {"timing", r.loop.stepAdjustmentSettings.adaptTiming},
                           {"touchdowns_advanced", s.advancedTouchdowns},
                           {"max_advance_s", s.maxTimingAdvance},
+                          {"max_delay_setting_s", r.loop.stepAdjustmentSettings.maxDelay},
+                          {"touchdowns_delayed", s.delayedTouchdowns},
+                          {"max_delay_s", s.maxTimingDelay},
                           {"support_tilt_compensation", r.loop.supportTiltCompensation}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;

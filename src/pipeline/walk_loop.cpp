@@ -120,6 +120,11 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
       !std::isfinite(options.supportTiltDeadband) || options.supportTiltDeadband < 0.0)
     throw std::invalid_argument(
         "walk loop: supportTiltCompensation and supportTiltDeadband must be finite and >= 0");
+  if (!std::isfinite(options.localizationRate) || options.localizationRate < 0.0 ||
+      !std::isfinite(options.maxRelocalizationStep) || !(options.maxRelocalizationStep > 0.0))
+    throw std::invalid_argument(
+        "walk loop: localizationRate must be finite and >= 0, maxRelocalizationStep finite and "
+        "> 0");
   Stance stance{plan.footsteps[0], plan.footsteps[1]};
   const sim::StandingResult standing =
       sim::standingConfiguration(kinematics_, stance, gait_.state().com);
@@ -178,8 +183,9 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
     footholds_ = std::make_unique<planning::FeasibilityChecker>(
         std::make_shared<const ElevationMap>(map), r1, scenario.foot);
   }
-  log_.reserve(static_cast<std::size_t>(endTime_ / gaitParams.delta) + 16);
+  log_.reserve(static_cast<std::size_t>(logSpan() / gaitParams.delta) + 16);
   outcome_.landings.reserve(plan.footsteps.size() + 4);
+  outcome_.trueLandings.reserve(plan.footsteps.size() + 4);
   if (options.multibodyZmpCompensation) planZmpCompensation(0.0);
 }
 
@@ -209,6 +215,10 @@ bool WalkLoop::stepMpc() {
   const Vec3 comRef = g.com;
   for (int s = 0; s < options_.controlStepsPerMpc && !outcome_.fell; ++s) {
     controlStep(g, s * controlDt_);
+  }
+  if (options_.localizationRate > 0.0 && time() >= nextFix_ - 1e-9) {
+    relocalize(sim_.framePosition(control::Frame::Head), sim_.frameRotation(control::Frame::Head));
+    nextFix_ = time() + 1.0 / options_.localizationRate;
   }
 
   WalkLogRow row;
@@ -287,7 +297,20 @@ void WalkLoop::sense() {
   baseEstimator_.update(readings_, contact);
   for (int e = 0; e < events; ++e) {
     const control::ContactEvent& ev = contactDetector_.events()[static_cast<std::size_t>(e)];
-    if (ev.type == control::ContactEvent::Type::TouchDown) latchSole(ev.foot, contact, true);
+    if (ev.type != control::ContactEvent::Type::TouchDown) continue;
+    if (driftMeasured_) {
+      // The localization's fix: the estimate's world moves by the drift (at most
+      // maxRelocalizationStep) before the new support foot is latched (relative to the other
+      // foot, which moves with it).
+      Vec2 move = drift_;
+      const double n = move.norm();
+      if (n > options_.maxRelocalizationStep) move *= options_.maxRelocalizationStep / n;
+      baseEstimator_.translate(Vec3(move.x(), move.y(), 0.0));
+      ++outcome_.relocalizations;
+      outcome_.maxRelocalization = std::max(outcome_.maxRelocalization, n);
+      driftMeasured_ = false;
+    }
+    latchSole(ev.foot, contact, true);
   }
   if (options_.relatchLighterSole && contact[0] && contact[1] &&
       baseEstimator_.anchored(Foot::Left) && baseEstimator_.anchored(Foot::Right)) {
@@ -644,10 +667,12 @@ void WalkLoop::replacePlan(const FootstepPlan& next, double startTime, const Ele
       gait_.replacePlan(retimed, startTime);
     });
   }
-  const std::size_t rows = static_cast<std::size_t>(endTime_ / gait_.params().delta) + 16;
+  const std::size_t rows = static_cast<std::size_t>(logSpan() / gait_.params().delta) + 16;
   if (log_.capacity() < rows) log_.reserve(2 * rows);
   if (outcome_.landings.capacity() < plan_.footsteps.size() + 4)
     outcome_.landings.reserve(2 * plan_.footsteps.size() + 4);
+  if (outcome_.trueLandings.capacity() < plan_.footsteps.size() + 4)
+    outcome_.trueLandings.reserve(2 * plan_.footsteps.size() + 4);
   if (options_.multibodyZmpCompensation) planZmpCompensation(options_.compensationHorizon);
 }
 
@@ -937,7 +962,7 @@ void WalkLoop::adjustStep() {
   const gait::StepAdjustmentSettings& s = options_.stepAdjustmentSettings;
   const double t = gait_.time();
   const double remaining = schedule_.touchdownTime() - t;
-  if (remaining < s.minRemaining || gait_.landingInProgress() == nullptr) return;
+  if (remaining <= 0.0 || gait_.landingInProgress() == nullptr) return;
   // The robot's DCM against IS-MPC's, as the DCM feedback measures it (controlStep).
   const gait::LipState& lip = gait_.state();
   const Vec2 com = estimate_.com.head<2>(), vel = estimate_.comVelocity.head<2>();
@@ -955,8 +980,12 @@ void WalkLoop::adjustStep() {
     beyond(a) = std::copysign(std::max(0.0, std::abs(local(a)) - reach(a)), local(a));
   if (beyond.norm() < s.trigger) return;
   const Vec2 excess = turn * beyond;
-  // The dwell of the ZMP on the moved footstep: the double support in, the next single support.
   const std::size_t j = schedule_.nextStep;  // the step after the one in progress
+  if (remaining < s.minRemaining) {
+    delayTouchdown(excess, support, remaining);
+    return;
+  }
+  // The dwell of the ZMP on the moved footstep: the double support in, the next single support.
   const double dwell =
       schedule_.swing.doubleSupportDuration +
       (j < plan_.steps.size() ? plan_.steps[j].singleSupportDuration : gait_.params().initialShift);
@@ -998,17 +1027,7 @@ void WalkLoop::adjustStep() {
     schedule_.advanceTouchdown(t, t + tau);
     if (j >= 1) plan_.steps[j - 1].singleSupportDuration -= earlier;
     endTime_ -= earlier;
-    // The multi-body compensation was planned on the old timing: it fades out over 0.2 s.
-    const long k0 = comShiftIndex(t);
-    for (long k = std::max(0L, k0); k < static_cast<long>(comShift_.size()); ++k) {
-      const double fade = std::clamp(1.0 - static_cast<double>(k - k0) / 20.0, 0.0, 1.0);
-      comShift_[static_cast<std::size_t>(k)] *= fade;
-      comShiftRate_[static_cast<std::size_t>(k)] *= fade;
-      if (static_cast<std::size_t>(k) < comHeightShift_.size()) {
-        comHeightShift_[static_cast<std::size_t>(k)] *= fade;
-        comHeightShiftRate_[static_cast<std::size_t>(k)] *= fade;
-      }
-    }
+    fadeComShift(t);
     ++outcome_.advancedTouchdowns;
     outcome_.maxTimingAdvance = std::max(outcome_.maxTimingAdvance, earlier);
   }
@@ -1023,6 +1042,9 @@ void WalkLoop::adjustStep() {
   // A landing held back by its reach or its patch takes only its share of the error.
   const double taken = (chosen - current).norm() / std::max(1e-9, (desired - current).norm());
   gait_.resetCom(lip.com.head<2>(), lip.comVel.head<2>() + eta_ * taken * excess);
+  // What the landing could not take (towards the support foot's outer side, where no step of
+  // the swing foot widens the support), the support foot takes by carrying the ZMP for longer.
+  if (!sooner && taken < 1.0) delayTouchdown((1.0 - taken) * excess, support, remaining);
   // The plan follows (the next step lifts off from the measured landing anyway).
   if (j >= 1 && j + 1 < plan_.footsteps.size()) {
     plan_.footsteps[j + 1].position = landing;
@@ -1033,6 +1055,65 @@ void WalkLoop::adjustStep() {
   if (adjustedStep_ != j) ++outcome_.adjustedSteps;
   adjustedStep_ = j;
   outcome_.maxLandingShift = std::max(outcome_.maxLandingShift, chosen.norm());
+}
+
+double WalkLoop::logSpan() const {
+  // Every step's touch-down may be put off by up to maxDelay (step adjustment).
+  const double delays = options_.stepAdjustment ? options_.stepAdjustmentSettings.maxDelay *
+                                                      static_cast<double>(plan_.steps.size())
+                                                : 0.0;
+  return endTime_ + delays;
+}
+
+void WalkLoop::fadeComShift(double t) {
+  // The multi-body compensation was planned on the old timing: it fades out over 0.2 s.
+  const long k0 = comShiftIndex(t);
+  for (long k = std::max(0L, k0); k < static_cast<long>(comShift_.size()); ++k) {
+    const double fade = std::clamp(1.0 - static_cast<double>(k - k0) / 20.0, 0.0, 1.0);
+    comShift_[static_cast<std::size_t>(k)] *= fade;
+    comShiftRate_[static_cast<std::size_t>(k)] *= fade;
+    if (static_cast<std::size_t>(k) < comHeightShift_.size()) {
+      comHeightShift_[static_cast<std::size_t>(k)] *= fade;
+      comHeightShiftRate_[static_cast<std::size_t>(k)] *= fade;
+    }
+  }
+}
+
+void WalkLoop::delayTouchdown(const Vec2& excess, const Footstep& support, double remaining) {
+  const gait::StepAdjustmentSettings& s = options_.stepAdjustmentSettings;
+  const std::size_t j = schedule_.nextStep;
+  if (!(s.maxDelay > 0.0) || excess.norm() < s.trigger) return;
+  if (delayedStep_ != j) stepDelay_ = 0.0;
+  const double room = s.maxDelay - stepDelay_;  // what this step's touch-down may still be put off
+  // The box (and the ZMP with it) rests on the support foot for D more instead of moving on to
+  // the landing. With c the support foot and P_T the box plan's capture point at the planned
+  // touch-down T (Eq. 15 from T on), the tail of the stability constraint (Eqs. 14-15) at t
+  // changes by (1 - e^{-eta D}) e^{-eta (T - t)} (c - P_T): the DCM error IS-MPC's plan can take
+  // by waiting, the landing's rule (gait/step_adjustment.hpp) with the ZMP displaced by c - P_T.
+  const double T = schedule_.touchdownTime();
+  const Vec2 w = support.position.head<2>() - gait_.boxCapturePoint(T).head<2>();
+  const double wn = w.norm();
+  if (wn < 1e-6) return;
+  const double along = excess.dot(w / wn);
+  if (along < s.trigger) return;  // not away from the landing: waiting would not help
+  const double need = along * std::exp(eta_ * remaining) / wn;
+  const double D = need >= 1.0 ? room : std::min(room, -std::log(1.0 - need) / eta_);
+  if (D < 0.01) return;
+  const double t = gait_.time();
+  if (!gait_.delayTouchdown(T + D)) return;
+  schedule_.delayTouchdown(t, T + D);
+  if (j >= 1) plan_.steps[j - 1].singleSupportDuration += D;
+  endTime_ += D;
+  fadeComShift(t);
+  if (delayedStep_ != j) ++outcome_.delayedTouchdowns;
+  delayedStep_ = j;
+  stepDelay_ += D;
+  // IS-MPC's loop closed on the measured state for the part of the error the wait takes: the
+  // prediction model's DCM moves by the tail's change, so the plan stays as feasible as it was.
+  const Vec2 taken = (1.0 - std::exp(-eta_ * D)) * std::exp(-eta_ * remaining) * w;
+  const gait::LipState& lip = gait_.state();
+  gait_.resetCom(lip.com.head<2>(), lip.comVel.head<2>() + eta_ * taken);
+  outcome_.maxTimingDelay = std::max(outcome_.maxTimingDelay, stepDelay_);
 }
 
 void WalkLoop::recordQuality() {
@@ -1058,6 +1139,22 @@ void WalkLoop::recordQuality() {
   stepSpeedRatio_ = std::max(stepSpeedRatio_, quality_.lastSpeedRatio());
 }
 
+void WalkLoop::relocalize(const Vec3& headPosition, const Eigen::Matrix3d& headRotation) {
+  if (options_.groundTruthState || !headPosition.allFinite() || !headRotation.allFinite()) return;
+  // estimatorKinematics_ holds the estimate of the last sense(), the state the fix is of. The
+  // sole is placed from the localized head by the joint kinematics alone (an error of the
+  // estimated base attitude, which moves the estimated head, does not count as drift).
+  const std::size_t i =
+      wrenches_[0].normalForce() >= wrenches_[1].normalForce() ? std::size_t{0} : std::size_t{1};
+  if (!contactDetector_.contacts()[i]) return;
+  const control::Pose head = estimatorKinematics_.framePose(control::Frame::Head);
+  const control::Pose sole = estimatorKinematics_.framePose(soleFrameOf(i));
+  const Vec3 localized =
+      headPosition + headRotation * (head.rotation.transpose() * (sole.position - head.position));
+  drift_ = (localized - sole.position).head<2>();
+  driftMeasured_ = true;
+}
+
 Footstep WalkLoop::recordTouchdown(Foot foot) {
   // Where the controller knows the sole to be (estimated, or the simulator's with ground truth).
   const SoleView& s = soles_[StepSchedule::side(foot)];
@@ -1066,6 +1163,12 @@ Footstep WalkLoop::recordTouchdown(Foot foot) {
   landed.position = s.position;
   landed.theta = yawOf(s.rotation);
   if (outcome_.landings.size() < outcome_.landings.capacity()) outcome_.landings.push_back(landed);
+  Footstep real;
+  real.foot = foot;
+  real.position = sitePosition(sim_, soleFrameOf(StepSchedule::side(foot)));
+  real.theta = yawOf(soleRotation(sim_, soleFrameOf(StepSchedule::side(foot))));
+  if (outcome_.trueLandings.size() < outcome_.trueLandings.capacity())
+    outcome_.trueLandings.push_back(real);
   ++outcome_.stepsTaken;
   return landed;
 }

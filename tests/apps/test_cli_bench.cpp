@@ -200,7 +200,8 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   fs::remove_all(pushOut);
   ASSERT_EQ(test::runWos(base +
                          " --sweep push --push-plans rod_seed7 --max-impulse 1 --resolution 1 "
-                         "--no-stabilizer --swing-feedback 1.5 --no-step-adjustment --shard 0/12 "
+                         "--no-stabilizer --swing-feedback 1.5 --no-step-adjustment "
+                         "--step-adjustment-max-delay 0.3 --localization-rate 10 --shard 0/12 "
                          "--out '" +
                          pushOut.string() + "'"),
             0);
@@ -208,9 +209,15 @@ TEST(CliBench, RobustnessShardWritesOneRecordAndTheTables) {
   ASSERT_EQ(pushes.size(), 1u);
   const nlohmann::json& p = pushes[0];
   EXPECT_EQ(p["sweep"], "push");
-  EXPECT_FALSE(p["stabilizer"].get<bool>());                          // --no-stabilizer
-  EXPECT_DOUBLE_EQ(p["swing_feedback"]["gain"].get<double>(), 1.5);   // --swing-feedback
-  EXPECT_FALSE(p["step_adjustment"]["enabled"].get<bool>());          // --no-step-adjustment
+  EXPECT_FALSE(p["stabilizer"].get<bool>());                         // --no-stabilizer
+  EXPECT_DOUBLE_EQ(p["swing_feedback"]["gain"].get<double>(), 1.5);  // --swing-feedback
+  EXPECT_FALSE(p["step_adjustment"]["enabled"].get<bool>());         // --no-step-adjustment
+  EXPECT_DOUBLE_EQ(p["step_adjustment"]["max_delay_setting_s"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(p["relocalizations"]["rate_hz"].get<double>(), 10.0);  // --localization-rate
+  EXPECT_GT(p["relocalizations"]["count"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(sensing[0]["step_adjustment"]["max_delay_setting_s"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(sensing[0]["relocalizations"]["rate_hz"].get<double>(), 30.0);
+  EXPECT_EQ(sensing[0]["relocalizations"]["count"].get<int>(), 0);    // ground truth: no drift
   EXPECT_TRUE(sensing[0]["step_adjustment"]["enabled"].get<bool>());  // on by default
   EXPECT_DOUBLE_EQ(sensing[0]["step_adjustment"]["support_tilt_compensation"].get<double>(), 1.0);
   EXPECT_EQ(p["state"], "estimated");

@@ -487,6 +487,32 @@ TEST_F(FloatingBaseEstimatorTest, TouchDownLatchesTheSoleAndSetFootAnchorOverrid
   EXPECT_FALSE(est.anchored(Foot::Right));
 }
 
+TEST_F(FloatingBaseEstimatorTest, TranslateMovesTheWholeEstimateAndItStaysMoved) {
+  // A re-localization: the estimate's world moves by d, the base, the anchors, q and the CoM
+  // with it, and the filter then holds the moved estimate (the anchors agree with it).
+  FloatingBaseEstimator est(estKin_);
+  est.reset(0.0, q0_, {true, true});
+  RobotStateEstimate before, after;
+  est.estimate(before);
+  const Vec3 left = est.footAnchor(Foot::Left), right = est.footAnchor(Foot::Right);
+  const Vec3 d(0.03, -0.02, 0.0);
+  est.translate(d);
+  est.estimate(after);
+  EXPECT_LT((after.q.head<3>() - before.q.head<3>() - d).norm(), 1e-12);
+  EXPECT_LT((after.q.tail(after.q.size() - 3) - before.q.tail(before.q.size() - 3)).norm(), 1e-12);
+  EXPECT_LT((after.com - before.com - d).norm(), 1e-12);
+  EXPECT_LT((est.footAnchor(Foot::Left) - left - d).norm(), 1e-12);
+  EXPECT_LT((est.footAnchor(Foot::Right) - right - d).norm(), 1e-12);
+  EXPECT_LT((est.odometryPosition() - q0_.head<3>() - d).norm(), 1e-12);
+  ImuReading imu;
+  imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);  // still
+  const Eigen::VectorXd joints = q0_.tail(estKin_.jointCount());
+  const Eigen::VectorXd rates = Eigen::VectorXd::Zero(estKin_.jointCount());
+  for (int k = 1; k < 500; ++k) est.update(k * kDt, imu, joints, rates, {true, true});
+  EXPECT_LT((est.position() - q0_.head<3>() - d).norm(), 1e-9);
+  EXPECT_LT(est.velocity().norm(), 1e-9);
+}
+
 TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithinBounds) {
   // The whole chain on the simulated robot: 10 s standing under the joint servos, default sensor
   // noise, contact detection from the force/torque sensors, the estimator started from the true

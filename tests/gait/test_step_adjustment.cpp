@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "plan_builder.hpp"
 #include "wos/gait/gait_generator.hpp"
@@ -152,6 +153,57 @@ TEST(StepAdjustment, AnAdvancedTouchDownBringsTheRestOfThePlanForward) {
       0.0, 1e-12);
   // The walk goes on with every QP solved.
   while (!sooner.finished()) EXPECT_EQ(sooner.step().qpStatus, qp::QpStatus::Optimal);
+}
+
+TEST(StepAdjustment, ADelayedTouchDownHoldsTheBoxOnTheSupportFootAndPutsTheRestOff) {
+  const FootstepPlan plan = test::straightPlan(4, 0.2);
+  GaitParams p;
+  GaitGenerator later(plan, p), kept(plan, p);
+  EXPECT_FALSE(later.delayTouchdown(1.0)) << "no single support at the start";
+  const double ts = later.firstStepTime() + plan.startTime(1);
+  const double tss = plan.steps[0].singleSupportDuration;
+  while (later.time() < ts + 0.4 - 1e-9) {
+    later.step();
+    kept.step();
+  }
+  const std::size_t segments = later.movingBox().segments().size();
+  const double delay = 0.25;
+  EXPECT_FALSE(later.delayTouchdown(ts + tss - 0.05)) << "sooner is not a delay";
+  EXPECT_FALSE(later.delayTouchdown(std::numeric_limits<double>::quiet_NaN()));
+  // The capture point of the box plan at the touch-down, before and after: the tail of Eq. (15)
+  // at now changes by (1 - e^{-eta D}) e^{-eta (T - t)} (c - P_T) (the walk loop's rule).
+  const double now = later.time(), T = ts + tss;
+  const Vec3 support = plan.footsteps[1].position;
+  const Vec3 pT = later.boxCapturePoint(T);
+  const Vec3 before = later.boxCapturePoint(now);
+  ASSERT_TRUE(later.delayTouchdown(T + delay));
+  EXPECT_EQ(later.movingBox().segments().size(), segments) << "the hold is extended in place";
+  const Vec3 change = later.boxCapturePoint(now) - before;
+  const double eta = p.eta;
+  const Vec3 predicted =
+      (1.0 - std::exp(-eta * delay)) * std::exp(-eta * (T - now)) * (support - pT);
+  EXPECT_NEAR((change - predicted).norm(), 0.0, 1e-9);
+  EXPECT_GT(predicted.head<2>().norm(), 1e-3);
+  EXPECT_NEAR(later.restTime(), kept.restTime() + delay, 1e-9);
+  // Single support lasts longer, the box resting on the support foot; a later step's box is the
+  // kept one's shifted in time.
+  EXPECT_EQ(later.contactsAt(T + 0.5 * delay).count, 1);
+  EXPECT_EQ(kept.contactsAt(T + 0.5 * delay).count, 2);
+  EXPECT_NEAR((later.movingBox().at(T + 0.9 * delay).center - support).norm(), 0.0, 1e-12);
+  const double after = later.firstStepTime() + plan.startTime(3) + 0.1;
+  EXPECT_NEAR(
+      (later.movingBox().at(after + delay).center - kept.movingBox().at(after).center).norm(), 0.0,
+      1e-12);
+  // Left alone, IS-MPC's DCM no longer meets the stability constraint's new tail; moved by the
+  // tail's change (as the walk loop does for a DCM error the wait takes), the walk goes on with
+  // every QP solved.
+  GaitGenerator alone = later;
+  int failed = 0;
+  for (int k = 0; k < 40; ++k) failed += alone.step().qpStatus != qp::QpStatus::Optimal;
+  EXPECT_GT(failed, 0);
+  later.resetCom(later.state().com.head<2>(),
+                 later.state().comVel.head<2>() + eta * predicted.head<2>());
+  while (!later.finished()) EXPECT_EQ(later.step().qpStatus, qp::QpStatus::Optimal);
 }
 
 TEST(StepAdjustment, ResettingTheComMovesOnlyTheHorizontalState) {

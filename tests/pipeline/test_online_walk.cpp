@@ -216,23 +216,26 @@ TEST(OnlineWalkSlow, ReplansAroundAnObstacleAppearingOnThePlan) {
 
 // A bundled scenario walked on-line as the CI walks it: from a map holding only the stance area
 // and what the camera sees at the start, an iteration budget of 6000 per invocation (the same
-// run on every machine), r_b 0.32 m; then the checks every such walk must pass: no fall, the
-// goal reached, the map grown from M_z^0.
+// run on every machine), r_b 0.32 m, friction 0.5; then the checks every such walk must pass: no
+// fall, the goal reached, the map grown from M_z^0, a good walk by the strict definition, the
+// feet landed within 2 cm of the plans.
 struct ScenarioWalk {
   Scenario scenario;
   std::unique_ptr<OnlineWalk> walk;
   const OnlineReport& report() const { return walk->report(); }
 };
 
-ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
+ScenarioWalk walkScenarioOnline(const std::string& name) {
   const char* data = std::getenv("WOS_DATA_DIR");
   EXPECT_NE(data, nullptr);
   ScenarioWalk w;
   w.scenario = loadScenario(std::string(data ? data : ".") + "/scenarios/" + name + ".yaml");
+  // What `wos walk --online` does by default (the structured-light depth noise, the estimated
+  // state, relocalization at every touch-down), at issue 13's friction of 0.5.
   OnlineOptions o;
-  o.depthNoise = depthNoise;
   o.iterationsPerStep = 6000;
   applyBodyModel(WalkRequest{}, o.planner);  // what wos walk --online plans with
+  o.loop.frictionOverride = 0.5;
   o.maxSimTime = 300.0;
   // The wall-time cap of a Fig. 17 stop's unlimited planning: generous, since CI runs two slow
   // tests at a time (with 30 s the on-line Corridor's one stop found no plan under that load).
@@ -240,20 +243,30 @@ ScenarioWalk walkScenarioOnline(const std::string& name, bool depthNoise) {
   w.walk = std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotPath()), o);
   w.walk->run();
   const OnlineReport& r = w.report();
-  EXPECT_FALSE(w.walk->loop().outcome().fell) << w.walk->loop().outcome().fallReason;
+  const WalkLoop& loop = w.walk->loop();
+  EXPECT_FALSE(loop.outcome().fell) << loop.outcome().fallReason;
   EXPECT_TRUE(r.reachedGoal) << r.endReason;
   EXPECT_FALSE(r.invocations.empty());
   if (!r.invocations.empty()) {
     EXPECT_GT(r.invocations.back().knownCells, 3 * r.initialKnownCells);
   }
+  // A good walk by the strict definition (no flight, slip, force, friction, riser, torque and
+  // speed within the thresholds), and the feet really landed where the plans put them: the leg
+  // odometry's drift (20 cm over the Corridor without relocalization, measured on 2026-12-22)
+  // is taken out at every touch-down.
+  WalkSummary summary;
+  fillSummary(loop, loop.plan(), w.scenario.goal, summary);
+  EXPECT_TRUE(summary.quality.passed) << ::testing::PrintToString(summary.quality.failures);
+  EXPECT_GT(summary.relocalizations, 0);
+  EXPECT_LT(summary.maxTrueLandingError, 0.02);
   return w;
 }
 
-// The paper's dynamic Maze (Fig. 16), noise-free depth: the robot reaches the goal although a
+// The paper's dynamic Maze (Fig. 16): the robot reaches the goal although a
 // crate slides in front of it at 38 s (data/scenarios/maze_dynamic.yaml), which the planner must
 // see and go round.
 TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
-  const ScenarioWalk w = walkScenarioOnline("maze_dynamic", false);
+  const ScenarioWalk w = walkScenarioOnline("maze_dynamic");
   ASSERT_FALSE(w.scenario.movingObstacles.empty());
   // The moving obstacles invalidated parts of the tree after they appeared.
   double latest = 0.0;
@@ -264,10 +277,10 @@ TEST(OnlineWalkSlow, DynamicMazeIsWalkedToTheGoal) {
   EXPECT_GT(removedAfter, 0u);
 }
 
-// The paper's on-line Corridor (Fig. 15), noise-free depth: the robot starts facing the closed end
+// The paper's on-line Corridor (Fig. 15): the robot starts facing the closed end
 // of a dead-end corridor; it must explore out of it, over the staircase and round the crates.
 TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
-  const ScenarioWalk w = walkScenarioOnline("corridor", false);
+  const ScenarioWalk w = walkScenarioOnline("corridor");
   // The goal was not in M_z^0: the first plans led to the frontier, the last ones into G.
   const auto& inv = w.report().invocations;
   ASSERT_FALSE(inv.empty());
@@ -278,7 +291,7 @@ TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
 // Maze with the structured-light depth noise: the Kalman height fusion must give a map on which the
 // sensor-based planner finds its way (most known cells within 2 cm of the truth).
 TEST(OnlineWalkSlow, MazeWithDepthNoiseIsWalkedToTheGoal) {
-  const ScenarioWalk w = walkScenarioOnline("maze", true);
+  const ScenarioWalk w = walkScenarioOnline("maze");
   EXPECT_LT(w.report().mapErrorAbove2cm, 0.1);
 }
 

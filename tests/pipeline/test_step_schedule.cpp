@@ -359,6 +359,37 @@ TEST(StepSchedule, AnAdvancedTouchDownRunsTheRestOfTheSwingFaster) {
   EXPECT_NEAR(s.touchdownTime(), s.swingStart + 0.6, 1e-12);
 }
 
+TEST(StepSchedule, ADelayedTouchDownRunsTheRestOfTheSwingSlower) {
+  const FootstepPlan plan = threeSteps();
+  const std::vector<SwingHeightProfile> profiles(plan.stepCount());
+  StepSchedule s = liftedOff(plan, profiles);
+  ASSERT_TRUE(s.swinging);
+  const double next = s.nextStepStart;
+  const double t0 = kFirst + 0.4;
+  control::IkReference before, after;
+  s.footReferences(t0, before);
+  s.delayTouchdown(t0, kFirst + 0.5);  // sooner: not a delay
+  EXPECT_DOUBLE_EQ(s.touchdownTime(), kFirst + 0.6);
+  s.delayTouchdown(t0, kFirst + 0.8);  // 0.2 s of trajectory left in 0.4 s
+  EXPECT_NEAR(s.touchdownTime(), kFirst + 0.8, 1e-12);
+  EXPECT_NEAR(s.nextStepStart, next + 0.2, 1e-12);
+  EXPECT_NEAR(s.warpRate, 0.5, 1e-12);
+  // Continuous in position; the velocity is the trajectory's, half as fast.
+  s.footReferences(t0, after);
+  expectPose(after.right.position, before.right.position);
+  expectPose(after.right.velocity, 0.5 * before.right.velocity);
+  s.footReferences(kFirst + 0.6, after);
+  expectPose(after.right.position, s.swing.at(0.5).position);
+  EXPECT_FALSE(s.touchdownDue(kFirst + 0.79));
+  EXPECT_TRUE(s.touchdownDue(kFirst + 0.8));
+  // A second delay adds to the first.
+  s.delayTouchdown(kFirst + 0.6, kFirst + 0.9);
+  EXPECT_NEAR(s.touchdownTime(), kFirst + 0.9, 1e-12);
+  EXPECT_NEAR(s.nextStepStart, next + 0.3, 1e-12);
+  s.footReferences(kFirst + 0.9, after);
+  expectPose(after.right.position, s.swing.at(0.6).position);
+}
+
 TEST(StepSchedule, AllocatesNothing) {
   const FootstepPlan plan = threeSteps();
   std::vector<SwingHeightProfile> profiles(plan.stepCount());

@@ -190,6 +190,10 @@ void walksStoredPlanToTheGoal(const std::string& scenarioName, const std::string
   EXPECT_LE(w.quality.maxSpeedRatio, t.maxSpeedRatio) << w.quality.maxSpeedJoint;
   EXPECT_LT(w.quality.peakNormalForce, t.maxPeakNormalForce);
   EXPECT_TRUE(w.success) << (w.quality.failures.empty() ? "" : w.quality.failures.front());
+  // Where the feet really landed (the simulator's soles): the localization fixes keep the leg
+  // odometry's drift out (measured on the 25 stored walks at friction 0.5: at most 2.2 mm).
+  EXPECT_LT(w.maxTrueLandingError, landingTolerance);
+  EXPECT_GT(w.relocalizations, 0);
 }
 
 TEST(WalkScenario, RodFromAStoredPlanReachesTheGoal) {
@@ -244,6 +248,64 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   EXPECT_GE(a.advancedTouchdowns, 1);
   EXPECT_TRUE(b.fell) << "survived without step adjustment too";
   EXPECT_EQ(b.landingAdjustments, 0);
+}
+
+TEST(WalkScenario, APushTowardsTheSupportFootsOuterSideIsSurvivedOnlyByWaiting) {
+  // The same single support pushed three quarters through it the other way, towards the support
+  // foot's outer side, where no landing of the swing foot widens the support: 15.5 N s. The
+  // step adjustment puts the touch-down off, the right foot carrying the ZMP on its outer edge
+  // until the DCM is back, and the robot walks on; with the delay off it falls (measured on
+  // 2026-12-22: with it 14.5, 15.5 and 16.5 N s reach the goal, without it all three fall).
+  const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml");
+  const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
+  const std::size_t step = 3;
+  const WalkLoop probe(s, robot(), plan, WalkLoopOptions{});
+  const double start = probe.gaitGenerator().firstStepTime() + probe.plan().startTime(step + 1);
+  const double singleSupport = probe.plan().steps[step].singleSupportDuration;
+  ASSERT_EQ(plan.footsteps[step + 1].foot, Foot::Right);
+  const Vec2 outward = Eigen::Rotation2Dd(plan.footsteps[step + 1].theta) * Vec2(0.0, -1.0);
+  WalkLoopOptions with;
+  ASSERT_GT(with.stepAdjustmentSettings.maxDelay, 0.0);  // the defaults
+  with.pushes.push_back(
+      {start + 0.75 * singleSupport, Vec3(155.0 * outward.x(), 155.0 * outward.y(), 0), 0.1});
+  WalkLoopOptions without = with;
+  without.stepAdjustmentSettings.maxDelay = 0.0;
+  const WalkSummary a = walkPlan(s, robot(), plan, with);
+  const WalkSummary b = walkPlan(s, robot(), plan, without);
+  EXPECT_FALSE(a.fell) << a.fallReason;
+  EXPECT_TRUE(a.reachedGoal);
+  EXPECT_GE(a.delayedTouchdowns, 1);
+  EXPECT_GT(a.maxTimingDelay, 0.05);
+  EXPECT_LE(a.maxTimingDelay, with.stepAdjustmentSettings.maxDelay + 1e-9);
+  EXPECT_TRUE(b.fell) << "survived without the delay too";
+  EXPECT_EQ(b.delayedTouchdowns, 0);
+}
+
+TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {
+  // Maze 5 (74 s, 70 steps) with the estimated state: the leg odometry latches every landing
+  // relative to the other foot, and the small slips of each stance add up. Without localization
+  // the feet landed up to 17 mm from the plan (where the controller believed them within 3 mm);
+  // with the default fixes (30 Hz, taken out at each touch-down) within 2.2 mm (measured on
+  // 2026-12-22 at friction 0.5).
+  const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/maze.yaml");
+  const FootstepPlan plan = loadPlan("walks/maze_seed5.json");
+  WalkLoopOptions with;
+  with.frictionOverride = 0.5;
+  ASSERT_GT(with.localizationRate, 0.0);  // the default
+  ASSERT_FALSE(with.groundTruthState);
+  WalkLoopOptions without = with;
+  without.localizationRate = 0.0;
+  const WalkSummary a = walkPlan(s, robot(), plan, with);
+  const WalkSummary b = walkPlan(s, robot(), plan, without);
+  ASSERT_TRUE(a.reachedGoal);
+  ASSERT_TRUE(b.reachedGoal);
+  EXPECT_LT(a.maxTrueLandingError, 0.005);
+  EXPECT_GT(a.relocalizations, 0);
+  EXPECT_LT(a.maxRelocalization, 0.005);  // each fix moves the estimate by little: no jump
+  EXPECT_GT(b.maxTrueLandingError, 0.01);
+  EXPECT_EQ(b.relocalizations, 0);
+  // The controller's own belief is about as good either way: the drift is invisible to it.
+  EXPECT_LT(b.maxLandingError, 0.006);
 }
 
 TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {

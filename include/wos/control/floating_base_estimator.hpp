@@ -135,6 +135,10 @@ class FloatingBaseEstimator final : public StateEstimator {
   /// contact at the next update but was not latched yet, it is used instead of latching; if the
   /// foot is in the air then, it is dropped.
   void setFootAnchor(Foot foot, const Vec3& position);
+  /// Moves the estimate's world by `d` [m] (a re-localization: the leg odometry's drift, measured
+  /// by a localization, taken out): the base position, the leg-odometry position, the latched
+  /// foot anchors and the state's q and CoM all shift by d; velocities and attitude stay.
+  void translate(const Vec3& d);
   /// The leg-odometry base position z of the last update (the mean over the feet in contact) [m];
   /// the predicted p when no foot was in contact.
   const Vec3& odometryPosition() const { return odometry_; }

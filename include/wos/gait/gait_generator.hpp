@@ -74,6 +74,11 @@ class GaitGenerator {
   /// (in (time(), its planned end]) instead, and every later step begins as much earlier; the box
   /// follows. Returns false (and changes nothing) outside a single support. Allocation-free.
   bool advanceTouchdown(double touchdown);
+  /// Step timing adaptation the other way: the single support in progress ends at `touchdown`
+  /// [s] (after its planned end) instead, and every later step begins as much later; the box rests
+  /// on the support foot meanwhile. Returns false (and changes nothing) outside a single support.
+  /// Allocation-free.
+  bool delayTouchdown(double touchdown);
   /// Closes the loop on a measured state: the horizontal CoM position [m] and velocity [m/s] of
   /// the prediction model become these (the ZMP and the vertical motion keep their course).
   void resetCom(const Vec2& com, const Vec2& comVel);
@@ -91,6 +96,9 @@ class GaitGenerator {
   double firstStepTime() const { return firstStepTime_; }
   /// Time at which the moving box reaches the final stance [s].
   double restTime() const { return box_.endTime(); }
+  /// The box plan's capture point at time t [s]: eta int_t^inf e^{-eta (tau - t)} p_mc(tau) dtau
+  /// (Eq. 15 from t on), where the DCM must be at t for the ZMP to follow the box centres [m].
+  Vec3 boxCapturePoint(double t) const { return box_.tailIntegral(t, t, params_.eta); }
   /// True once time() >= restTime() + settleDuration.
   bool finished() const { return time() >= restTime() + params_.settleDuration - 1e-9; }
 
@@ -120,6 +128,9 @@ class GaitGenerator {
   void appendPlan(const FootstepPlan& plan, double start);
   // The box time line of steps_[first..] (appended to the present line).
   void appendBox(std::size_t first);
+  /// The single support in progress (there must be one) ends at `touchdown` [s]; later steps
+  /// follow.
+  bool retimeTouchdown(double touchdown);
   void buildQp();
   const TimedStep* stepAt(double t) const;
   // The step whose single support is in progress at time(), or nullptr.

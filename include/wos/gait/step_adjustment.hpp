@@ -47,6 +47,12 @@ struct StepAdjustmentSettings {
   /// supports are already retimed to the joints' speed limits).
   double maxSpeedUp = 1.5;
   double captureTolerance = 0.01;  ///< a landing this close to the desired one takes it all [m]
+  /// Timing adaptation the other way: the part of the error no landing takes, pointing away from
+  /// where the plan's ZMP goes next (towards the support foot's outer side, where the swing foot
+  /// cannot step without crossing over), is taken by a later touch-down, the support foot
+  /// carrying the ZMP for longer (by at most maxDelay per step, in as many moves as the error
+  /// grows; 0: never).
+  double maxDelay = 0.8;  ///< the most a step's touch-down is put off in all [s]
 
   /// An empty string if the settings are usable, else what is wrong.
   std::string validate() const;

@@ -58,8 +58,12 @@ struct OnlineOptions {
   planning::PlannerParameters planner;     ///< off-line parameters (criterion, catalogue, ...)
   planning::SensorPlannerSettings sensor;  ///< n-bar, z-bar, kappa-bar, k_gamma of Eq. (23)
   bool gaze = true;                        ///< visual task generation (Sec. 4.4)
-  perception::GazeParams gazeParams;       ///< the IBVS gain and rate bound
-  double maxSimTime = 600.0;               ///< the run is abandoned after this [s]
+  /// Every camera frame's localization fix corrects the state estimate's drift at the next
+  /// touch-down (WalkLoop::relocalize), so that the plan (made on the map, in the world) is
+  /// walked in the world; off: the controller walks it in its own drifting leg-odometry frame.
+  bool relocalize = true;
+  perception::GazeParams gazeParams;  ///< the IBVS gain and rate bound
+  double maxSimTime = 600.0;          ///< the run is abandoned after this [s]
   /// Before the initial invocation the robot stands this long with the neck pitched down
   /// (the camera's view "at its initial pose", Sec. 4.1) [s].
   double initialLook = 1.0;
@@ -172,6 +176,7 @@ class OnlineWalk {
   perception::DepthImage image_;
   perception::PointCloud cloud_;
   perception::CameraPose cameraEstimate_;
+  control::Pose opticalInHead_;  // the camera's optical frame in the head frame (constant)
   std::mt19937_64 noiseRng_;
   std::optional<Job> job_;
   OnlineReport report_;

@@ -81,6 +81,13 @@ struct StepSchedule {
   /// from `t` on: the rest of its trajectory runs faster (continuous position, velocities scaled
   /// by the speed-up), and the next step begins as much earlier [s].
   void advanceTouchdown(double t, double touchdown);
+  /// Delays the touch-down of the step in progress to `touchdown` (after touchdownTime(), which
+  /// must be after `t`), from `t` on: the rest of its trajectory runs slower, and the next step
+  /// begins as much later [s].
+  void delayTouchdown(double t, double touchdown);
+
+  /// The touch-down of the step in progress moves to `touchdown` [s] from `t` on (either way).
+  void retimeTouchdown(double t, double touchdown);
 
   /// True if the step in progress has reached its touch-down (end of single support) at `t` [s].
   bool touchdownDue(double t) const {

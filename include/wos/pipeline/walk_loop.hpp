@@ -79,6 +79,17 @@ struct WalkLoopOptions {
   /// contact detector and the floating-base estimator (measured: docs/sensing.md, "In the loop").
   /// Fall detection and the strict figures always read the simulator.
   bool groundTruthState = false;
+  /// Localization fixes per second of simulated time [1/s] (the paper's A3, Sec. 3.4: a
+  /// localization module gives the head camera's world pose; here the simulator's, as
+  /// perception::GroundTruthLocalization does on-line): each one measures the leg odometry's
+  /// drift, which the next touch-down takes out of the estimate (relocalize()). 0: none (the
+  /// controller walks the plan in its own drifting frame). The on-line walk sets 0 and gives the
+  /// fixes of its own localization module instead.
+  double localizationRate = 30.0;
+  /// The most one touch-down moves the estimate by a localization fix [m]: the odometry's own
+  /// drift is about 1 mm per step; a larger error (a sole that slid in a push recovery) is taken
+  /// out over several steps, so that the estimate does not jump while the robot recovers.
+  double maxRelocalizationStep = 0.002;
   sim::RobotSensorsOptions sensors;                      ///< the sensors' noise figures and seed
   control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
   /// The support switch follows the detected contact (control::ContactDetector on the foot
@@ -273,6 +284,11 @@ struct WalkOutcome {
   double fallTime = -1.0;          ///< when [s] (-1: no fall)
   int stepsTaken = 0;              ///< steps whose single support ended with the robot standing
   std::vector<Footstep> landings;  ///< measured footsteps at each touchdown (sole centre, yaw)
+  /// The simulator's sole centres and yaws at the same touch-downs (where the feet really landed;
+  /// landings is where the controller believes they did).
+  std::vector<Footstep> trueLandings;
+  int relocalizations = 0;         ///< touch-downs at which a localization fix moved the estimate
+  double maxRelocalization = 0.0;  ///< the largest drift a fix measured (moves are capped) [m]
   double simTime = 0.0;            ///< simulated time [s]
   /// Peak of |F_xy| / F_z of the total ground reaction (A4 as the paper checks it; see
   /// sim::ContactReport::frictionRatio), over every physics step.
@@ -296,6 +312,8 @@ struct WalkOutcome {
   double maxLandingShift = 0.0;      ///< largest displacement of a landing from the plan [m]
   int advancedTouchdowns = 0;        ///< touch-downs the step adjustment brought forward
   double maxTimingAdvance = 0.0;     ///< the most a touch-down was brought forward [s]
+  int delayedTouchdowns = 0;         ///< touch-downs the step adjustment put off
+  double maxTimingDelay = 0.0;       ///< the most a touch-down was put off [s]
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
@@ -344,6 +362,13 @@ class WalkLoop {
   /// ignored). Allocates (called at step boundaries, not in the 10 ms loop). Throws
   /// std::invalid_argument if the stance or the times do not fit.
   void replacePlan(const FootstepPlan& next, double startTime, const ElevationMap& map);
+  /// A localization's fix (Sec. 3.4, A3): the world pose of the head frame (control::Frame::Head;
+  /// position [m], rotation world from frame). Through the encoders' kinematics from the head
+  /// to the more loaded sole, it says where that sole is; the horizontal difference to where the
+  /// leg odometry has it is the odometry's drift, by which the estimate's world moves at the next
+  /// touch-down (the new support foot is latched where the localization says it is), so that
+  /// footsteps planned in the world land there. Ignored with the ground-truth state.
+  void relocalize(const Vec3& headPosition, const Eigen::Matrix3d& headRotation);
   /// Sets the kinematic controller's neck yaw and pitch setpoints [rad] (gaze, Sec. 4.4).
   void setNeckSetpoint(double yaw, double pitch) {
     ref_.neckYaw = yaw;
@@ -393,6 +418,14 @@ class WalkLoop {
   void applyPushes();
   // Step adjustment (WalkLoopOptions::stepAdjustment), before the MPC step at gait_.time().
   void adjustStep();
+  // Puts the touch-down of the step in progress off so that the support foot `support` takes
+  // `excess` [m] of DCM error pointing away from where the plan's ZMP goes next, `remaining` [s]
+  // before the planned touch-down; by at most maxDelay per step in all.
+  void delayTouchdown(const Vec2& excess, const Footstep& support, double remaining);
+  // The time the log is reserved for: the run's end plus every delay it may get [s].
+  double logSpan() const;
+  // Fades the multi-body CoM compensation out over 0.2 s from `t` [s] (its timing changed).
+  void fadeComShift(double t);
   Footstep recordTouchdown(Foot foot);
   void dampFeet(const gait::GaitSample& g, bool singleSupport, Foot swingFoot);
   void stabilize(const gait::GaitSample& g, double tau, bool singleSupport, Foot swingFoot);
@@ -456,7 +489,13 @@ class WalkLoop {
   // landingMargin; null without step adjustment.
   std::unique_ptr<planning::FeasibilityChecker> footholds_;
   std::size_t adjustedStep_ = static_cast<std::size_t>(-1);  // last step counted as adjusted
-  std::array<int, 2> ankleRoll_{}, anklePitch_{};            // joint indices (left, right)
+  // The last step whose touch-down was put off, and by how much so far [s].
+  std::size_t delayedStep_ = static_cast<std::size_t>(-1);
+  double stepDelay_ = 0.0;
+  Vec2 drift_ = Vec2::Zero();   // the leg odometry's drift by the last localization fix [m]
+  bool driftMeasured_ = false;  // a fix came since the last touch-down
+  double nextFix_ = 0.0;        // when the next localization fix is due (localizationRate) [s]
+  std::array<int, 2> ankleRoll_{}, anklePitch_{};  // joint indices (left, right)
   long saturationsBefore_ = 0;
   double endTime_ = 0.0;
   double bottom_ = 0.0;  // lowest z of the world's solids [m]
