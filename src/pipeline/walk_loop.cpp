@@ -1020,6 +1020,8 @@ void WalkLoop::adjustStep() {
     if (!s.adaptTiming || residual < s.captureTolerance || candidate <= shortest + 1e-9) break;
   }
   const bool sooner = tau < remaining - 1e-9;
+  // Where no landing takes any of it, the wait is decided later, once less than minRemaining is
+  // left (deciding it now gave 454.5 N s over the push sweep against 459.0: docs/simulation.md).
   if ((chosen - current).norm() < s.minUpdate && !sooner) return;
   if (sooner) {
     const double earlier = remaining - tau;
