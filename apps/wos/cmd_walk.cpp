@@ -209,10 +209,12 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--eta", req->gait.eta,
                  "eta of the 3D IS-MPC model [1/s]; g / eta^2 is the CoM height over the ZMP")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--com-height-weight", req->loop.ik.comHeightWeight,
                  "Level-2 weight of the CoM height in the whole-body IK (0: level 1)")
+      ->check(finite())
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--swing-tilt-weight", req->loop.ik.swingTiltWeight,
@@ -244,14 +246,17 @@ std::function<int()> setupWalk(CLI::App& app) {
                "docs/simulation.md)");
   app.add_option("--roll-damping", req->loop.footDampingSettings.rollDamping,
                  "Foot damping D of the ankle roll [N m s/rad]")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--level-gain", req->loop.footDampingSettings.levelGain,
                  "Foot damping: levelling gain of a sole in the air [1/s]")
+      ->check(finite())
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--pitch-damping", req->loop.footDampingSettings.pitchDamping,
                  "Foot damping D of the ankle pitch [N m s/rad]")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   // The on-line case (paper Sec. 4, Fig. 14; docs/online.md).
@@ -270,10 +275,12 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "(deterministic)");
   app.add_option("--snapshot-period", online->snapshotPeriod,
                  "On-line: simulated time between snapshots [s]")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--max-sim-time", online->online.maxSimTime,
                  "On-line: give up after this much simulated time [s]")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   auto sets = std::make_shared<std::vector<std::string>>();
@@ -290,6 +297,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       "drift with the localization at every touch-down (no drift with --ground-truth-state)");
   app.add_option("--stop-planning-cap", online->online.stopPlanningCap,
                  "On-line: wall-time cap of the unlimited planning at a Fig. 17 stop [s]")
+      ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   return [req, online, onlineFlag, localization, sets, pushes, stepAdjustment]() {

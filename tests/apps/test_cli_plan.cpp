@@ -93,6 +93,15 @@ TEST(CliPlan, UnreachableGoalAtOnceAndNamedParameterSets) {
       wos(base + " --params '" + std::string(WOS_SOURCE_DIR) + "/data/planner/recommended.yaml'"),
       0);
   EXPECT_EQ(wos(base + " --params no_such_set"), 1);
+  // NaN passes CLI11's positive and non-negative checks: refused by the finite check (before it,
+  // --eta nan exited 3, --com-height-weight nan walked, --max-sim-time nan hung on-line).
+  EXPECT_EQ(wos(base + " --eta nan"), 1);
+  EXPECT_EQ(wos(base + " --com-height-weight nan"), 1);
+  EXPECT_EQ(wos(base + " --level-gain nan"), 1);
+  EXPECT_EQ(wos(base + " --online --max-sim-time nan"), 1);
+  EXPECT_EQ(wos(base + " --online --stop-planning-cap inf"), 1);
+  EXPECT_EQ(wos(base + " --localization-rate nan"), 1);
+  EXPECT_EQ(wos(base + " --step-adjustment-max-delay nan"), 1);
 }
 
 TEST(CliPlan, BadArgumentsExitWithOne) {
