@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "wos/core/error.hpp"
 #include "wos/planning/footstep_planner.hpp"
@@ -21,6 +22,14 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
+}
+
+// The largest distance of the i-th touch-down of `landings` from footstep f^(i+3) of `plan` [m].
+double maxLandingError(const std::vector<Footstep>& landings, const FootstepPlan& plan) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < landings.size() && i + 2 < plan.footsteps.size(); ++i)
+    worst = std::max(worst, (landings[i].position - plan.footsteps[i + 2].position).norm());
+  return worst;
 }
 
 void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalRegion& goal,
@@ -49,17 +58,8 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.maxTimingAdvance = o.maxTimingAdvance;
   s.delayedTouchdowns = o.delayedTouchdowns;
   s.maxTimingDelay = o.maxTimingDelay;
-  s.maxLandingError = 0.0;
-  for (std::size_t i = 0; i < o.landings.size() && i + 2 < plan.footsteps.size(); ++i) {
-    s.maxLandingError = std::max(s.maxLandingError,
-                                 (o.landings[i].position - plan.footsteps[i + 2].position).norm());
-  }
-  s.maxTrueLandingError = 0.0;
-  for (std::size_t i = 0; i < o.trueLandings.size() && i + 2 < plan.footsteps.size(); ++i) {
-    s.maxTrueLandingError =
-        std::max(s.maxTrueLandingError,
-                 (o.trueLandings[i].position - plan.footsteps[i + 2].position).norm());
-  }
+  s.maxLandingError = maxLandingError(o.landings, plan);
+  s.maxTrueLandingError = maxLandingError(o.trueLandings, plan);
   s.relocalizations = o.relocalizations;
   s.maxRelocalization = o.maxRelocalization;
   s.reachedGoal = touchdownInGoal(o.landings, goal, plan, kGoalLandingTolerance);
