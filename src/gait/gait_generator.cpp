@@ -127,10 +127,9 @@ bool GaitGenerator::moveLanding(const Vec3& landing) {
   if (!s) return false;
   const auto j = static_cast<std::size_t>(s - steps_.data());
   steps_[j].swing.to.position = landing;
-  if (j + 1 < steps_.size()) {
-    steps_[j + 1].support.position = landing;
-    steps_[j + 1].swing.from.position = landing;  // re-based at its lift-off anyway
-  }
+  // The next step stands on the landing f^(j+2); the one after lifts off from it.
+  if (j + 1 < steps_.size()) steps_[j + 1].support.position = landing;
+  if (j + 2 < steps_.size()) steps_[j + 2].swing.from.position = landing;
   // The box rests on the support foot until the touch-down; from there on it follows the moved
   // footstep (Eqs. 17-18).
   box_.truncate(steps_[j].start + steps_[j].swing.singleSupportDuration);

@@ -1051,7 +1051,8 @@ void WalkLoop::adjustStep() {
   if (j >= 1 && j + 1 < plan_.footsteps.size()) {
     plan_.footsteps[j + 1].position = landing;
     plan_.steps[j - 1].to.position = landing;
-    if (j < plan_.steps.size()) plan_.steps[j].from.position = landing;
+    // Step j + 1 lifts off from the landing f^(j+2) (step j from the support foot f^(j+1)).
+    if (j + 1 < plan_.steps.size()) plan_.steps[j + 1].from.position = landing;
   }
   ++outcome_.landingAdjustments;
   if (adjustedStep_ != j) ++outcome_.adjustedSteps;

@@ -121,6 +121,10 @@ TEST(WalkLoop, StepAdjustmentMovesTheLandingWithThePushAndAllocatesNothing) {
       side * (a.landings[0].position.y() - without.outcome().landings[0].position.y());
   EXPECT_GT(moved, 0.01) << "landed at " << a.landings[0].position.transpose() << ", without "
                          << without.outcome().landings[0].position.transpose();
+  // The plan followed the moved landing, every step still joining its footsteps.
+  EXPECT_EQ(loop.plan().validate(), "");
+  EXPECT_NEAR((loop.plan().footsteps[2].position - a.landings[0].position).head<2>().norm(), 0.0,
+              0.03);
 }
 
 // The controller on its own sensors (groundTruthState false): noisy IMU, encoders and foot
