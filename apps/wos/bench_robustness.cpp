@@ -95,7 +95,7 @@ PushTiming pushTiming(const WalkablePlan& p, const std::string& robotXml, std::s
   const pipeline::WalkLoop loop(p.world, robotXml, p.plan, pipeline::WalkLoopOptions{});
   PushTiming t;
   t.step = pushStep(p.plan, nth);
-  t.start = loop.gaitGenerator().firstStepTime() + loop.plan().startTime(t.step + 1);
+  t.start = loop.stepStart(t.step);
   t.singleSupport = loop.plan().steps[t.step].singleSupportDuration;
   t.heading = p.plan.footsteps[t.step + 1].theta;  // step k: f^k -> f^(k+2) over f^(k+1)
   t.mass = loop.robotMass();

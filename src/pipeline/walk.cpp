@@ -51,13 +51,7 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.lateTouchdowns = o.lateTouchdowns;
   s.maxTouchdownAdvance = o.maxTouchdownAdvance;
   s.maxTouchdownDelay = o.maxTouchdownDelay;
-  s.landingAdjustments = o.landingAdjustments;
-  s.adjustedSteps = o.adjustedSteps;
-  s.maxLandingShift = o.maxLandingShift;
-  s.advancedTouchdowns = o.advancedTouchdowns;
-  s.maxTimingAdvance = o.maxTimingAdvance;
-  s.delayedTouchdowns = o.delayedTouchdowns;
-  s.maxTimingDelay = o.maxTimingDelay;
+  s.stepAdjustment = o.stepAdjustment;
   s.maxLandingError = maxLandingError(o.landings, plan);
   s.maxTrueLandingError = maxLandingError(o.trueLandings, plan);
   s.relocalizations = o.relocalizations;
@@ -175,15 +169,15 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                      {"contact_switch", r.loop.contactSwitch}};
   j["step_adjustment"] = {{"enabled", r.loop.stepAdjustment},
                           {"trigger_m", r.loop.stepAdjustmentSettings.trigger},
-                          {"moves", s.landingAdjustments},
-                          {"steps_adjusted", s.adjustedSteps},
-                          {"max_shift_m", s.maxLandingShift},
+                          {"moves", s.stepAdjustment.landingAdjustments},
+                          {"steps_adjusted", s.stepAdjustment.adjustedSteps},
+                          {"max_shift_m", s.stepAdjustment.maxLandingShift},
                           {"timing", r.loop.stepAdjustmentSettings.adaptTiming},
-                          {"touchdowns_advanced", s.advancedTouchdowns},
-                          {"max_advance_s", s.maxTimingAdvance},
+                          {"touchdowns_advanced", s.stepAdjustment.advancedTouchdowns},
+                          {"max_advance_s", s.stepAdjustment.maxTimingAdvance},
                           {"max_delay_setting_s", r.loop.stepAdjustmentSettings.maxDelay},
-                          {"touchdowns_delayed", s.delayedTouchdowns},
-                          {"max_delay_s", s.maxTimingDelay},
+                          {"touchdowns_delayed", s.stepAdjustment.delayedTouchdowns},
+                          {"max_delay_s", s.stepAdjustment.maxTimingDelay},
                           {"support_tilt_compensation", r.loop.supportTiltCompensation}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;

@@ -1030,8 +1030,9 @@ void WalkLoop::adjustStep() {
     if (j >= 1) plan_.steps[j - 1].singleSupportDuration -= earlier;
     endTime_ -= earlier;
     fadeComShift(t);
-    ++outcome_.advancedTouchdowns;
-    outcome_.maxTimingAdvance = std::max(outcome_.maxTimingAdvance, earlier);
+    ++outcome_.stepAdjustment.advancedTouchdowns;
+    outcome_.stepAdjustment.maxTimingAdvance =
+        std::max(outcome_.stepAdjustment.maxTimingAdvance, earlier);
   }
   schedule_.shiftLanding(t, chosen,
                          std::max(t, schedule_.touchdownTime() - options_.landingShiftLead));
@@ -1054,10 +1055,11 @@ void WalkLoop::adjustStep() {
     // Step j + 1 lifts off from the landing f^(j+2) (step j from the support foot f^(j+1)).
     if (j + 1 < plan_.steps.size()) plan_.steps[j + 1].from.position = landing;
   }
-  ++outcome_.landingAdjustments;
-  if (adjustedStep_ != j) ++outcome_.adjustedSteps;
+  ++outcome_.stepAdjustment.landingAdjustments;
+  if (adjustedStep_ != j) ++outcome_.stepAdjustment.adjustedSteps;
   adjustedStep_ = j;
-  outcome_.maxLandingShift = std::max(outcome_.maxLandingShift, chosen.norm());
+  outcome_.stepAdjustment.maxLandingShift =
+      std::max(outcome_.stepAdjustment.maxLandingShift, chosen.norm());
 }
 
 double WalkLoop::logSpan() const {
@@ -1108,7 +1110,7 @@ void WalkLoop::delayTouchdown(const Vec2& excess, const Footstep& support, doubl
   if (j >= 1) plan_.steps[j - 1].singleSupportDuration += D;
   endTime_ += D;
   fadeComShift(t);
-  if (delayedStep_ != j) ++outcome_.delayedTouchdowns;
+  if (delayedStep_ != j) ++outcome_.stepAdjustment.delayedTouchdowns;
   delayedStep_ = j;
   stepDelay_ += D;
   // IS-MPC's loop closed on the measured state for the part of the error the wait takes: the
@@ -1116,7 +1118,8 @@ void WalkLoop::delayTouchdown(const Vec2& excess, const Footstep& support, doubl
   const Vec2 taken = (1.0 - std::exp(-eta_ * D)) * std::exp(-eta_ * remaining) * w;
   const gait::LipState& lip = gait_.state();
   gait_.resetCom(lip.com.head<2>(), lip.comVel.head<2>() + eta_ * taken);
-  outcome_.maxTimingDelay = std::max(outcome_.maxTimingDelay, stepDelay_);
+  outcome_.stepAdjustment.maxTimingDelay =
+      std::max(outcome_.stepAdjustment.maxTimingDelay, stepDelay_);
 }
 
 void WalkLoop::recordQuality() {

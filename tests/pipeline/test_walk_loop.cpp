@@ -110,13 +110,13 @@ TEST(WalkLoop, StepAdjustmentMovesTheLandingWithThePushAndAllocatesNothing) {
   }
   const WalkOutcome& a = loop.outcome();
   ASSERT_GE(a.landings.size(), 1u);
-  EXPECT_GE(a.landingAdjustments, 1);
-  EXPECT_EQ(a.adjustedSteps, 1);
-  EXPECT_GT(a.maxLandingShift, 0.01);
-  EXPECT_LE(a.maxLandingShift, o.stepAdjustmentSettings.maxShift + 1e-9);
+  EXPECT_GE(a.stepAdjustment.landingAdjustments, 1);
+  EXPECT_EQ(a.stepAdjustment.adjustedSteps, 1);
+  EXPECT_GT(a.stepAdjustment.maxLandingShift, 0.01);
+  EXPECT_LE(a.stepAdjustment.maxLandingShift, o.stepAdjustmentSettings.maxShift + 1e-9);
   // The foot landed farther toward the push than without the adjustment.
   ASSERT_GE(without.outcome().landings.size(), 1u);
-  EXPECT_EQ(without.outcome().landingAdjustments, 0);
+  EXPECT_EQ(without.outcome().stepAdjustment.landingAdjustments, 0);
   const double moved =
       side * (a.landings[0].position.y() - without.outcome().landings[0].position.y());
   EXPECT_GT(moved, 0.01) << "landed at " << a.landings[0].position.transpose() << ", without "

@@ -226,7 +226,7 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
   const std::size_t step = 3;  // the 4th step: f^4 -> f^6 over f^5
   const WalkLoop probe(s, robot(), plan, WalkLoopOptions{});
-  const double start = probe.gaitGenerator().firstStepTime() + probe.plan().startTime(step + 1);
+  const double start = probe.stepStart(step);
   const double singleSupport = probe.plan().steps[step].singleSupportDuration;
   const double heading = plan.footsteps[step + 1].theta;
   ASSERT_EQ(plan.footsteps[step + 1].foot, Foot::Right);
@@ -243,11 +243,11 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   const WalkSummary b = walkPlan(s, robot(), plan, without);
   EXPECT_FALSE(a.fell) << a.fallReason;
   EXPECT_TRUE(a.reachedGoal);
-  EXPECT_GE(a.landingAdjustments, 1);
-  EXPECT_GT(a.maxLandingShift, 0.02);
-  EXPECT_GE(a.advancedTouchdowns, 1);
+  EXPECT_GE(a.stepAdjustment.landingAdjustments, 1);
+  EXPECT_GT(a.stepAdjustment.maxLandingShift, 0.02);
+  EXPECT_GE(a.stepAdjustment.advancedTouchdowns, 1);
   EXPECT_TRUE(b.fell) << "survived without step adjustment too";
-  EXPECT_EQ(b.landingAdjustments, 0);
+  EXPECT_EQ(b.stepAdjustment.landingAdjustments, 0);
 }
 
 TEST(WalkScenario, APushTowardsTheSupportFootsOuterSideIsSurvivedOnlyByWaiting) {
@@ -260,7 +260,7 @@ TEST(WalkScenario, APushTowardsTheSupportFootsOuterSideIsSurvivedOnlyByWaiting) 
   const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
   const std::size_t step = 3;
   const WalkLoop probe(s, robot(), plan, WalkLoopOptions{});
-  const double start = probe.gaitGenerator().firstStepTime() + probe.plan().startTime(step + 1);
+  const double start = probe.stepStart(step);
   const double singleSupport = probe.plan().steps[step].singleSupportDuration;
   ASSERT_EQ(plan.footsteps[step + 1].foot, Foot::Right);
   const Vec2 outward = Eigen::Rotation2Dd(plan.footsteps[step + 1].theta) * Vec2(0.0, -1.0);
@@ -274,11 +274,11 @@ TEST(WalkScenario, APushTowardsTheSupportFootsOuterSideIsSurvivedOnlyByWaiting) 
   const WalkSummary b = walkPlan(s, robot(), plan, without);
   EXPECT_FALSE(a.fell) << a.fallReason;
   EXPECT_TRUE(a.reachedGoal);
-  EXPECT_GE(a.delayedTouchdowns, 1);
-  EXPECT_GT(a.maxTimingDelay, 0.05);
-  EXPECT_LE(a.maxTimingDelay, with.stepAdjustmentSettings.maxDelay + 1e-9);
+  EXPECT_GE(a.stepAdjustment.delayedTouchdowns, 1);
+  EXPECT_GT(a.stepAdjustment.maxTimingDelay, 0.05);
+  EXPECT_LE(a.stepAdjustment.maxTimingDelay, with.stepAdjustmentSettings.maxDelay + 1e-9);
   EXPECT_TRUE(b.fell) << "survived without the delay too";
-  EXPECT_EQ(b.delayedTouchdowns, 0);
+  EXPECT_EQ(b.stepAdjustment.delayedTouchdowns, 0);
 }
 
 TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {

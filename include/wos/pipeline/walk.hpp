@@ -92,15 +92,9 @@ struct WalkSummary {
   int lateTouchdowns = 0;            ///< steps whose touch-down came after T_ss
   double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
   double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
-  int landingAdjustments = 0;        ///< landing moves of the step adjustment
-  int adjustedSteps = 0;             ///< steps whose landing the step adjustment moved
-  double maxLandingShift = 0.0;      ///< largest displacement of a landing from the plan [m]
-  int advancedTouchdowns = 0;        ///< touch-downs the step adjustment brought forward
-  double maxTimingAdvance = 0.0;     ///< the most a touch-down was brought forward [s]
-  int delayedTouchdowns = 0;         ///< touch-downs the step adjustment put off
-  double maxTimingDelay = 0.0;       ///< the most a touch-down was put off [s]
-  WalkQuality quality;               ///< the strict definition's figures (walk_quality.hpp)
-  double friction = 0.0;             ///< the foot-ground friction coefficient simulated [-]
+  StepAdjustmentStats stepAdjustment;  ///< see WalkOutcome
+  WalkQuality quality;                 ///< the strict definition's figures (walk_quality.hpp)
+  double friction = 0.0;               ///< the foot-ground friction coefficient simulated [-]
 };
 
 /// Whether a footstep list has a measured touch-down in the goal region of the scenario.

@@ -277,6 +277,17 @@ struct WalkLogRow {
   double qpSolveTime = 0.0;     ///< QP wall time [s]
 };
 
+/// What the step adjustment did in a walk (WalkLoopOptions::stepAdjustment).
+struct StepAdjustmentStats {
+  int landingAdjustments = 0;     ///< landings moved (updates counted)
+  int adjustedSteps = 0;          ///< steps whose landing was moved
+  double maxLandingShift = 0.0;   ///< largest displacement of a landing from the plan [m]
+  int advancedTouchdowns = 0;     ///< touch-downs brought forward
+  double maxTimingAdvance = 0.0;  ///< the most a touch-down was brought forward [s]
+  int delayedTouchdowns = 0;      ///< touch-downs put off
+  double maxTimingDelay = 0.0;    ///< the most a touch-down was put off [s]
+};
+
 /// What a finished (or aborted) run amounts to.
 struct WalkOutcome {
   bool fell = false;               ///< a non-foot contact with the world, or the waist too low
@@ -307,13 +318,7 @@ struct WalkOutcome {
   int lateTouchdowns = 0;            ///< steps whose foot had not landed at the end of T_ss
   double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
   double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
-  int landingAdjustments = 0;        ///< landings moved by the step adjustment (updates counted)
-  int adjustedSteps = 0;             ///< steps whose landing the step adjustment moved
-  double maxLandingShift = 0.0;      ///< largest displacement of a landing from the plan [m]
-  int advancedTouchdowns = 0;        ///< touch-downs the step adjustment brought forward
-  double maxTimingAdvance = 0.0;     ///< the most a touch-down was brought forward [s]
-  int delayedTouchdowns = 0;         ///< touch-downs the step adjustment put off
-  double maxTimingDelay = 0.0;       ///< the most a touch-down was put off [s]
+  StepAdjustmentStats stepAdjustment;  ///< what the step adjustment did
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
@@ -353,6 +358,11 @@ class WalkLoop {
   double endTime() const { return endTime_; }
   /// Total mass of the controller's robot model [kg].
   double robotMass() const { return kinematics_.totalMass(); }
+  /// When step `step` of plan() (index into its steps) lifts off, on the loop's clock: the gait
+  /// generator's first step time plus t_s^(step+1) [s].
+  double stepStart(std::size_t step) const {
+    return gait_.firstStepTime() + plan_.startTime(step + 1);
+  }
 
   // ---- the on-line case (paper Sec. 4.1, Fig. 14; pipeline::OnlineWalk) ----
   /// Replaces the steps of plan() that have not begun by those of `next`, whose initial stance
