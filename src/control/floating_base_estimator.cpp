@@ -128,6 +128,27 @@ void FloatingBaseEstimator::translate(const Vec3& d) {
   state_.com += d;
 }
 
+void FloatingBaseEstimator::rotateYaw(double angle, const Vec3& pivot) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+  const auto about = [&](const Vec3& p) -> Vec3 { return pivot + turn * (p - pivot); };
+  position_ = about(position_);
+  odometry_ = about(odometry_);
+  for (std::size_t i = 0; i < 2; ++i) anchor_[i] = about(anchor_[i]);
+  velocity_ = turn * velocity_;
+  odometryVelocity_ = turn * odometryVelocity_;
+  setOrientation(turn * rotation_);
+  q_.head<3>() = position_;
+  writeQuaternion(rotation_, q_);
+  if (state_.q.size() >= 7) {
+    state_.q.head<3>() = position_;
+    writeQuaternion(rotation_, state_.q);
+  }
+  // The free joint's linear velocity is in the world frame, its angular one in the base frame.
+  if (state_.v.size() >= 3) state_.v.head<3>() = turn * state_.v.head<3>();
+  state_.com = about(state_.com);
+  state_.comVelocity = turn * state_.comVelocity;
+}
+
 void FloatingBaseEstimator::writeConfiguration(const Eigen::VectorXd& jointPosition) {
   q_.head<3>() = position_;
   writeQuaternion(rotation_, q_);

@@ -181,6 +181,9 @@ void OnlineWalk::captureFrame() {
   perception::CameraPose truth;
   sensor_->opticalPose(sim, truth.rotation, truth.translation);
   cameraEstimate_ = localization_->estimate(truth, sim.time());
+  report_.maxLocalizationError =
+      std::max(report_.maxLocalizationError,
+               (cameraEstimate_.translation - truth.translation).head<2>().norm());
   if (options_.relocalize) {
     // The localized optical frame, carried to the head frame by their fixed offset.
     const Eigen::Matrix3d head = cameraEstimate_.rotation * opticalInHead_.rotation.transpose();
@@ -229,6 +232,7 @@ void OnlineWalk::launch(const Stance& next, bool atStop) {
   job.row.simTime = loop_->time();
   job.row.knownCells = knownCells(*map);
   job.row.atStop = atStop;
+  job.atStop = atStop;
   const planning::PlannerTerminationCondition ptc = budget();
   job.result = std::async(std::launch::async, [this, next, map, ptc]() {
     return planner_.replan(next, scenario_.goal, map, scenario_.foot, ptc);
@@ -237,6 +241,7 @@ void OnlineWalk::launch(const Stance& next, bool atStop) {
 }
 
 planning::ReplanOutcome OnlineWalk::waitForJob() {
+  if (job_->outcome) return *job_->outcome;
   const Clock::time_point t0 = Clock::now();
   const planning::ReplanOutcome o = job_->result.get();
   job_->row.waitSeconds = secondsSince(t0);
@@ -253,7 +258,23 @@ planning::ReplanOutcome OnlineWalk::waitForJob() {
                  r.stats.reusedVertices, r.stats.removedVertices, r.stats.planSteps, r.knownCells,
                  r.stats.planningSeconds);
   }
+  job_->outcome = o;
   return o;
+}
+
+void OnlineWalk::repairLanding() {
+  const std::optional<Vec2>& shift = planner_.landingRepair();
+  if (!shift || job_->replaceFrom != loop_->stepsBegun() || !loop_->moveLanding(*shift)) return;
+  Stance next = job_->stance;
+  next.support.position.head<2>() += *shift;
+  ++report_.landingRepairs;
+  report_.maxLandingRepair = std::max(report_.maxLandingRepair, shift->norm());
+  if (options_.progress)
+    std::fprintf(stderr,
+                 "wos walk --online: t %.2f s, step %d: landing moved by (%.3f, %.3f) m onto "
+                 "ground the newest map shows; planning again\n",
+                 loop_->time(), static_cast<int>(job_->replaceFrom), shift->x(), shift->y());
+  launch(next, false);
 }
 
 void OnlineWalk::applyResult(planning::ReplanOutcome o, double startTime) {
@@ -385,6 +406,12 @@ bool OnlineWalk::step() {
       }
     }
   }
+  // A landing the newest map shows off its ground is moved while the step is in progress (the
+  // start check's result comes back within milliseconds), not walked onto and stopped at.
+  if (job_ && !job_->outcome && !job_->atStop &&
+      job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
+      waitForJob() == planning::ReplanOutcome::InvalidStart)
+    repairLanding();
   loop.mutableSimulation().updateMovingObstacles(loop.time());
   if (!loop.stepMpc()) {
     finish(loop.outcome().fell                                        ? "fell"
@@ -506,6 +533,9 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
   j["max_tree_size"] = treeMax;
   j["stops"] = rep.stops;
   j["stop_planning_s"] = rep.stopPlanningSeconds;
+  j["max_localization_error_m"] = rep.maxLocalizationError;
+  j["landing_repairs"] = rep.landingRepairs;
+  j["max_landing_repair_m"] = rep.maxLandingRepair;
   j["depth_frames"] = rep.frames;
   j["image_size"] = {o.imageWidth, o.imageHeight};
   j["camera_rate_hz"] = o.cameraRate;

@@ -145,7 +145,8 @@ void RunOutputs::writeText(const std::string& name, const std::string& text) con
 void RunOutputs::writeWalk(const Scenario& scenario, const FootstepPlan& planned,
                            const WalkLoop& loop, const std::string& inputPlan) const {
   writeLogCsv(path("log.csv"), loop.log());
-  writeFootstepsJson(path("footsteps.json"), planned.footsteps, loop.outcome().landings);
+  writeFootstepsJson(path("footsteps.json"), planned.footsteps, loop.outcome().landings,
+                     loop.outcome().trueLandings);
   std::error_code ec;
   const bool planIsInput =
       !inputPlan.empty() && std::filesystem::equivalent(inputPlan, dir_ / "plan.json", ec);
@@ -165,12 +166,15 @@ void writeWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoo
 }
 
 void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& planned,
-                        const std::vector<Footstep>& landed) {
+                        const std::vector<Footstep>& landed,
+                        const std::vector<Footstep>& trueLanded) {
   nlohmann::json steps;
   steps["planned"] = nlohmann::json::array();
   for (const Footstep& f : planned) steps["planned"].push_back(footstepJson(f));
   steps["landed"] = nlohmann::json::array();
   for (const Footstep& f : landed) steps["landed"].push_back(footstepJson(f));
+  steps["landed_true"] = nlohmann::json::array();
+  for (const Footstep& f : trueLanded) steps["landed_true"].push_back(footstepJson(f));
   std::ofstream out(path);
   if (!out) throw InputError(path, "", "cannot write the file");
   out << steps.dump(2) << "\n";

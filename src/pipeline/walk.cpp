@@ -56,6 +56,7 @@ void fillFromOutcome(const WalkLoop& loop, const FootstepPlan& plan, const GoalR
   s.maxTrueLandingError = maxLandingError(o.trueLandings, plan);
   s.relocalizations = o.relocalizations;
   s.maxRelocalization = o.maxRelocalization;
+  s.maxRelocalizationYaw = o.maxRelocalizationYaw;
   s.reachedGoal = touchdownInGoal(o.landings, goal, plan, kGoalLandingTolerance);
   s.quality = loop.quality();
   s.friction = loop.simulation().contactSettings().friction;
@@ -159,8 +160,10 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   j["max_true_landing_error_m"] = s.maxTrueLandingError;
   j["relocalizations"] = {{"count", s.relocalizations},
                           {"max_m", s.maxRelocalization},
+                          {"max_yaw_rad", s.maxRelocalizationYaw},
                           {"rate_hz", r.loop.localizationRate},
-                          {"max_step_m", r.loop.maxRelocalizationStep}};
+                          {"max_step_m", r.loop.maxRelocalizationStep},
+                          {"max_yaw_step_rad", r.loop.maxRelocalizationYawStep}};
   j["qp_failures"] = s.qpFailures;
   j["touchdowns"] = {{"early", s.earlyTouchdowns},
                      {"late", s.lateTouchdowns},

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "wos/core/angles.hpp"
 #include "wos/pipeline/zmp_compensation.hpp"
 #include "wos/sim/scene.hpp"
 #include "wos/sim/standing.hpp"
@@ -306,6 +307,15 @@ void WalkLoop::sense() {
       const double n = move.norm();
       if (n > options_.maxRelocalizationStep) move *= options_.maxRelocalizationStep / n;
       baseEstimator_.translate(Vec3(move.x(), move.y(), 0.0));
+      // The yaw about the fixed sole (moved with the estimate), so that its fix stays exact; the
+      // latched soles' yaws turn with it.
+      const double turn = std::clamp(yawDrift_, -options_.maxRelocalizationYawStep,
+                                     options_.maxRelocalizationYawStep);
+      if (turn != 0.0) {
+        baseEstimator_.rotateYaw(turn, driftPivot_ + Vec3(move.x(), move.y(), 0.0));
+        for (double& y : footYaw_) y += turn;
+      }
+      outcome_.maxRelocalizationYaw = std::max(outcome_.maxRelocalizationYaw, std::abs(yawDrift_));
       ++outcome_.relocalizations;
       outcome_.maxRelocalization = std::max(outcome_.maxRelocalization, n);
       driftMeasured_ = false;
@@ -1034,11 +1044,7 @@ void WalkLoop::adjustStep() {
     outcome_.stepAdjustment.maxTimingAdvance =
         std::max(outcome_.stepAdjustment.maxTimingAdvance, earlier);
   }
-  schedule_.shiftLanding(t, chosen,
-                         std::max(t, schedule_.touchdownTime() - options_.landingShiftLead));
-  Vec3 landing = planned.position;
-  landing.head<2>() += chosen;
-  gait_.moveLanding(landing);
+  shiftLandingTo(chosen, t);
   // IS-MPC's loop closed on the measured state for the part of the DCM error the landing takes:
   // the prediction model's DCM moves by it (through its CoM velocity; the position stays, so the
   // CoM reference does not jump); the rest stays the DCM feedback's and the ankle's.
@@ -1048,18 +1054,37 @@ void WalkLoop::adjustStep() {
   // What the landing could not take (towards the support foot's outer side, where no step of
   // the swing foot widens the support), the support foot takes by carrying the ZMP for longer.
   if (!sooner && taken < 1.0) delayTouchdown((1.0 - taken) * excess, support, remaining);
+  ++outcome_.stepAdjustment.landingAdjustments;
+  if (adjustedStep_ != j) ++outcome_.stepAdjustment.adjustedSteps;
+  adjustedStep_ = j;
+  outcome_.stepAdjustment.maxLandingShift =
+      std::max(outcome_.stepAdjustment.maxLandingShift, chosen.norm());
+}
+
+void WalkLoop::shiftLandingTo(const Vec2& shift, double t) {
+  schedule_.shiftLanding(t, shift,
+                         std::max(t, schedule_.touchdownTime() - options_.landingShiftLead));
+  Vec3 landing = schedule_.swing.to.position;
+  landing.head<2>() += shift;
+  gait_.moveLanding(landing);
   // The plan follows (the next step lifts off from the measured landing anyway).
+  const std::size_t j = schedule_.nextStep;  // the step after the one in progress
   if (j >= 1 && j + 1 < plan_.footsteps.size()) {
     plan_.footsteps[j + 1].position = landing;
     plan_.steps[j - 1].to.position = landing;
     // Step j + 1 lifts off from the landing f^(j+2) (step j from the support foot f^(j+1)).
     if (j + 1 < plan_.steps.size()) plan_.steps[j + 1].from.position = landing;
   }
-  ++outcome_.stepAdjustment.landingAdjustments;
-  if (adjustedStep_ != j) ++outcome_.stepAdjustment.adjustedSteps;
-  adjustedStep_ = j;
-  outcome_.stepAdjustment.maxLandingShift =
-      std::max(outcome_.stepAdjustment.maxLandingShift, chosen.norm());
+}
+
+bool WalkLoop::moveLanding(const Vec2& delta) {
+  if (!schedule_.swinging || gait_.landingInProgress() == nullptr) return false;
+  const double t = gait_.time();
+  if (schedule_.touchdownTime() - t < kMinLandingMoveTime) return false;
+  shiftLandingTo(schedule_.shiftTo + delta, t);
+  ++outcome_.landingRepairs;
+  outcome_.maxLandingRepair = std::max(outcome_.maxLandingRepair, delta.norm());
+  return true;
 }
 
 double WalkLoop::logSpan() const {
@@ -1158,6 +1183,10 @@ void WalkLoop::relocalize(const Vec3& headPosition, const Eigen::Matrix3d& headR
   const Vec3 localized =
       headPosition + headRotation * (head.rotation.transpose() * (sole.position - head.position));
   drift_ = (localized - sole.position).head<2>();
+  // The sole's yaw the same way: the localized head turned by the joints' head-to-sole rotation.
+  yawDrift_ = angleDiff(yawOf(Mat3(headRotation * head.rotation.transpose() * sole.rotation)),
+                        yawOf(sole.rotation));
+  driftPivot_ = sole.position;
   driftMeasured_ = true;
 }
 

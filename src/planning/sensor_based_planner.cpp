@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "wos/core/angles.hpp"
 #include "wos/core/error.hpp"
@@ -68,20 +69,59 @@ double SensorBasedFootstepPlanner::costToGo(const Footstep& support) const {
   return d / params_.catalogue.longestPrimitive() * stepCostLowerBound_;
 }
 
+namespace {
+
+// checkStart's R1 of one footstep at (xy, its yaw) and height z: the robot stands there, so the
+// known fraction is not asked, only that no hole lies under the sole and every known cell is
+// within z-bar of the foot's height.
+bool standsOn(const FeasibilityChecker& checker, const Vec2& xy, double yaw, double z,
+              double zBar) {
+  const FootprintSurvey c = checker.surveyFootprint(xy, yaw);
+  return c.holes == 0 && (c.known == 0 || (c.maxZ - z <= zBar && z - c.minZ <= zBar));
+}
+
+}  // namespace
+
 std::string SensorBasedFootstepPlanner::checkStart(const Stance& s,
                                                    const FeasibilityChecker& checker) const {
   if (s.swing.foot == s.support.foot) return "the stance has the same foot twice";
   for (const Footstep* f : {&s.swing, &s.support}) {
-    // The robot stands there: the known fraction is not asked, only that no hole lies under the
-    // sole and every known cell is within z-bar of the foot's height.
-    const FootprintSurvey c = checker.surveyFootprint(f->xy(), f->theta);
-    const double z = f->position.z();
-    if (c.holes > 0 || (c.known > 0 && (c.maxZ - z > settings_.heightTolerance ||
-                                        z - c.minZ > settings_.heightTolerance)))
+    if (!standsOn(checker, f->xy(), f->theta, f->position.z(), settings_.heightTolerance))
       return std::string("the ") + (f == &s.swing ? "swing" : "support") +
              " foot violates R1 on the map (hole or known cell farther than z-bar from its z)";
   }
   return {};
+}
+
+std::optional<Vec2> SensorBasedFootstepPlanner::repairLanding(
+    const Stance& s, const FeasibilityChecker& checker) const {
+  const double zBar = settings_.heightTolerance;
+  if (s.swing.foot == s.support.foot || settings_.landingRepairReach <= 0.0 ||
+      !standsOn(checker, s.swing.xy(), s.swing.theta, s.swing.position.z(), zBar))
+    return std::nullopt;
+  const double res = checker.map().resolution();
+  const int n = static_cast<int>(std::floor(settings_.landingRepairReach / res + 1e-9));
+  std::vector<Vec2> shifts;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const Vec2 d(i * res, j * res);
+      if (d.norm() <= settings_.landingRepairReach + 1e-9) shifts.push_back(d);
+    }
+  std::stable_sort(shifts.begin(), shifts.end(),
+                   [](const Vec2& a, const Vec2& b) { return a.squaredNorm() < b.squaredNorm(); });
+  const Footstep& f = s.support;
+  const double m = settings_.landingRepairMargin;
+  for (const Vec2& d : shifts) {
+    Footstep moved = f;
+    moved.position.head<2>() += d;
+    bool holds = checker.kinematicallyAdmissible(moved, s.swing);  // R2 from the support foot
+    for (const Vec2& e : {Vec2(0, 0), Vec2(m, 0), Vec2(-m, 0), Vec2(0, m), Vec2(0, -m)}) {
+      if (!holds) break;
+      holds = standsOn(checker, moved.xy() + e, f.theta, f.position.z(), zBar);
+    }
+    if (holds) return d;
+  }
+  return std::nullopt;
 }
 
 ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalRegion& goal,
@@ -110,7 +150,9 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   auto checker = std::make_shared<FeasibilityChecker>(map, params_, foot, UnknownCells::Ignored,
                                                       settings_.heightTolerance);
   stats_.precomputeSeconds = checker->precomputeSeconds();
+  landingRepair_.reset();
   if (!checkStart(next, *checker).empty()) {
+    landingRepair_ = repairLanding(next, *checker);
     stats_.outcome = ReplanOutcome::InvalidStart;
     stats_.planningSeconds = seconds(t0);
     return stats_.outcome;  // T^j and its v* are kept for the next invocation

@@ -513,6 +513,40 @@ TEST_F(FloatingBaseEstimatorTest, TranslateMovesTheWholeEstimateAndItStaysMoved)
   EXPECT_LT(est.velocity().norm(), 1e-9);
 }
 
+TEST_F(FloatingBaseEstimatorTest, RotateYawTurnsTheWholeEstimateAboutThePivotAndItStaysTurned) {
+  // A yaw re-localization: the estimate's world turns by 0.1 rad about the vertical through the
+  // left sole; that sole stays, the right one, the base, its attitude and the CoM turn with it,
+  // and the filter then holds the turned estimate.
+  FloatingBaseEstimator est(estKin_);
+  est.reset(0.0, q0_, {true, true});
+  RobotStateEstimate before, after;
+  est.estimate(before);
+  const Vec3 left = est.footAnchor(Foot::Left), right = est.footAnchor(Foot::Right);
+  const double angle = 0.1;
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d r0 = est.orientation();
+  est.rotateYaw(angle, left);
+  est.estimate(after);
+  EXPECT_LT((est.footAnchor(Foot::Left) - left).norm(), 1e-12);
+  EXPECT_LT((est.footAnchor(Foot::Right) - (left + turn * (right - left))).norm(), 1e-12);
+  EXPECT_LT((est.position() - (left + turn * (q0_.head<3>() - left))).norm(), 1e-12);
+  EXPECT_LT((after.q.head<3>() - est.position()).norm(), 1e-12);
+  EXPECT_LT((est.orientation() - turn * r0).norm(), 1e-9);
+  EXPECT_LT((baseRotation(after.q) - turn * r0).norm(), 1e-9);
+  EXPECT_LT((after.com - (left + turn * (before.com - left))).norm(), 1e-12);
+  // The joints stay.
+  const long nj = estKin_.jointCount();
+  EXPECT_LT((after.q.tail(nj) - before.q.tail(nj)).norm(), 1e-12);
+  ImuReading imu;
+  imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);  // still
+  const Eigen::VectorXd joints = q0_.tail(nj);
+  const Eigen::VectorXd rates = Eigen::VectorXd::Zero(nj);
+  for (int k = 1; k < 500; ++k) est.update(k * kDt, imu, joints, rates, {true, true});
+  EXPECT_LT((est.position() - (left + turn * (q0_.head<3>() - left))).norm(), 1e-6);
+  EXPECT_LT((est.orientation() - turn * r0).norm(), 1e-6);
+  EXPECT_LT(est.velocity().norm(), 1e-6);
+}
+
 TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithinBounds) {
   // The whole chain on the simulated robot: 10 s standing under the joint servos, default sensor
   // noise, contact detection from the force/torque sensors, the estimator started from the true

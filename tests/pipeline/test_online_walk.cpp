@@ -253,7 +253,8 @@ ScenarioWalk walkScenarioOnline(const std::string& name) {
   // A good walk by the strict definition (no flight, slip, force, friction, riser, torque and
   // speed within the thresholds), and the feet really landed where the plans put them: the leg
   // odometry's drift (20 cm over the Corridor without relocalization, measured on 2026-12-22)
-  // is taken out at every touch-down.
+  // is taken out at every touch-down, its yaw too (without the yaw fix the Corridor's feet
+  // landed 25 mm off; with it 5.7 mm, measured on 2026-12-22).
   WalkSummary summary;
   fillSummary(loop, loop.plan(), w.scenario.goal, summary);
   EXPECT_TRUE(summary.quality.passed) << ::testing::PrintToString(summary.quality.failures);
@@ -286,6 +287,48 @@ TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
   ASSERT_FALSE(inv.empty());
   EXPECT_EQ(inv.front().stats.outcome, planning::ReplanOutcome::Frontier);
   EXPECT_EQ(inv.back().stats.outcome, planning::ReplanOutcome::Goal);
+}
+
+// The landing repair (docs/online.md) on a recorded route: the on-line Corridor as CI walks it,
+// but without the localization's yaw fix (WalkLoopOptions::maxRelocalizationYawStep = 0, as
+// before 2026-12-22 noon). On that route the landing of step 34 was planned on the 0.16 m tread
+// with its toe 2.3 cm past the edge, whose far side was still unknown; the next map showed it,
+// and the walk ended with invalid_start. With the repair the landing moves by a few cm during
+// its swing and the walk goes on (measured: 4 cm, then the goal in 62 steps).
+TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
+  const char* data = std::getenv("WOS_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  const Scenario s = loadScenario(std::string(data) + "/scenarios/corridor.yaml");
+  OnlineOptions o;
+  o.iterationsPerStep = 6000;
+  applyBodyModel(WalkRequest{}, o.planner);
+  o.loop.frictionOverride = 0.5;
+  o.loop.maxRelocalizationYawStep = 0.0;
+  o.maxSimTime = 60.0;
+  o.stopPlanningCap = 120.0;
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  // Until the repair, then 5 s more.
+  double until = o.maxSimTime;
+  while (walk.step()) {
+    if (walk.report().landingRepairs > 0 && until == o.maxSimTime) until = walk.loop().time() + 5.0;
+    if (walk.loop().time() > until) break;
+  }
+  const OnlineReport& r = walk.report();
+  ASSERT_EQ(r.landingRepairs, 1) << r.endReason;
+  EXPECT_GT(r.maxLandingRepair, 0.0);
+  EXPECT_LE(r.maxLandingRepair, o.sensor.landingRepairReach + 1e-9);
+  EXPECT_EQ(walk.loop().outcome().landingRepairs, 1);
+  EXPECT_NE(r.endReason, "invalid_start");
+  EXPECT_FALSE(walk.loop().outcome().fell) << walk.loop().outcome().fallReason;
+  // The refused invocation, then the one from the repaired stance for the same step.
+  bool refusedThenPlanned = false;
+  for (std::size_t i = 0; i + 1 < r.invocations.size(); ++i)
+    refusedThenPlanned |=
+        r.invocations[i].stats.outcome == planning::ReplanOutcome::InvalidStart &&
+        r.invocations[i + 1].step == r.invocations[i].step &&
+        r.invocations[i + 1].stats.outcome != planning::ReplanOutcome::InvalidStart;
+  EXPECT_TRUE(refusedThenPlanned);
+  EXPECT_EQ(walk.loop().plan().validate(), "");
 }
 
 // Maze with the structured-light depth noise: the Kalman height fusion must give a map on which the

@@ -127,6 +127,44 @@ TEST(WalkLoop, StepAdjustmentMovesTheLandingWithThePushAndAllocatesNothing) {
               0.03);
 }
 
+// The on-line landing repair's hook: a landing moved by 4 cm outwards early in a single support
+// is where the foot lands (the swing blends to it, IS-MPC's footstep and the plan follow), the
+// plan stays consistent, nothing is allocated; too close to the touch-down, nothing moves.
+TEST(WalkLoop, MoveLandingMovesTheLandingInProgressAndAllocatesNothing) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(4, 0.1, 0.05, [](double) { return 0.0; });
+  WalkLoop loop(s, robot(), plan);
+  EXPECT_FALSE(loop.moveLanding(Vec2(0.0, 0.04)));  // standing: no step in progress
+  while (!loop.swinging()) loop.stepMpc();
+  const Foot swing = loop.schedule().swing.from.foot;
+  const Vec2 delta(0.0, swing == Foot::Left ? 0.04 : -0.04);
+  const Vec3 planned = loop.plan().footsteps[2].position;
+  const std::size_t before = wos::test::allocationCount();
+  ASSERT_TRUE(loop.moveLanding(delta));
+  while (loop.outcome().stepsTaken < 1 && loop.stepMpc()) {
+  }
+  EXPECT_EQ(wos::test::allocationCount() - before, 0u);
+  const WalkOutcome& o = loop.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason;
+  ASSERT_GE(o.landings.size(), 1u);
+  EXPECT_EQ(o.landingRepairs, 1);
+  EXPECT_NEAR(o.maxLandingRepair, 0.04, 1e-12);
+  EXPECT_LT((o.landings[0].position.head<2>() - (planned.head<2>() + delta)).norm(), 0.01)
+      << "landed at " << o.landings[0].position.transpose();
+  EXPECT_EQ(loop.plan().validate(), "");
+  EXPECT_LT((loop.plan().footsteps[2].position.head<2>() - (planned.head<2>() + delta)).norm(),
+            1e-12);
+  // Within kMinLandingMoveTime of the next touch-down the landing stays.
+  while (!loop.swinging()) loop.stepMpc();
+  while (loop.schedule().touchdownTime() - loop.gaitGenerator().time() >=
+         WalkLoop::kMinLandingMoveTime)
+    loop.stepMpc();
+  EXPECT_FALSE(loop.moveLanding(delta));
+  EXPECT_EQ(loop.outcome().landingRepairs, 1);
+  loop.run();
+  EXPECT_FALSE(loop.outcome().fell) << loop.outcome().fallReason;
+}
+
 // The controller on its own sensors (groundTruthState false): noisy IMU, encoders and foot
 // force/torque sensors, contact detection, the floating-base estimator.
 WalkLoopOptions estimatedState() {

@@ -3,6 +3,7 @@
 // plans.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -282,11 +283,12 @@ TEST(WalkScenario, APushTowardsTheSupportFootsOuterSideIsSurvivedOnlyByWaiting) 
 }
 
 TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {
-  // Maze 5 (74 s, 70 steps) with the estimated state: the leg odometry latches every landing
+  // Maze 5 (75 s, 43 steps) with the estimated state: the leg odometry latches every landing
   // relative to the other foot, and the small slips of each stance add up. Without localization
-  // the feet landed up to 17 mm from the plan (where the controller believed them within 3 mm);
-  // with the default fixes (30 Hz, taken out at each touch-down) within 2.2 mm (measured on
-  // 2026-12-22 at friction 0.5).
+  // the feet landed up to 9.5 mm from the plan (where the controller believed them within 3 mm);
+  // with the default fixes (30 Hz, taken out at each touch-down) within 1.7 mm (measured on
+  // 2026-12-22 at friction 0.5, the plan of r_s = 0.25 m; the plan of r_s = 0.22 m: 17 and
+  // 2.2 mm).
   const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/maze.yaml");
   const FootstepPlan plan = loadPlan("walks/maze_seed5.json");
   WalkLoopOptions with;
@@ -302,7 +304,8 @@ TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {
   EXPECT_LT(a.maxTrueLandingError, 0.005);
   EXPECT_GT(a.relocalizations, 0);
   EXPECT_LT(a.maxRelocalization, 0.005);  // each fix moves the estimate by little: no jump
-  EXPECT_GT(b.maxTrueLandingError, 0.01);
+  // Without the fixes the feet land more than twice as far from the plan, and over 7 mm.
+  EXPECT_GT(b.maxTrueLandingError, 2.0 * std::max(a.maxTrueLandingError, 0.0035));
   EXPECT_EQ(b.relocalizations, 0);
   // The controller's own belief is about as good either way: the drift is invisible to it.
   EXPECT_LT(b.maxLandingError, 0.006);

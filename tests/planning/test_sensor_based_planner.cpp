@@ -550,3 +550,84 @@ TEST(SensorBasedPlanner, SpeckledNoisyFloorGivesAFrontierPlan) {
   EXPECT_GT(sp.statistics().frontierVertices, 0u);
   EXPECT_EQ(sp.validate(), "");
 }
+
+namespace {
+
+// A floor with a 0.08 m tread on its right (y <= 0.9 m), and the stance of a robot whose right
+// foot lands on the tread with its inner edge 3.5 cm over the riser (the map the step was
+// planned on had those cells unknown), its left foot standing on the floor.
+struct LandingOverTheEdge {
+  Scenario s = ptest::flatScenario(4.0, 2.0, 3.4);
+  Stance stance;
+  LandingOverTheEdge() {
+    s.patches.push_back({Vec2(2.0, 0.45), Vec2(4.0, 0.9), 0.0, 0.08, "tread"});
+    stance.swing = Footstep{Foot::Left, Vec3(1.45, 1.06, 0.0), 0.0};
+    stance.support = Footstep{Foot::Right, Vec3(1.60, 0.87, 0.08), 0.0};
+  }
+};
+
+}  // namespace
+
+TEST(SensorBasedPlanner, LandingRepairMovesALandingOffARiserOntoItsTread) {
+  const LandingOverTheEdge w;
+  auto map = std::make_shared<const ElevationMap>(buildElevationMap(w.s));
+  SensorBasedFootstepPlanner sp({}, {}, 3);
+  const FeasibilityChecker checker(map, sp.parameters(), w.s.foot, UnknownCells::Ignored,
+                                   sp.settings().heightTolerance);
+  ASSERT_TRUE(checker.kinematicallyAdmissible(w.stance.support, w.stance.swing));
+  ASSERT_NE(sp.checkStart(w.stance, checker), "");
+  const std::optional<Vec2> d = sp.repairLanding(w.stance, checker);
+  ASSERT_TRUE(d.has_value());
+  // Sideways onto the tread, by the least that clears the riser with the 2 cm margin: the sole's
+  // inner edge at 0.935 m must come down to 0.9 - 0.02 m, so at least 5.5 cm, cell by cell.
+  EXPECT_DOUBLE_EQ(d->x(), 0.0);
+  EXPECT_LE(d->y(), -0.055);
+  EXPECT_GE(d->y(), -0.06 - 1e-9);
+  Stance moved = w.stance;
+  moved.support.position.head<2>() += *d;
+  EXPECT_EQ(sp.checkStart(moved, checker), "");
+  EXPECT_TRUE(checker.kinematicallyAdmissible(moved.support, moved.swing));
+  // One cell less does not hold with the margin (the pose the margin puts towards the riser).
+  Stance shorter = moved;
+  shorter.support.position.y() += map->resolution() + sp.settings().landingRepairMargin;
+  EXPECT_NE(sp.checkStart(shorter, checker), "");
+  // replan() refuses the stance and keeps the repair for the caller.
+  EXPECT_EQ(sp.replan(w.stance, w.s.goal, map, w.s.foot, iterationBudget(100)),
+            ReplanOutcome::InvalidStart);
+  ASSERT_TRUE(sp.landingRepair().has_value());
+  EXPECT_EQ((*sp.landingRepair() - *d).norm(), 0.0);
+  // From the repaired stance the planner plans; the repair is cleared.
+  EXPECT_EQ(sp.replan(moved, w.s.goal, map, w.s.foot, iterationBudget(3000)), ReplanOutcome::Goal);
+  EXPECT_FALSE(sp.landingRepair().has_value());
+}
+
+TEST(SensorBasedPlanner, LandingRepairRefusesWhatItCannotMend) {
+  const LandingOverTheEdge w;
+  auto map = std::make_shared<const ElevationMap>(buildElevationMap(w.s));
+  SensorPlannerSettings none;
+  none.landingRepairReach = 0.0;  // switched off
+  SensorBasedFootstepPlanner off({}, none, 3);
+  const FeasibilityChecker checker(map, off.parameters(), w.s.foot, UnknownCells::Ignored,
+                                   off.settings().heightTolerance);
+  EXPECT_FALSE(off.repairLanding(w.stance, checker).has_value());
+  SensorBasedFootstepPlanner sp({}, {}, 3);
+  EXPECT_TRUE(sp.repairLanding(w.stance, checker).has_value());
+  // The foot the robot stands on is itself over the riser: nothing to move.
+  Stance standing = w.stance;
+  standing.swing.position.y() = 0.95;
+  EXPECT_FALSE(sp.repairLanding(standing, checker).has_value());
+  // Farther than R2 allows: with the left foot 0.27 m beside the landing, 6 cm more is beyond
+  // ell + Delta_y^+ = 0.32 m.
+  Stance far = w.stance;
+  far.swing.position.y() = 1.14;
+  EXPECT_TRUE(checker.kinematicallyAdmissible(far.support, far.swing));
+  EXPECT_FALSE(sp.repairLanding(far, checker).has_value());
+  // A 0.1 m strip, narrower than the 0.13 m sole: no pose within the reach stands on it.
+  LandingOverTheEdge strip;
+  strip.s.patches.back() = {Vec2(2.0, 0.85), Vec2(4.0, 0.1), 0.0, 0.08, "strip"};
+  auto stripMap = std::make_shared<const ElevationMap>(buildElevationMap(strip.s));
+  const FeasibilityChecker stripChecker(stripMap, sp.parameters(), strip.s.foot,
+                                        UnknownCells::Ignored, sp.settings().heightTolerance);
+  EXPECT_NE(sp.checkStart(strip.stance, stripChecker), "");
+  EXPECT_FALSE(sp.repairLanding(strip.stance, stripChecker).has_value());
+}

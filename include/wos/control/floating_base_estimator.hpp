@@ -139,6 +139,11 @@ class FloatingBaseEstimator final : public StateEstimator {
   /// by a localization, taken out): the base position, the leg-odometry position, the latched
   /// foot anchors and the state's q and CoM all shift by d; velocities and attitude stay.
   void translate(const Vec3& d);
+  /// Turns the estimate's world by `angle` [rad] about the vertical through `pivot` [m] (a
+  /// re-localization of the yaw: the gyro's and the leg odometry's yaw drift, measured by a
+  /// localization, taken out): the base position, orientation and velocity, the leg-odometry
+  /// position and velocity, the latched foot anchors and the state's q, v and CoM all turn.
+  void rotateYaw(double angle, const Vec3& pivot);
   /// The leg-odometry base position z of the last update (the mean over the feet in contact) [m];
   /// the predicted p when no foot was in contact.
   const Vec3& odometryPosition() const { return odometry_; }

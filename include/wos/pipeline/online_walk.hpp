@@ -96,6 +96,10 @@ struct OnlineReport {
   std::string endReason;                       ///< "goal", "fell", "no_plan", "invalid_start", ...
   std::vector<PlannerInvocation> invocations;  ///< every planner invocation, in order
   int stops = 0;  ///< Fig. 17 stops (robot at rest at a subgoal, unlimited budget)
+  /// Landings of steps in progress moved because the newest map showed them off their ground
+  /// (SensorPlannerSettings::landingRepairReach; the planner was then invoked again).
+  int landingRepairs = 0;
+  double maxLandingRepair = 0.0;      ///< the largest of those moves [m]
   double stopPlanningSeconds = 0.0;   ///< wall time spent planning at those stops [s]
   int frames = 0;                     ///< depth frames mapped
   double maxFrameSeconds = 0.0;       ///< slowest frame: capture + cloud + mapping [s]
@@ -109,6 +113,10 @@ struct OnlineReport {
   /// 3 x 3 neighbourhood is flat in the true map, the RMS of (mapped - true height) [m] ...
   double mapRmsError = 0.0;
   double mapErrorAbove2cm = 0.0;  ///< ... and the fraction of them off by more than 2 cm
+  /// Evaluation only: the largest horizontal error of the localization's camera position over
+  /// the frames [m] (the drift of perception::DriftingLocalization; the maps, the plans and the
+  /// relocalized feet are all in its frame, so the feet land off the plans by about this much).
+  double maxLocalizationError = 0.0;
 };
 
 /// The on-line loop of Fig. 14 over one scenario.
@@ -150,14 +158,19 @@ class OnlineWalk {
     std::future<planning::ReplanOutcome> result;
     std::shared_ptr<const ElevationMap> map;
     Stance stance;
-    std::size_t replaceFrom = 0;  // stepsBegun() of the loop at launch
-    double boundary = 0.0;        // t_s^{j+1}: when the result takes over [s]
-    PlannerInvocation row;        // the row being filled
+    std::size_t replaceFrom = 0;                     // stepsBegun() of the loop at launch
+    double boundary = 0.0;                           // t_s^{j+1}: when the result takes over [s]
+    PlannerInvocation row;                           // the row being filled
+    bool atStop = false;                             // launched at a Fig. 17 stop
+    std::optional<planning::ReplanOutcome> outcome;  // once waitForJob() has taken the result
   };
   void captureFrame();
   void updateGaze(double dt);
   void launch(const Stance& next, bool atStop);
   planning::ReplanOutcome waitForJob();
+  // The landing repair: a job that returned InvalidStart during the step, with a repair shift,
+  // moves the landing in progress and is launched again from the repaired stance.
+  void repairLanding();
   void applyResult(planning::ReplanOutcome o, double startTime);
   double startTimeFor(const Job& job) const;
   double restartDelay() const;

@@ -42,9 +42,12 @@ class RunOutputs {
 /// and below them the measured ZMP against IS-MPC's and each foot's vertical force.
 void writeWalkPicture(const Scenario& s, const FootstepPlan& plan, const WalkLoop& loop,
                       const std::string& path);
-/// Writes footsteps.json: {"planned": [...], "landed": [...]}; throws InputError if it cannot.
+/// Writes footsteps.json: {"planned": [...], "landed": [...], "landed_true": [...]} (the
+/// controller's measured touch-downs, then the simulator's soles at the same instants, for
+/// evaluation); throws InputError if it cannot.
 void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& planned,
-                        const std::vector<Footstep>& landed);
+                        const std::vector<Footstep>& landed,
+                        const std::vector<Footstep>& trueLanded);
 
 /// Offscreen snapshots (snapshot_N.png every `snapshotPeriod` [s] of simulated time, at most
 /// `snapshots`), an MP4 (walk.mp4 through ffmpeg) and fall.png of a loop while it runs. Without

@@ -40,10 +40,11 @@ struct WalkRequest {
   /// and Maze. <= 0: the planner's default.
   double bodyRadius = 0.32;
   /// r_s of the planner's support body disc for this robot [m] (PlannerParameters::rS): in
-  /// single support the HRP-4-like robot's waist stands nearly over the support foot and its
-  /// shoulders reach 0.21 m either side of it; 0.22 m is that reach and 1 cm. The midpoint disc
-  /// alone let Corridor seed 5's right shoulder touch the long wall (docs/planner.md). <= 0: off.
-  double supportBodyRadius = 0.22;
+  /// single support the HRP-4-like robot's torso reaches 0.21 m either side of the waist, and
+  /// the waist stands 3-4 cm beyond the CoM, over the support sole (the swing leg's mass
+  /// pulls the CoM inwards); 0.25 m covers both. With 0.22 m a fresh Maze plan's torso touched a
+  /// wall 0.227 m from the support sole's centre (docs/planner.md, "Feasibility"). <= 0: off.
+  double supportBodyRadius = 0.25;
   /// The planner's enlarged footprint (footprint_margin of R1 and R3, paper Sec. 3.2.1: "one
   /// typically uses an enlarged footprint" against positioning errors) for plans that are to be
   /// walked [m]: with the exact footprint the planner puts toes and heels within a cell of a riser,
@@ -85,13 +86,14 @@ struct WalkSummary {
   /// The same with the simulator's sole positions: where the feet really landed (the estimate's
   /// drift included) [m].
   double maxTrueLandingError = 0.0;
-  int relocalizations = 0;           ///< touch-downs at which a localization fix moved the estimate
-  double maxRelocalization = 0.0;    ///< the largest such move [m]
-  int qpFailures = 0;                ///< MPC steps without an optimal QP
-  int earlyTouchdowns = 0;           ///< steps ended early by a detected contact
-  int lateTouchdowns = 0;            ///< steps whose touch-down came after T_ss
-  double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
-  double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
+  int relocalizations = 0;         ///< touch-downs at which a localization fix moved the estimate
+  double maxRelocalization = 0.0;  ///< the largest drift such a fix measured [m]
+  double maxRelocalizationYaw = 0.0;   ///< the largest yaw error such a fix measured [rad]
+  int qpFailures = 0;                  ///< MPC steps without an optimal QP
+  int earlyTouchdowns = 0;             ///< steps ended early by a detected contact
+  int lateTouchdowns = 0;              ///< steps whose touch-down came after T_ss
+  double maxTouchdownAdvance = 0.0;    ///< largest advance of an early touch-down [s]
+  double maxTouchdownDelay = 0.0;      ///< largest delay of a late touch-down [s]
   StepAdjustmentStats stepAdjustment;  ///< see WalkOutcome
   WalkQuality quality;                 ///< the strict definition's figures (walk_quality.hpp)
   double friction = 0.0;               ///< the foot-ground friction coefficient simulated [-]

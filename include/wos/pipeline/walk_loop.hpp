@@ -90,6 +90,11 @@ struct WalkLoopOptions {
   /// drift is about 1 mm per step; a larger error (a sole that slid in a push recovery) is taken
   /// out over several steps, so that the estimate does not jump while the robot recovers.
   double maxRelocalizationStep = 0.002;
+  /// The most one touch-down turns the estimate's yaw by a localization fix [rad]. The fix also
+  /// measures the support sole's yaw error (the gyro's and the latched soles' yaw drift, which
+  /// turns every later step's odometry: 0.029 rad after 50 s on the on-line Corridor, 2.5 cm
+  /// off at its feet, before the yaw was fixed); the estimate turns about that sole.
+  double maxRelocalizationYawStep = 0.002;
   sim::RobotSensorsOptions sensors;                      ///< the sensors' noise figures and seed
   control::FloatingBaseEstimatorSettings baseEstimator;  ///< the floating-base filter's gains
   /// The support switch follows the detected contact (control::ContactDetector on the foot
@@ -300,7 +305,8 @@ struct WalkOutcome {
   std::vector<Footstep> trueLandings;
   int relocalizations = 0;         ///< touch-downs at which a localization fix moved the estimate
   double maxRelocalization = 0.0;  ///< the largest drift a fix measured (moves are capped) [m]
-  double simTime = 0.0;            ///< simulated time [s]
+  double maxRelocalizationYaw = 0.0;  ///< the largest yaw error a fix measured (turns capped) [rad]
+  double simTime = 0.0;               ///< simulated time [s]
   /// Peak of |F_xy| / F_z of the total ground reaction (A4 as the paper checks it; see
   /// sim::ContactReport::frictionRatio), over every physics step.
   double maxFrictionRatio = 0.0;
@@ -319,6 +325,8 @@ struct WalkOutcome {
   double maxTouchdownAdvance = 0.0;  ///< largest advance of an early touch-down [s]
   double maxTouchdownDelay = 0.0;    ///< largest delay of a late touch-down [s]
   StepAdjustmentStats stepAdjustment;  ///< what the step adjustment did
+  int landingRepairs = 0;              ///< landings moved by moveLanding() (the on-line repair)
+  double maxLandingRepair = 0.0;       ///< largest of those moves [m]
 };
 
 /// The off-line closed loop over one footstep plan in one scenario's world.
@@ -379,6 +387,14 @@ class WalkLoop {
   /// touch-down (the new support foot is latched where the localization says it is), so that
   /// footsteps planned in the world land there. Ignored with the ground-truth state.
   void relocalize(const Vec3& headPosition, const Eigen::Matrix3d& headRotation);
+  /// Moves the landing of the step in progress by `delta` [m] horizontally from where it is now
+  /// (its height and yaw kept): the swing reference blends to it, IS-MPC's footstep and plan()
+  /// follow. The on-line landing repair (OnlineWalk) calls it when the newest map shows the
+  /// landing off its ground. False, and nothing moved, outside a single support or less than
+  /// kMinLandingMoveTime before the touch-down. Allocates nothing.
+  bool moveLanding(const Vec2& delta);
+  /// The shortest time before the touch-down at which moveLanding() still moves the landing [s].
+  static constexpr double kMinLandingMoveTime = 0.2;
   /// Sets the kinematic controller's neck yaw and pitch setpoints [rad] (gaze, Sec. 4.4).
   void setNeckSetpoint(double yaw, double pitch) {
     ref_.neckYaw = yaw;
@@ -434,6 +450,9 @@ class WalkLoop {
   void delayTouchdown(const Vec2& excess, const Footstep& support, double remaining);
   // The time the log is reserved for: the run's end plus every delay it may get [s].
   double logSpan() const;
+  // Moves the landing of the step in progress to its planned footstep + `shift` [m] (a total,
+  // not an increment) from `t` [s]: swing reference, IS-MPC's footstep and plan_.
+  void shiftLandingTo(const Vec2& shift, double t);
   // Fades the multi-body CoM compensation out over 0.2 s from `t` [s] (its timing changed).
   void fadeComShift(double t);
   Footstep recordTouchdown(Foot foot);
@@ -502,9 +521,11 @@ class WalkLoop {
   // The last step whose touch-down was put off, and by how much so far [s].
   std::size_t delayedStep_ = static_cast<std::size_t>(-1);
   double stepDelay_ = 0.0;
-  Vec2 drift_ = Vec2::Zero();   // the leg odometry's drift by the last localization fix [m]
-  bool driftMeasured_ = false;  // a fix came since the last touch-down
-  double nextFix_ = 0.0;        // when the next localization fix is due (localizationRate) [s]
+  Vec2 drift_ = Vec2::Zero();       // the leg odometry's drift by the last localization fix [m]
+  double yawDrift_ = 0.0;           // the estimate's yaw error by the same fix [rad]
+  Vec3 driftPivot_ = Vec3::Zero();  // the estimated sole the fix was of [m]
+  bool driftMeasured_ = false;      // a fix came since the last touch-down
+  double nextFix_ = 0.0;            // when the next localization fix is due (localizationRate) [s]
   std::array<int, 2> ankleRoll_{}, anklePitch_{};  // joint indices (left, right)
   long saturationsBefore_ = 0;
   double endTime_ = 0.0;

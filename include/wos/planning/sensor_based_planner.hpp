@@ -25,6 +25,13 @@ struct SensorPlannerSettings {
   double heightTolerance = 0.02;  ///< z-bar: R1 with unknown cells: |z_k - z_sup| <= this [m]
   int maxUpdateDepth = 5;         ///< kappa-bar: UpdateTree recursion stops at this depth
   double kGammaStance = 1.0;      ///< k_gamma of gamma in zeta (Eq. 23) [m/rad]
+  /// The landing repair (an extension, docs/online.md): when M_z^j shows the landing of the step
+  /// in progress off its ground (InvalidStart), the largest horizontal shift searched for a
+  /// landing that holds [m] (0: no repair).
+  double landingRepairReach = 0.08;
+  /// The repaired landing's margin: the pose shifted by this much more along +-x and +-y must
+  /// hold as well, so that cells the camera has not yet seen near an edge matter less [m].
+  double landingRepairMargin = 0.02;
 };
 
 /// What one invocation (Algorithm 2) returned.
@@ -111,6 +118,15 @@ class SensorBasedFootstepPlanner {
   double costToGo(const Footstep& support) const;
   /// R1 of the given stance on `checker`'s map with the z-bar rule: "" if it holds, else why.
   std::string checkStart(const Stance& s, const FeasibilityChecker& checker) const;
+  /// The landing repair of a stance `s` that fails checkStart through its support footstep (the
+  /// landing of the step in progress) alone: the shortest horizontal shift [m] (cell by cell, at
+  /// most landingRepairReach; yaw and height kept) for which that footstep holds checkStart's R1,
+  /// also landingRepairMargin further along +-x and +-y, and R2 (Eqs. 1-3) from s.swing; nullopt
+  /// if none (or if s.swing fails).
+  std::optional<Vec2> repairLanding(const Stance& s, const FeasibilityChecker& checker) const;
+  /// The repair computed by the last invocation that returned InvalidStart (nullopt if none was
+  /// found or the last invocation got past the start check).
+  const std::optional<Vec2>& landingRepair() const { return landingRepair_; }
 
  private:
   PlannerParameters params_;
@@ -121,10 +137,11 @@ class SensorBasedFootstepPlanner {
   int invocations_ = 0;
   bool hasTree_ = false;
   GoalRegion goal_;
-  double stepCostLowerBound_ = 1.0;  // a lower bound of every edge cost l
-  VertexId best_ = kNoVertex;        // v* of the last invocation
-  std::vector<char> checked_;        // UpdateTree re-checked the vertex on the last map
-  std::size_t firstNewId_ = 0;       // ids from here on were added by the last ExpandTree
+  double stepCostLowerBound_ = 1.0;    // a lower bound of every edge cost l
+  VertexId best_ = kNoVertex;          // v* of the last invocation
+  std::optional<Vec2> landingRepair_;  // repairLanding() of the last InvalidStart
+  std::vector<char> checked_;          // UpdateTree re-checked the vertex on the last map
+  std::size_t firstNewId_ = 0;         // ids from here on were added by the last ExpandTree
 };
 
 }  // namespace wos::planning
