@@ -232,7 +232,6 @@ void OnlineWalk::launch(const Stance& next, bool atStop) {
   job.row.simTime = loop_->time();
   job.row.knownCells = knownCells(*map);
   job.row.atStop = atStop;
-  job.atStop = atStop;
   const planning::PlannerTerminationCondition ptc = budget();
   job.result = std::async(std::launch::async, [this, next, map, ptc]() {
     return planner_.replan(next, scenario_.goal, map, scenario_.foot, ptc);
@@ -408,7 +407,7 @@ bool OnlineWalk::step() {
   }
   // A landing the newest map shows off its ground is moved while the step is in progress (the
   // start check's result comes back within milliseconds), not walked onto and stopped at.
-  if (job_ && !job_->outcome && !job_->atStop &&
+  if (job_ && !job_->outcome && !job_->row.atStop &&
       job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
       waitForJob() == planning::ReplanOutcome::InvalidStart)
     repairLanding();

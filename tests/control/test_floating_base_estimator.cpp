@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -249,6 +250,16 @@ class FloatingBaseEstimatorTest : public ::testing::Test {
     return e;
   }
 
+  // One estimator update at time k * kDt of the robot standing still in q0_: the IMU reads
+  // gravity alone, the encoders q0_'s joint angles at rest, the feet in contact as `contact`.
+  void updateStill(FloatingBaseEstimator& est, int k,
+                   const std::array<bool, 2>& contact = {true, true}) const {
+    ImuReading imu;
+    imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);
+    est.update(k * kDt, imu, q0_.tail(estKin_.jointCount()),
+               Eigen::VectorXd::Zero(estKin_.jointCount()), contact);
+  }
+
   sim::ModelPtr model_;
   sim::RobotLayout layout_;
   sim::MujocoKinematicModel truthKin_;
@@ -468,22 +479,18 @@ TEST_F(FloatingBaseEstimatorTest, FreeFallIsPredictedFromTheAccelerometerAlone) 
 TEST_F(FloatingBaseEstimatorTest, TouchDownLatchesTheSoleAndSetFootAnchorOverridesIt) {
   FloatingBaseEstimator est(estKin_);
   est.reset(0.0, q0_, {true, false});
-  ImuReading imu;
-  imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);  // still
-  const Eigen::VectorXd joints = q0_.tail(estKin_.jointCount());
-  const Eigen::VectorXd rates = Eigen::VectorXd::Zero(estKin_.jointCount());
   EXPECT_FALSE(est.anchored(Foot::Right));
-  est.update(kDt, imu, joints, rates, {true, true});  // right touch-down
+  updateStill(est, 1);  // right touch-down
   ASSERT_TRUE(est.anchored(Foot::Right));
   EXPECT_LT((est.footAnchor(Foot::Right) - Vec3(0, -0.1, 0)).norm(), 1e-4);
   // The right sole really is 5 mm lower (a patch height known from the map): the base follows by
   // half of it (two feet), once the filter has converged.
   const Vec3 lower = est.footAnchor(Foot::Right) - Vec3(0, 0, 0.005);
   est.setFootAnchor(Foot::Right, lower);
-  for (int k = 2; k < 2000; ++k) est.update(k * kDt, imu, joints, rates, {true, true});
+  for (int k = 2; k < 2000; ++k) updateStill(est, k);
   EXPECT_NEAR(est.position().z() - q0_(2), -0.0025, 2e-4);
   EXPECT_NEAR(est.odometryPosition().z() - q0_(2), -0.0025, 1e-9);
-  est.update(2000 * kDt, imu, joints, rates, {true, false});  // right lift-off
+  updateStill(est, 2000, {true, false});  // right lift-off
   EXPECT_FALSE(est.anchored(Foot::Right));
 }
 
@@ -504,11 +511,7 @@ TEST_F(FloatingBaseEstimatorTest, TranslateMovesTheWholeEstimateAndItStaysMoved)
   EXPECT_LT((est.footAnchor(Foot::Left) - left - d).norm(), 1e-12);
   EXPECT_LT((est.footAnchor(Foot::Right) - right - d).norm(), 1e-12);
   EXPECT_LT((est.odometryPosition() - q0_.head<3>() - d).norm(), 1e-12);
-  ImuReading imu;
-  imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);  // still
-  const Eigen::VectorXd joints = q0_.tail(estKin_.jointCount());
-  const Eigen::VectorXd rates = Eigen::VectorXd::Zero(estKin_.jointCount());
-  for (int k = 1; k < 500; ++k) est.update(k * kDt, imu, joints, rates, {true, true});
+  for (int k = 1; k < 500; ++k) updateStill(est, k);
   EXPECT_LT((est.position() - q0_.head<3>() - d).norm(), 1e-9);
   EXPECT_LT(est.velocity().norm(), 1e-9);
 }
@@ -537,11 +540,7 @@ TEST_F(FloatingBaseEstimatorTest, RotateYawTurnsTheWholeEstimateAboutThePivotAnd
   // The joints stay.
   const long nj = estKin_.jointCount();
   EXPECT_LT((after.q.tail(nj) - before.q.tail(nj)).norm(), 1e-12);
-  ImuReading imu;
-  imu.specificForce = baseRotation(q0_).transpose() * Vec3(0, 0, kGravity);  // still
-  const Eigen::VectorXd joints = q0_.tail(nj);
-  const Eigen::VectorXd rates = Eigen::VectorXd::Zero(nj);
-  for (int k = 1; k < 500; ++k) est.update(k * kDt, imu, joints, rates, {true, true});
+  for (int k = 1; k < 500; ++k) updateStill(est, k);
   EXPECT_LT((est.position() - (left + turn * (q0_.head<3>() - left))).norm(), 1e-6);
   EXPECT_LT((est.orientation() - turn * r0).norm(), 1e-6);
   EXPECT_LT(est.velocity().norm(), 1e-6);

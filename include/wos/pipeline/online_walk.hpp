@@ -161,7 +161,6 @@ class OnlineWalk {
     std::size_t replaceFrom = 0;                     // stepsBegun() of the loop at launch
     double boundary = 0.0;                           // t_s^{j+1}: when the result takes over [s]
     PlannerInvocation row;                           // the row being filled
-    bool atStop = false;                             // launched at a Fig. 17 stop
     std::optional<planning::ReplanOutcome> outcome;  // once waitForJob() has taken the result
   };
   void captureFrame();
