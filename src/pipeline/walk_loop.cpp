@@ -122,10 +122,11 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
     throw std::invalid_argument(
         "walk loop: supportTiltCompensation and supportTiltDeadband must be finite and >= 0");
   if (!std::isfinite(options.localizationRate) || options.localizationRate < 0.0 ||
-      !std::isfinite(options.maxRelocalizationStep) || !(options.maxRelocalizationStep > 0.0))
+      !std::isfinite(options.maxRelocalizationStep) || !(options.maxRelocalizationStep > 0.0) ||
+      !std::isfinite(options.maxRelocalizationYawStep) || options.maxRelocalizationYawStep < 0.0)
     throw std::invalid_argument(
         "walk loop: localizationRate must be finite and >= 0, maxRelocalizationStep finite and "
-        "> 0");
+        "> 0, maxRelocalizationYawStep finite and >= 0");
   Stance stance{plan.footsteps[0], plan.footsteps[1]};
   const sim::StandingResult standing =
       sim::standingConfiguration(kinematics_, stance, gait_.state().com);

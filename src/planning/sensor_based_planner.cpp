@@ -50,6 +50,14 @@ SensorBasedFootstepPlanner::SensorBasedFootstepPlanner(PlannerParameters params,
   if (!(settings_.kGammaStance >= 0))
     throw InputError("sensor planner", "k_gamma_stance", "must be >= 0",
                      std::to_string(settings_.kGammaStance));
+  // The repair searches (2 reach / cell + 1)^2 shifts: bounded, and NaN refused.
+  if (!(settings_.landingRepairReach >= 0 &&
+        settings_.landingRepairReach <= kMaxLandingRepairReach))
+    throw InputError("sensor planner", "landing_repair_reach", "must lie in [0, 0.5] m",
+                     std::to_string(settings_.landingRepairReach));
+  if (!(settings_.landingRepairMargin >= 0 && settings_.landingRepairMargin <= 0.1))
+    throw InputError("sensor planner", "landing_repair_margin", "must lie in [0, 0.1] m",
+                     std::to_string(settings_.landingRepairMargin));
   planner_.setSensedHeightRule(
       SensedHeightRule{settings_.knownFraction, settings_.heightTolerance});
 }

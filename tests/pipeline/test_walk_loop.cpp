@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "walk_test_util.hpp"
@@ -163,6 +165,19 @@ TEST(WalkLoop, MoveLandingMovesTheLandingInProgressAndAllocatesNothing) {
   EXPECT_EQ(loop.outcome().landingRepairs, 1);
   loop.run();
   EXPECT_FALSE(loop.outcome().fell) << loop.outcome().fallReason;
+}
+
+TEST(WalkLoop, RelocalizationStepsRefuseNaNAndNegative) {
+  const Scenario s = testing::floorScenario();
+  const FootstepPlan plan = testing::straightPlan(2, 0.1, 0.05, [](double) { return 0.0; });
+  for (const double bad : {std::nan(""), -0.001, std::numeric_limits<double>::infinity()}) {
+    WalkLoopOptions o;
+    o.maxRelocalizationYawStep = bad;
+    EXPECT_THROW(WalkLoop(s, robot(), plan, o), std::invalid_argument) << bad;
+  }
+  WalkLoopOptions off;
+  off.maxRelocalizationYawStep = 0.0;  // the yaw fix off
+  EXPECT_NO_THROW(WalkLoop(s, robot(), plan, off));
 }
 
 // The controller on its own sensors (groundTruthState false): noisy IMU, encoders and foot

@@ -11,6 +11,7 @@
 #include "sensor_walk.hpp"
 #include "test_helpers.hpp"
 #include "wos/core/angles.hpp"
+#include "wos/core/error.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/sensor_based_planner.hpp"
 
@@ -630,4 +631,19 @@ TEST(SensorBasedPlanner, LandingRepairRefusesWhatItCannotMend) {
                                         UnknownCells::Ignored, sp.settings().heightTolerance);
   EXPECT_NE(sp.checkStart(strip.stance, stripChecker), "");
   EXPECT_FALSE(sp.repairLanding(strip.stance, stripChecker).has_value());
+}
+
+TEST(SensorBasedPlanner, LandingRepairSettingsRefuseNaNHugeAndNegative) {
+  for (const double bad : {std::nan(""), 1e308, -0.01, kMaxLandingRepairReach + 0.01}) {
+    SensorPlannerSettings s;
+    s.landingRepairReach = bad;
+    EXPECT_THROW(SensorBasedFootstepPlanner({}, s, 1), wos::InputError) << bad;
+    s = SensorPlannerSettings{};
+    s.landingRepairMargin = bad;
+    EXPECT_THROW(SensorBasedFootstepPlanner({}, s, 1), wos::InputError) << bad;
+  }
+  SensorPlannerSettings edge;
+  edge.landingRepairReach = kMaxLandingRepairReach;
+  edge.landingRepairMargin = 0.0;
+  EXPECT_NO_THROW(SensorBasedFootstepPlanner({}, edge, 1));
 }

@@ -19,6 +19,9 @@
 
 namespace wos::planning {
 
+/// The largest SensorPlannerSettings::landingRepairReach accepted [m].
+inline constexpr double kMaxLandingRepairReach = 0.5;
+
 /// Settings of the sensor-based planner that the off-line one does not have (Sec. 4.5 values).
 struct SensorPlannerSettings {
   double knownFraction = 0.9;     ///< n-bar: a footprint's height is known if n_k/(n_k+n_u) > this
@@ -27,10 +30,11 @@ struct SensorPlannerSettings {
   double kGammaStance = 1.0;      ///< k_gamma of gamma in zeta (Eq. 23) [m/rad]
   /// The landing repair (an extension, docs/online.md): when M_z^j shows the landing of the step
   /// in progress off its ground (InvalidStart), the largest horizontal shift searched for a
-  /// landing that holds [m] (0: no repair).
+  /// landing that holds [m] (0: no repair; at most kMaxLandingRepairReach).
   double landingRepairReach = 0.08;
   /// The repaired landing's margin: the pose shifted by this much more along +-x and +-y must
-  /// hold as well, so that cells the camera has not yet seen near an edge matter less [m].
+  /// hold as well, so that cells the camera has not yet seen near an edge matter less [m]
+  /// (at most 0.1).
   double landingRepairMargin = 0.02;
 };
 
