@@ -96,14 +96,65 @@ GaitGenerator::GaitGenerator(const FootstepPlan& plan, const GaitParams& params)
 void GaitGenerator::appendPlan(const FootstepPlan& plan, double start) {
   const std::size_t n = plan.stepCount();
   if (n == 0) {
-    box_.slideTo(boxPoseBetween(plan.footsteps[0], plan.footsteps[1]),
-                 start + params_.initialShift);
+    appendRest(plan, start);
     return;
   }
   const std::size_t first = steps_.size();
   for (std::size_t j = 0; j < n; ++j)
     steps_.push_back({plan.steps[j], plan.footsteps[j + 1], start + plan.startTime(j + 1)});
   appendBox(first);
+}
+
+void GaitGenerator::appendRest(const FootstepPlan& plan, double start) {
+  const BoxPose rest = boxPoseBetween(plan.footsteps[0], plan.footsteps[1]);
+  const BoxPose at = box_.at(start);
+  if ((at.center - rest.center).norm() < 1e-6 || steps_.empty()) {
+    box_.slideTo(rest, start + params_.initialShift);  // already over the stance
+    return;
+  }
+  // The box was led on to a foot F for the next step. It rests on F's sole at a hold point P for
+  // initialHold, then slides to the midpoint M. Known during the single support, P is F's centre
+  // (the DCM is led there in time). Known later, the DCM xi may already be past F's centre, out
+  // of the box's reach; P is then where the conjectured ZMP of Eq. (15), F until the box is on its
+  // way to P, then P, then M, has xi as its capture point, within F's sole less the box.
+  const TimedStep& last = steps_.back();
+  BoxPose hold = at;
+  double reach = 0.0;  // time the box takes from F to P [s]
+  const double t = time(), eta = params_.eta;
+  if (t >= last.start + last.swing.singleSupportDuration - kTimeEps) {
+    const Vec2 f = at.center.head<2>(), m = rest.center.head<2>();
+    const Vec2 xi = divergentComponent(state_, eta).head<2>();
+    const double c = std::cos(at.yaw), sn = std::sin(at.yaw);
+    const Vec2 ax(c, sn), ay(-sn, c);
+    const double margin = 0.01;  // [m]
+    const double along =
+        std::max(0.0, 0.5 * (params_.footprint.length - params_.boxSize.x()) - margin);
+    const double across =
+        std::max(0.0, 0.5 * (params_.footprint.width - params_.boxSize.y()) - margin);
+    // xi = B + e^{-eta u} [(1 - e^{-eta r/2}) F + (e^{-eta r/2} - e^{-eta H}) P + e^{-eta H} M],
+    // u = start - t, r the time from F to P, H the hold, B the box's share before start.
+    const double u = start - t;
+    const Vec2 before =
+        box_.tailIntegral(t, t, eta).head<2>() - std::exp(-eta * u) * f;  // box at F from start
+    const Vec2 target = (xi - before) * std::exp(eta * u);
+    Vec2 p = f;
+    for (int it = 0; it < 3; ++it) {
+      const double wf = 1.0 - std::exp(-eta * 0.5 * reach);
+      const double wm = std::exp(-eta * std::max(reach, params_.initialHold));
+      const double wp = std::max(1e-3, 1.0 - wf - wm);
+      const Vec2 want = (target - wf * f - wm * m) / wp;
+      const double x = std::clamp((want - f).dot(ax), -along, along);
+      const double y = std::clamp((want - f).dot(ay), -across, across);
+      p = f + x * ax + y * ay;
+      reach = std::max(0.1, (p - f).norm() / (0.5 * vmax_));
+    }
+    if ((p - f).norm() > 1e-4) {
+      hold.center.head<2>() = p;
+      box_.slideTo(hold, start + reach);
+    }
+  }
+  box_.holdUntil(start + std::max(reach, params_.initialHold));
+  box_.slideTo(rest, start + std::max(reach, params_.initialHold) + params_.initialShift);
 }
 
 void GaitGenerator::appendBox(std::size_t first) {

@@ -411,6 +411,14 @@ bool OnlineWalk::step() {
       job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
       waitForJob() == planning::ReplanOutcome::InvalidStart)
     repairLanding();
+  // A step after which the robot must come to rest (no plan, or a landing not repaired) ends
+  // the motion as soon as that is known: during its single support the step becomes the plan's
+  // last and leads the DCM to the stance midpoint. Applied only at the boundary, the DCM had been
+  // led on to the next step, and IS-MPC's QP could not bring it back in time.
+  if (job_ && job_->outcome && !job_->row.atStop && loop.swinging() &&
+      (*job_->outcome == planning::ReplanOutcome::NoPlan ||
+       *job_->outcome == planning::ReplanOutcome::InvalidStart))
+    applyResult(*job_->outcome, startTimeFor(*job_));
   loop.mutableSimulation().updateMovingObstacles(loop.time());
   if (!loop.stepMpc()) {
     finish(loop.outcome().fell                                        ? "fell"

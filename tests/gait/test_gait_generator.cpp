@@ -272,6 +272,47 @@ TEST(GaitGenerator, ReplacingThePlanWithANewRouteKeepsBalance) {
   checkRun(gen, combined, run);
 }
 
+// Fig. 17 on-line: the planner found no plan from the stance a step ends in, and the robot must
+// come to rest there instead of taking the next step. Brisk walking (0.25 m steps): the DCM is
+// being led on to the next step when the rest is asked for.
+class RestAfterAStep : public ::testing::TestWithParam<double> {};
+
+TEST_P(RestAfterAStep, EveryQpIsSolvedAndTheRobotStopsOverTheStance) {
+  const double when = GetParam();  // fraction of step j's single support (> 1: double support)
+  const FootstepPlan plan = test::straightPlan(8, 0.25);
+  GaitGenerator gen(plan);
+  const std::size_t j = 4;  // step j (1-based) is the last one walked
+  const double stepStart = gen.firstStepTime() + plan.startTime(j);
+  const double ss = plan.steps[j - 1].singleSupportDuration;
+  const double ts = gen.firstStepTime() + plan.startTime(j + 1);  // where step j + 1 would begin
+  FootstepPlan rest;
+  rest.footsteps = {plan.footsteps[j], plan.footsteps[j + 1]};
+  const Vec3 midpoint = 0.5 * (rest.footsteps[0].position + rest.footsteps[1].position);
+  bool replaced = false;
+  int failures = 0;
+  GaitSample last;
+  while (!gen.finished()) {
+    if (!replaced && gen.time() >= stepStart + when * ss - 0.5 * gen.params().delta) {
+      gen.replacePlan(rest, ts);
+      replaced = true;
+    }
+    last = gen.step();
+    if (last.qpStatus != qp::QpStatus::Optimal) ++failures;
+    // No step after step j: from its touch-down on both feet stay down.
+    if (replaced && last.t > stepStart + ss + 1e-6) {
+      ASSERT_FALSE(last.singleSupport) << last.t;
+    }
+  }
+  ASSERT_TRUE(replaced);
+  EXPECT_EQ(failures, 0);
+  EXPECT_LT((last.zmp - midpoint).head<2>().norm(), 0.005);
+  EXPECT_LT((last.com - midpoint).head<2>().norm(), 0.005);
+  EXPECT_LT(last.comVel.head<2>().norm(), 0.005);
+}
+
+INSTANTIATE_TEST_SUITE_P(During, RestAfterAStep,
+                         ::testing::Values(0.2, 0.5, 0.8, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.65));
+
 TEST(GaitGenerator, RejectsBadInput) {
   FootstepPlan bad;
   EXPECT_THROW(GaitGenerator{bad}, std::invalid_argument);

@@ -63,6 +63,9 @@ class GaitGenerator {
   /// Replaces the plan from `startTime` on [s] (>= time()), keeping the state: steps starting
   /// before it are kept, the new plan's step 1 starts at startTime. The new plan's initial stance
   /// should be the stance the robot will have then (the on-line case, every step).
+  /// A plan of no steps is a rest over its stance (Fig. 17): if the box is on a foot at
+  /// startTime (the kept steps led it on to a next step), it rests there for initialHold, while
+  /// the DCM is brought back over that foot, then slides to the stance midpoint in initialShift.
   void replacePlan(const FootstepPlan& plan, double startTime);
 
   /// Footstep adaptation (gait/step_adjustment.hpp): moves the landing footstep f^(j+2) of the
@@ -128,6 +131,8 @@ class GaitGenerator {
   void appendPlan(const FootstepPlan& plan, double start);
   // The box time line of steps_[first..] (appended to the present line).
   void appendBox(std::size_t first);
+  /// The box of a rest over the stance of `plan` (no steps) from `start` on (see replacePlan).
+  void appendRest(const FootstepPlan& plan, double start);
   /// The single support in progress (there must be one) ends at `touchdown` [s]; later steps
   /// follow.
   bool retimeTouchdown(double touchdown);
