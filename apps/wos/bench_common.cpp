@@ -7,7 +7,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
@@ -17,8 +19,7 @@ namespace wos::cli {
 namespace fs = std::filesystem;
 
 std::string defaultPlanDirectory() {
-  const char* data = std::getenv("WOS_DATA_DIR");
-  return data != nullptr ? std::string(data) + "/plans/walks" : "data/plans/walks";
+  return dataDirectory() + "/plans/walks";
 }
 
 std::vector<StoredPlan> listPlans(const std::string& dir) {
@@ -167,10 +168,7 @@ void readJsonLines(const std::vector<std::string>& files, const std::string& opt
 }
 
 void writeTextFile(const std::string& path, const std::string& option, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, option, "cannot write the file");
-  out << text;
-  if (!out) throw InputError(path, option, "cannot write the file");
+  wos::writeTextFile(path, text, option);
 }
 
 std::string capitalised(std::string s) {

@@ -16,6 +16,7 @@
 #include "command.hpp"
 #include "parallel_runs.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 #include "wos/planning/benchmark.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
@@ -57,9 +58,7 @@ std::vector<BenchmarkRecord> readRecords(const std::vector<std::string>& files) 
 }
 
 void writeTable(const std::string& path, const std::vector<BenchmarkRecord>& recs) {
-  std::ofstream t(path);
-  if (!t) throw InputError(path, "--table", "cannot write the file");
-  t << markdownTables(recs);
+  wos::writeTextFile(path, markdownTables(recs), "--table");
 }
 
 int runBench(const BenchOptions& o, const CLI::App& app) {

@@ -12,6 +12,8 @@
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
+#include "wos/core/yaml_reader.hpp"
 #include "wos/gait/gait_generator.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/terrain/scenario.hpp"
@@ -36,6 +38,9 @@ nlohmann::json vec(const Vec3& v) {
 int runGait(const GaitRequest& req) {
   // Check the picture's arguments before the gait runs.
   if (!req.pngPath.empty()) viz::pictureFormatOf(req.pngPath);
+  checkOutputPaths({{"-o", req.outputPath}, {"--png", req.pngPath}},
+                   {req.planPath, req.scenarioPath});
+  OutputFile output(req.outputPath, "-o");
   if (!req.scenarioPath.empty() && req.pngPath.empty())
     throw InputError(req.scenarioPath, "--scenario", "only used for the picture: give --png too");
   std::optional<Scenario> scenario;
@@ -44,11 +49,10 @@ int runGait(const GaitRequest& req) {
     scenario = loadScenario(req.scenarioPath);
     map = buildElevationMap(*scenario);
   }
-  std::ifstream in(req.planPath);
-  if (!in) throw InputError(req.planPath, "", "cannot open the plan file");
+  const std::string text = readTextFile(req.planPath);
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(in);
+    doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(req.planPath, "", std::string("not valid JSON: ") + e.what());
   }
@@ -122,9 +126,8 @@ int runGait(const GaitRequest& req) {
                {"active", active},
                {"solve_time_s", solveTime},
                {"failures", failures}};
-  std::ofstream os(req.outputPath);
-  if (!os) throw InputError(req.outputPath, "", "cannot write the output file");
-  os << out.dump() << '\n';
+  output.stream() << out.dump() << '\n';
+  output.commit();
   spdlog::info("{}: {} samples over {:.2f} s, v_max {:.3f} m/s, {} QP failures -> {}", req.planPath,
                t.size(), gen.time(), gen.zmpVelocityLimit(), failures, req.outputPath);
   if (picture) {

@@ -9,6 +9,7 @@
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
@@ -86,6 +87,9 @@ void drawPlanPicture(const std::string& path, const Scenario& sc, const Planning
 
 int run(const PlanOptions& o, const CLI::App& app) {
   const std::string path = resolveScenario(o.scenario);
+  // Every output checked before any work: not an input, not the other output, writable.
+  checkOutputPaths({{"-o", o.output}, {"--png", o.png}}, {path, o.map, o.params});
+  OutputFile out(o.output, "-o");
   const Scenario sc = loadScenario(path);
   const Criterion crit = parseCriterion(o.criterion);
   std::vector<std::string> sets = o.sets;
@@ -127,9 +131,8 @@ int run(const PlanOptions& o, const CLI::App& app) {
   info.parameters = params;
   info.foot = problem.foot;
   const nlohmann::json j = planToJson(*planner, st, info, o.tree);
-  std::ofstream out(o.output);
-  if (!out) throw InputError(o.output, "-o", "cannot write the output file");
-  out << j.dump(1) << "\n";
+  out.stream() << j.dump(1) << "\n";
+  out.commit();
   if (!o.png.empty()) drawPlanPicture(o.png, scn, problem, *planner, params, o.criterion, o.tree);
   const PlannerStatistics s = planner->statistics();
   if (j["success"].get<bool>()) {

@@ -5,6 +5,8 @@
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
+#include "wos/planning/planner_factory.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/map_painter.hpp"
 
@@ -60,7 +62,10 @@ std::function<int()> setupShow(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   return [opt]() {
-    const Scenario s = loadScenario(opt->scenario);
+    const std::string path = planning::resolveScenario(opt->scenario);
+    viz::pictureFormatOf(opt->output);
+    checkOutputPaths({{"-o", opt->output}}, {path});
+    const Scenario s = loadScenario(path);
     const ElevationMap map = buildElevationMap(s, opt->time);
     viz::ScenarioPictureOptions po;
     po.clearance = opt->clearance;

@@ -24,6 +24,8 @@ std::string FootstepPlan::validate() const {
     const Footstep& f = footsteps[i];
     if (!f.position.allFinite() || !std::isfinite(f.theta))
       return "footstep " + std::to_string(i + 1) + " is not finite";
+    if (f.position.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      return "footstep " + std::to_string(i + 1) + " lies more than 10 km from the origin";
     if (i > 0 && footsteps[i - 1].foot == f.foot)
       return "footsteps " + std::to_string(i) + " and " + std::to_string(i + 1) +
              " belong to the same foot";
@@ -40,7 +42,15 @@ std::string FootstepPlan::validate() const {
     if (!(s.singleSupportDuration > 0) || !(s.doubleSupportDuration >= 0) ||
         !std::isfinite(s.apexHeight))
       return "step " + std::to_string(j + 1) + " has invalid timing or apex height";
+    if (s.singleSupportDuration > kMaxPhaseDuration || s.doubleSupportDuration > kMaxPhaseDuration)
+      return "step " + std::to_string(j + 1) + " has a support phase longer than 10 s";
+    if (s.apexHeight < 0.0 || s.apexHeight > kMaxApexHeight)
+      return "step " + std::to_string(j + 1) + " has an apex height outside [0, 1] m";
   }
+  if (steps.size() > kMaxSteps) return "more than 10,000 steps";
+  double total = 0.0;
+  for (const SwingTrajectory& s : steps) total += s.duration();
+  if (total > kMaxDuration) return "the steps last more than an hour";
   return {};
 }
 

@@ -1,8 +1,12 @@
 #include "wos/core/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace wos {
 
@@ -24,6 +28,9 @@ YAML::Node parseYaml(const std::string& text, const std::string& file) {
 }
 
 std::string readTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
   std::ostringstream ss;
@@ -31,11 +38,41 @@ std::string readTextFile(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+
+// Levenshtein distance, for "did you mean" (keys are short).
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (!node_.IsMap())
     throw InputError(file_, path_.empty() ? "<root>" : path_, "expected a mapping",
                      describe(node_));
+  // Keys are plain names, each once (YAML leaves a repeated key's meaning open; yaml-cpp kept the
+  // first silently).
+  std::set<std::string> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (!it->first.IsScalar())
+      throw InputError(file_, path_.empty() ? "<root>" : path_, "a key must be a plain name",
+                       describe(it->first));
+    const std::string key = it->first.Scalar();
+    if (!seen.insert(key).second) fail(key, "duplicate key (given more than once)");
+  }
 }
 
 std::string YamlMap::fieldPath(const std::string& key) const {
@@ -55,7 +92,15 @@ bool YamlMap::has(const std::string& key) {
 const YAML::Node& YamlMap::require(const std::string& key) {
   read_.insert(key);
   scratch_.reset(node_[key]);
-  if (!scratch_) fail(key, "missing required field");
+  if (!scratch_) {
+    // A misspelt key is the likelier mistake: name it first.
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string other = it->first.Scalar();
+      if (key.size() >= 4 && !read_.count(other) && editDistance(other, key) <= 2)
+        fail(other, "unknown field (did you mean '" + key + "'?)");
+    }
+    fail(key, "missing required field");
+  }
   return scratch_;
 }
 
@@ -167,8 +212,17 @@ void YamlMap::sequence(const std::string& key,
 
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
-    if (!read_.count(key)) fail(key, "unknown field");
+    const std::string key = it->first.Scalar();
+    if (read_.count(key)) continue;
+    std::string best;
+    std::size_t bestDistance = 3;
+    for (const std::string& known : read_)
+      if (const std::size_t d = editDistance(key, known);
+          key.size() >= 4 && known.size() >= 4 && d < bestDistance) {
+        best = known;
+        bestDistance = d;
+      }
+    fail(key, best.empty() ? "unknown field" : "unknown field (did you mean '" + best + "'?)");
   }
 }
 

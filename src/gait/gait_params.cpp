@@ -27,6 +27,8 @@ double zmpVelocityLimit(const GaitParams& p) {
 std::string GaitParams::validate() const {
   const auto finitePositive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!finitePositive(eta)) return "eta must be positive";
+  // eta^2 = g / h: the CoM between 1 mm and 1 km above the ZMP.
+  if (eta < 0.099 || eta > 99.1) return "eta must lie in [0.099, 99.1] 1/s";
   if (!finitePositive(delta)) return "delta must be positive";
   if (horizon < 1) return "horizon C must be at least 1";
   if (!std::isfinite(beta) || beta < 0.0) return "beta must be non-negative";
@@ -42,6 +44,10 @@ std::string GaitParams::validate() const {
   if (!std::isfinite(initialHold) || initialHold < 0.0) return "initial hold must be >= 0";
   if (!finitePositive(initialShift)) return "initial shift must be positive";
   if (!std::isfinite(settleDuration) || settleDuration < 0.0) return "settle duration must be >= 0";
+  if (settleDuration > 600.0) return "settle duration must be at most 600 s";
+  if (initialHold > 60.0 || initialShift > 60.0) return "initial hold and shift: at most 60 s";
+  if (delta < 1e-4 || delta > 1.0) return "delta must lie in [1e-4, 1] s";
+  if (horizon > 10000) return "horizon C must be at most 10000";
   if (planCapacity < 2) return "plan capacity must be at least 2";
   return {};
 }

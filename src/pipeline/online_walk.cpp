@@ -1,5 +1,7 @@
 #include "wos/pipeline/online_walk.hpp"
 
+#include "wos/core/output_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -466,8 +468,8 @@ std::string plannerCsvHeader() {
 }
 
 void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocation>& rows) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
+  OutputFile file(path, "run directory");
+  std::ostream& out = file.stream();
   out << plannerCsvHeader() << "\n";
   for (const PlannerInvocation& r : rows) {
     const planning::ReplanStatistics& s = r.stats;
@@ -481,7 +483,7 @@ void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocatio
         s.frontierVertices, s.bestCost, r.knownCells, r.atStop ? 1 : 0, r.waitSeconds,
         s.updateSeconds, s.added, s.rejectedR1, s.rejectedR2, s.rejectedSwing, s.rejectedBody);
   }
-  if (!out) throw std::runtime_error("cannot write " + path);
+  file.commit();
 }
 
 namespace {

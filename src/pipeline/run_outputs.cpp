@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
@@ -137,9 +138,7 @@ RunOutputs::RunOutputs(const std::string& directory) : dir_(directory) {
 }
 
 void RunOutputs::writeText(const std::string& name, const std::string& text) const {
-  std::ofstream out(dir_ / name);
-  if (!out) throw InputError((dir_ / name).string(), "", "cannot write the file");
-  out << text;
+  writeTextFile((dir_ / name).string(), text, "run directory");
 }
 
 void RunOutputs::writeWalk(const Scenario& scenario, const FootstepPlan& planned,
@@ -175,9 +174,7 @@ void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& pl
   for (const Footstep& f : landed) steps["landed"].push_back(footstepJson(f));
   steps["landed_true"] = nlohmann::json::array();
   for (const Footstep& f : trueLanded) steps["landed_true"].push_back(footstepJson(f));
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "", "cannot write the file");
-  out << steps.dump(2) << "\n";
+  writeTextFile(path, steps.dump(2) + "\n", "run directory");
 }
 
 struct WalkRecorder::Impl {

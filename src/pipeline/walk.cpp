@@ -1,5 +1,7 @@
 #include "wos/pipeline/walk.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "wos/core/angles.hpp"
 #include "wos/core/error.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
@@ -206,6 +209,32 @@ void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& par
   params.rS = std::max(0.0, request.supportBodyRadius);
 }
 
+namespace {
+
+void checkPlanFitsScenario(const FootstepPlan& plan, const Scenario& scenario,
+                           const std::string& planPath) {
+  // A plan made for another scenario (or another start) would be walked into its walls.
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Footstep& f = plan.footsteps[i];
+    const FootPose& start = f.foot == Foot::Left ? scenario.startLeft : scenario.startRight;
+    if ((f.position.head<2>() - start.xy).norm() > 0.01 ||
+        std::abs(wrapAngle(f.theta - start.yaw)) > 0.01)
+      throw InputError(
+          planPath, fmt::format("footsteps[{}]", i),
+          fmt::format("not the scenario {}'s start stance: the plan was made for "
+                      "another scenario or start",
+                      scenario.source),
+          fmt::format("({:.3f}, {:.3f}, {:.3f}) against ({:.3f}, {:.3f}, {:.3f})", f.position.x(),
+                      f.position.y(), f.theta, start.xy.x(), start.xy.y(), start.yaw));
+  }
+  for (std::size_t i = 2; i < plan.footsteps.size(); ++i)
+    if (!scenario.bounds.contains(plan.footsteps[i].xy()))
+      throw InputError(planPath, fmt::format("footsteps[{}]", i),
+                       "lies outside the scenario " + scenario.source + "'s map");
+}
+
+}  // namespace
+
 WalkSummary runWalk(const WalkRequest& request) {
   const Scenario scenario = loadScenario(request.scenarioPath);
   const std::string robotXml =
@@ -226,6 +255,7 @@ WalkSummary runWalk(const WalkRequest& request) {
     }
     plan = planning::planFromJson(j, request.planPath);
     if (plan->stepCount() == 0) throw InputError(request.planPath, "steps", "the plan is empty");
+    checkPlanFitsScenario(*plan, scenario, request.planPath);
   } else {
     planning::PlannerParameters params = planning::makeParameters(
         planning::parseCriterion(request.criterion), request.plannerParams, {});

@@ -6,6 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "wos/core/output_file.hpp"
+
 namespace wos::pipeline {
 
 std::string logCsvHeader() {
@@ -17,11 +19,13 @@ std::string logCsvHeader() {
          "offset,"
          "left_ankle_pitch_offset,right_ankle_roll_offset,right_ankle_pitch_offset,torque_"
          "saturations,gait_friction_ratio,riser_force,max_torque_ratio,max_speed_ratio,com_true_x,"
-         "com_true_y,com_true_z";
+         "com_true_y,com_true_z,zmp_measured_x,zmp_measured_y,zmp_measured_z";
 }
 
 void writeLogCsv(const std::string& path, const std::vector<WalkLogRow>& log) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+  OutputFile file(path, "log");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.temporaryPath().c_str(), "w"),
+                                                    &std::fclose);
   if (!f) throw std::runtime_error("cannot write " + path);
   fmt::print(f.get(), "{}\n", logCsvHeader());
   const auto v = [](const Vec3& p) {
@@ -40,6 +44,9 @@ void writeLogCsv(const std::string& path, const std::vector<WalkLogRow>& log) {
                r.ankleOffset[1].y(), r.torqueSaturations, r.gaitFrictionRatio, r.riserForce,
                r.maxTorqueRatio, r.maxSpeedRatio, v(r.comTrue), v(r.zmpMeasured));
   }
+  const bool written = std::ferror(f.get()) == 0;
+  if (std::fclose(f.release()) != 0 || !written) throw std::runtime_error("cannot write " + path);
+  file.commit();
 }
 
 }  // namespace wos::pipeline

@@ -121,6 +121,14 @@ nlohmann::json planToJson(const PlannerBase& planner, PlannerStatus status, cons
 
 FootstepPlan planFromJson(const nlohmann::json& j, const std::string& source) {
   FootstepPlan plan;
+  if (!j.is_object()) throw InputError(source, "", "a plan must be a JSON object", j.type_name());
+  for (const char* key : {"footsteps", "steps"})
+    if (!j.contains(key) || !j[key].is_array())
+      throw InputError(source, key, "must be a list",
+                       j.contains(key) ? j[key].dump().substr(0, 40) : "missing");
+  if (j["footsteps"].size() > FootstepPlan::kMaxSteps + 2)
+    throw InputError(source, "footsteps", "more than 10,002 footsteps",
+                     std::to_string(j["footsteps"].size()));
   try {
     for (const auto& f : j.at("footsteps")) {
       Footstep s;

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
 #include "wos/planning/astar_planner.hpp"
 
@@ -29,32 +30,12 @@ std::unique_ptr<PlannerBase> makePlanner(const std::string& name, const PlannerP
   throw InputError("", "planner", "must be rrt or astar", name);
 }
 
-namespace {
-
-// `nameOrPath` itself if it is a file, else $WOS_DATA_DIR/SUBDIR/NAME.yaml or
-// data/SUBDIR/NAME.yaml.
-std::string resolveData(const std::string& nameOrPath, const std::string& subdir,
-                        const std::string& field, const std::string& what) {
-  namespace fs = std::filesystem;
-  if (fs::is_regular_file(nameOrPath)) return nameOrPath;
-  std::vector<std::string> tried;
-  if (const char* d = std::getenv("WOS_DATA_DIR"))
-    tried.push_back(std::string(d) + "/" + subdir + "/" + nameOrPath + ".yaml");
-  tried.push_back("data/" + subdir + "/" + nameOrPath + ".yaml");
-  for (const std::string& t : tried)
-    if (fs::is_regular_file(t)) return t;
-  throw InputError(nameOrPath, field,
-                   "no such file or " + what + " name (looked in " + tried.back() + ")");
-}
-
-}  // namespace
-
 std::string resolveScenario(const std::string& nameOrPath) {
-  return resolveData(nameOrPath, "scenarios", "scenario", "scenario");
+  return resolveDataFile(nameOrPath, "scenarios", "scenario", "scenario");
 }
 
 std::string resolvePlannerParameters(const std::string& nameOrPath) {
-  return resolveData(nameOrPath, "planner", "--params", "parameter set");
+  return resolveDataFile(nameOrPath, "planner", "--params", "parameter set");
 }
 
 }  // namespace wos::planning

@@ -12,56 +12,62 @@
 namespace wos::planning {
 namespace {
 
-// The table of scalar keys: name and member accessor.
+// The table of scalar keys: name, member accessor, and the largest value that still means
+// something (in the key's unit: m, s, rad, or none; docs/planner.md). Beyond it a value is a
+// typo, or it overflows the grids built from it (a margin of 1e12 m turned R1 off).
 struct Key {
   const char* name;
   std::function<double&(PlannerParameters&)> ref;
+  double max;
 };
 
 const std::vector<Key>& keys() {
   static const std::vector<Key> k = {
-      {"k_mu", [](PlannerParameters& p) -> double& { return p.kMu; }},
-      {"k_gamma", [](PlannerParameters& p) -> double& { return p.kGamma; }},
-      {"r_neigh", [](PlannerParameters& p) -> double& { return p.rNeigh; }},
-      {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }},
-      {"primitive_greedy", [](PlannerParameters& p) -> double& { return p.primitiveGreedy; }},
-      {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; }},
-      {"path_bias", [](PlannerParameters& p) -> double& { return p.pathBias; }},
-      {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }},
+      {"k_mu", [](PlannerParameters& p) -> double& { return p.kMu; }, 1e6},
+      {"k_gamma", [](PlannerParameters& p) -> double& { return p.kGamma; }, 1e6},
+      {"r_neigh", [](PlannerParameters& p) -> double& { return p.rNeigh; }, 10},
+      {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }, 1},
+      {"primitive_greedy", [](PlannerParameters& p) -> double& { return p.primitiveGreedy; }, 1},
+      {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; },
+       1000},
+      {"path_bias", [](PlannerParameters& p) -> double& { return p.pathBias; }, 1},
+      {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }, 100},
       {"rewire_keeps_subtrees",
-       [](PlannerParameters& p) -> double& { return p.rewireKeepsSubtrees; }},
-      {"sample_reachable", [](PlannerParameters& p) -> double& { return p.sampleReachable; }},
-      {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }},
-      {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }},
-      {"dh", [](PlannerParameters& p) -> double& { return p.dh; }},
-      {"swing_sample_spacing",
-       [](PlannerParameters& p) -> double& { return p.swingSampleSpacing; }},
-      {"dx_minus", [](PlannerParameters& p) -> double& { return p.dxMinus; }},
-      {"dx_plus", [](PlannerParameters& p) -> double& { return p.dxPlus; }},
-      {"dy_minus", [](PlannerParameters& p) -> double& { return p.dyMinus; }},
-      {"dy_plus", [](PlannerParameters& p) -> double& { return p.dyPlus; }},
-      {"dz_minus", [](PlannerParameters& p) -> double& { return p.dzMinus; }},
-      {"dz_plus", [](PlannerParameters& p) -> double& { return p.dzPlus; }},
-      {"dtheta_minus", [](PlannerParameters& p) -> double& { return p.dthetaMinus; }},
-      {"dtheta_plus", [](PlannerParameters& p) -> double& { return p.dthetaPlus; }},
-      {"ell", [](PlannerParameters& p) -> double& { return p.ell; }},
-      {"z_b", [](PlannerParameters& p) -> double& { return p.zB; }},
-      {"h_b", [](PlannerParameters& p) -> double& { return p.hB; }},
-      {"r_b", [](PlannerParameters& p) -> double& { return p.rB; }},
-      {"r_s", [](PlannerParameters& p) -> double& { return p.rS; }},
-      {"z_s", [](PlannerParameters& p) -> double& { return p.zS; }},
-      {"footprint_margin", [](PlannerParameters& p) -> double& { return p.footprintMargin; }},
-      {"height_tolerance", [](PlannerParameters& p) -> double& { return p.heightTolerance; }},
-      {"weight_steps", [](PlannerParameters& p) -> double& { return p.weights.steps; }},
-      {"weight_height", [](PlannerParameters& p) -> double& { return p.weights.height; }},
-      {"weight_clearance", [](PlannerParameters& p) -> double& { return p.weights.clearance; }},
-      {"min_clearance", [](PlannerParameters& p) -> double& { return p.minClearance; }},
-      {"t_ss", [](PlannerParameters& p) -> double& { return p.singleSupportDuration; }},
-      {"t_ds", [](PlannerParameters& p) -> double& { return p.doubleSupportDuration; }},
-      {"astar_weight", [](PlannerParameters& p) -> double& { return p.astarWeight; }},
-      {"astar_position_bin", [](PlannerParameters& p) -> double& { return p.astarPositionBin; }},
-      {"astar_yaw_bin", [](PlannerParameters& p) -> double& { return p.astarYawBin; }},
-      {"astar_max_nodes", [](PlannerParameters& p) -> double& { return p.astarMaxNodes; }},
+       [](PlannerParameters& p) -> double& { return p.rewireKeepsSubtrees; }, 1},
+      {"sample_reachable", [](PlannerParameters& p) -> double& { return p.sampleReachable; }, 1},
+      {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }, 1},
+      {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }, 1},
+      {"dh", [](PlannerParameters& p) -> double& { return p.dh; }, 1},
+      {"swing_sample_spacing", [](PlannerParameters& p) -> double& { return p.swingSampleSpacing; },
+       1},
+      {"dx_minus", [](PlannerParameters& p) -> double& { return p.dxMinus; }, 5},
+      {"dx_plus", [](PlannerParameters& p) -> double& { return p.dxPlus; }, 5},
+      {"dy_minus", [](PlannerParameters& p) -> double& { return p.dyMinus; }, 5},
+      {"dy_plus", [](PlannerParameters& p) -> double& { return p.dyPlus; }, 5},
+      {"dz_minus", [](PlannerParameters& p) -> double& { return p.dzMinus; }, 5},
+      {"dz_plus", [](PlannerParameters& p) -> double& { return p.dzPlus; }, 5},
+      {"dtheta_minus", [](PlannerParameters& p) -> double& { return p.dthetaMinus; }, 3.15},
+      {"dtheta_plus", [](PlannerParameters& p) -> double& { return p.dthetaPlus; }, 3.15},
+      {"ell", [](PlannerParameters& p) -> double& { return p.ell; }, 5},
+      {"z_b", [](PlannerParameters& p) -> double& { return p.zB; }, 10},
+      {"h_b", [](PlannerParameters& p) -> double& { return p.hB; }, 10},
+      {"r_b", [](PlannerParameters& p) -> double& { return p.rB; }, 5},
+      {"r_s", [](PlannerParameters& p) -> double& { return p.rS; }, 5},
+      {"z_s", [](PlannerParameters& p) -> double& { return p.zS; }, 10},
+      {"footprint_margin", [](PlannerParameters& p) -> double& { return p.footprintMargin; }, 0.5},
+      {"height_tolerance", [](PlannerParameters& p) -> double& { return p.heightTolerance; }, 1},
+      {"weight_steps", [](PlannerParameters& p) -> double& { return p.weights.steps; }, 1e6},
+      {"weight_height", [](PlannerParameters& p) -> double& { return p.weights.height; }, 1e6},
+      {"weight_clearance", [](PlannerParameters& p) -> double& { return p.weights.clearance; },
+       1e6},
+      {"min_clearance", [](PlannerParameters& p) -> double& { return p.minClearance; }, 10},
+      {"t_ss", [](PlannerParameters& p) -> double& { return p.singleSupportDuration; }, 10},
+      {"t_ds", [](PlannerParameters& p) -> double& { return p.doubleSupportDuration; }, 10},
+      {"astar_weight", [](PlannerParameters& p) -> double& { return p.astarWeight; }, 1e6},
+      {"astar_position_bin", [](PlannerParameters& p) -> double& { return p.astarPositionBin; },
+       10},
+      {"astar_yaw_bin", [](PlannerParameters& p) -> double& { return p.astarYawBin; }, 3.15},
+      {"astar_max_nodes", [](PlannerParameters& p) -> double& { return p.astarMaxNodes; }, 1e9},
   };
   return k;
 }
@@ -114,6 +120,12 @@ void PlannerParameters::validate(const std::string& source) const {
   const auto nonNegative = [&](double v, const char* key) { need(v >= 0, key, "must be >= 0", v); };
   for (const auto& [name, value] : scalars())
     if (!std::isfinite(value)) throw InputError(source, name, "must be finite", num(value));
+  {
+    PlannerParameters copy = *this;
+    for (const Key& k : keys())
+      if (k.ref(copy) > k.max)
+        throw InputError(source, k.name, "must be at most " + num(k.max), num(k.ref(copy)));
+  }
   positive(kMu, "k_mu");
   nonNegative(kGamma, "k_gamma");
   positive(rNeigh, "r_neigh");

@@ -8,5 +8,4 @@ if(TARGET mujoco::mujoco)
     # Private: no file outside src/sim and tests/sim can include mujoco.h (MuJoCo's types are
     # opaque in the sim headers).
     PRIVATE_DEPS mujoco::mujoco fmt::fmt PkgConfig::CAIRO OpenGL::EGL OpenGL::OpenGL)
-  target_compile_definitions(wos_sim PRIVATE WOS_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()

@@ -1,5 +1,7 @@
 #include "wos/sim/mujoco_handles.hpp"
 
+#include "wos/core/data_directory.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <cstdlib>
@@ -51,8 +53,7 @@ std::string readTextFile(const std::string& path) {
 }
 
 std::string dataDirectory() {
-  if (const char* env = std::getenv("WOS_DATA_DIR"); env != nullptr && *env != '\0') return env;
-  return WOS_DEFAULT_DATA_DIR;
+  return wos::dataDirectory();
 }
 
 std::string defaultRobotPath() {

@@ -1,5 +1,7 @@
 #include "wos/sim/offscreen_renderer.hpp"
 
+#include "wos/core/output_file.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <EGL/egl.h>
@@ -123,9 +125,11 @@ void writePng(const std::string& path, const std::vector<std::uint8_t>& rgb, int
     }
   }
   cairo_surface_mark_dirty(s);
-  const cairo_status_t status = cairo_surface_write_to_png(s, path.c_str());
+  OutputFile file(path, "snapshot");
+  const cairo_status_t status = cairo_surface_write_to_png(s, file.temporaryPath().c_str());
   cairo_surface_destroy(s);
   if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
+  file.commit();
 }
 
 }  // namespace wos::sim

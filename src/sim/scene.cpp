@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <stdexcept>
 
 namespace wos::sim {
@@ -24,6 +26,16 @@ std::string colourFor(double height, double lowest) {
   if (rel > 0.4) return "0.35 0.35 0.38 1";
   const double t = std::clamp(rel / 0.3, 0.0, 1.0);
   return fmt::format("{:.3f} {:.3f} {:.3f} 1", 0.55 + 0.35 * t, 0.6 + 0.15 * t, 0.68 - 0.3 * t);
+}
+
+// Text safe inside an XML comment: letters, digits and " _.,:()+" kept, anything else
+// (a "-->" that would close the comment, '<', '&', quotes) as '_'.
+std::string commentSafe(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    out.push_back(std::isalnum(static_cast<unsigned char>(c)) || std::strchr(" _.,:()+", c) ? c
+                                                                                            : '_');
+  return out;
 }
 
 }  // namespace
@@ -47,7 +59,8 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
   const double lowest = lowestLevel(s);
   const double bottom = sceneBottom(s, options);
 
-  std::string world = "\n    <!-- world of stairs generated from scenario '" + s.name + "' -->\n";
+  std::string world =
+      "\n    <!-- world of stairs generated from scenario '" + commentSafe(s.name) + "' -->\n";
   world +=
       "    <light name=\"sun\" directional=\"true\" pos=\"0 0 6\" dir=\"0.3 0.2 -1\" "
       "diffuse=\"0.6 0.6 0.6\" specular=\"0.1 0.1 0.1\" castshadow=\"true\"/>\n"

@@ -20,15 +20,23 @@ bool OrientedRect::contains(const Vec2& p) const {
   return std::abs(lx) <= 0.5 * length + eps && std::abs(ly) <= 0.5 * width + eps;
 }
 
+Vec2 ElevationMap::cellCounts(const Bounds& b, double resolution) {
+  const Vec2 origin(std::floor(b.min.x() / resolution + 1e-9) * resolution,
+                    std::floor(b.min.y() / resolution + 1e-9) * resolution);
+  return {std::max(1.0, std::ceil((b.max.x() - origin.x()) / resolution - 1e-9)),
+          std::max(1.0, std::ceil((b.max.y() - origin.y()) / resolution - 1e-9))};
+}
+
 ElevationMap::ElevationMap(const Bounds& b, double resolution, float fill)
     : resolution_(resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("ElevationMap: resolution must be > 0");
+  const Vec2 n = cellCounts(b, resolution);
+  if (!(n.x() * n.y() <= kMaxCells))  // also NaN
+    throw std::invalid_argument("ElevationMap: more than 40 million cells");
   origin_ = Vec2(std::floor(b.min.x() / resolution + 1e-9) * resolution,
                  std::floor(b.min.y() / resolution + 1e-9) * resolution);
-  nx_ = static_cast<int>(std::ceil((b.max.x() - origin_.x()) / resolution - 1e-9));
-  ny_ = static_cast<int>(std::ceil((b.max.y() - origin_.y()) / resolution - 1e-9));
-  nx_ = std::max(nx_, 1);
-  ny_ = std::max(ny_, 1);
+  nx_ = static_cast<int>(n.x());
+  ny_ = static_cast<int>(n.y());
   elevation_ = Eigen::MatrixXf::Constant(nx_, ny_, fill);
 }
 

@@ -37,15 +37,40 @@ bool rectsOverlap(const OrientedRect& a, const OrientedRect& b) {
   return true;
 }
 
+// Limits of meaning (docs/scenario-format.md): a world within 10 km of its origin, heights
+// within 100 m, at most 100,000 patches that together cover at most 1e9 map cells.
+constexpr double kMaxCoordinate = 1.0e4;  // [m]
+constexpr double kMaxHeight = 100.0;      // [m]
+constexpr std::size_t kMaxPatches = 100000;
+constexpr double kMaxPatchCells = 1.0e9;
+
+Vec2 checkedPoint(YamlMap& m, const std::string& key) {
+  const Vec2 v = m.vec2(key);
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    m.fail(key, "must lie within 10 km (1e4 m) of the origin",
+           fmt::format("[{:g}, {:g}]", v.x(), v.y()));
+  return v;
+}
+
+double checkedHeight(YamlMap& m, const std::string& key) {
+  const double h = m.number(key);
+  if (std::abs(h) > kMaxHeight) m.fail(key, "must lie in [-100, 100] m", fmtNum(h));
+  return h;
+}
+
 Patch readPatch(YamlMap& p) {
   Patch patch;
-  patch.center = p.vec2("center");
+  patch.center = checkedPoint(p, "center");
   patch.size = p.vec2("size");
   if (!(patch.size.x() > 0) || !(patch.size.y() > 0))
     p.fail("size", "both sides must be positive",
            fmt::format("[{:g}, {:g}]", patch.size.x(), patch.size.y()));
+  if (patch.size.maxCoeff() > 2.0 * kMaxCoordinate)
+    p.fail("size", "a side longer than 20 km",
+           fmt::format("[{:g}, {:g}]", patch.size.x(), patch.size.y()));
   patch.yaw = p.number("yaw", 0.0);
-  patch.height = p.number("height");
+  if (std::abs(patch.yaw) > 100.0) p.fail("yaw", "must lie in [-100, 100] rad", fmtNum(patch.yaw));
+  patch.height = checkedHeight(p, "height");
   patch.name = p.string("name", "");
   p.finish();
   return patch;
@@ -53,6 +78,9 @@ Patch readPatch(YamlMap& p) {
 
 FootPose readFootPose(YamlMap& m, const std::string& key) {
   const auto v = m.numbers(key, 3);
+  if (std::abs(v[0]) > kMaxCoordinate || std::abs(v[1]) > kMaxCoordinate || std::abs(v[2]) > 100.0)
+    m.fail(key, "x, y must lie within 1e4 m and the yaw within 100 rad",
+           fmt::format("[{:g}, {:g}, {:g}]", v[0], v[1], v[2]));
   return {Vec2(v[0], v[1]), v[2]};
 }
 
@@ -129,11 +157,9 @@ ElevationMap rasterize(const Scenario& s, const std::vector<Patch>& patches) {
                    s.ground ? static_cast<float>(*s.ground) : ElevationMap::kHole);
   for (const Patch& p : patches) {
     const float top = static_cast<float>(p.height);
-    map.forEachCellIn(p.section(), [&](const CellIndex& c) {
-      if (map.contains(c)) {
-        const float z = map.at(c);
-        if (!ElevationMap::isGround(z) || z < top) map.set(c, top);
-      }
+    map.forEachMapCellIn(p.section(), [&](const CellIndex& c) {
+      const float z = map.at(c);
+      if (!ElevationMap::isGround(z) || z < top) map.set(c, top);
       return true;
     });
   }
@@ -178,14 +204,21 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
       b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
     if (!(y[0] < y[1]))
       b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
+    for (const auto& [k, v] : {std::pair{"x", x}, std::pair{"y", y}})
+      if (std::abs(v[0]) > kMaxCoordinate || std::abs(v[1]) > kMaxCoordinate)
+        b.fail(k, "must lie within 10 km (1e4 m) of the origin",
+               fmt::format("[{:g}, {:g}]", v[0], v[1]));
     b.finish();
     s.bounds = {Vec2(x[0], y[0]), Vec2(x[1], y[1])};
-    const double cells = (x[1] - x[0]) * (y[1] - y[0]) / (s.resolution * s.resolution);
-    if (cells > 4.0e7)
+    const Vec2 n = ElevationMap::cellCounts(s.bounds, s.resolution);
+    const double cells = n.x() * n.y();
+    if (!(cells <= ElevationMap::kMaxCells))
       m.fail("bounds", "the map would have more than 40 million cells at this resolution",
              fmtNum(cells));
   }
   s.ground = m.optionalNumber("ground");
+  if (s.ground && std::abs(*s.ground) > kMaxHeight)
+    m.fail("ground", "must lie in [-100, 100] m", fmtNum(*s.ground));
   s.friction = m.optionalNumber("friction");
   if (s.friction && !(*s.friction > 0.0 && *s.friction <= 5.0))
     m.fail("friction", "must lie in (0, 5]", fmtNum(*s.friction));
@@ -196,6 +229,25 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
         s.patches.push_back(readPatch(p));
       },
       /*allowEmpty=*/s.ground.has_value());
+  if (s.patches.size() > kMaxPatches)
+    m.fail("patches", "more than 100,000 patches", std::to_string(s.patches.size()));
+  {
+    // The work of drawing them into the map: each patch's bounding box within the map.
+    double cells = 0.0;
+    for (const Patch& p : s.patches) {
+      const OrientedRect r = p.section();
+      Vec2 lo = r.center, hi = r.center;
+      for (const Vec2& c : r.corners()) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+      lo = lo.cwiseMax(s.bounds.min);
+      hi = hi.cwiseMin(s.bounds.max);
+      if ((hi - lo).minCoeff() > 0.0) cells += (hi - lo).prod() / (s.resolution * s.resolution);
+    }
+    if (cells > kMaxPatchCells)
+      m.fail("patches",
+             "together they cover more than 1e9 map cells (drawing them would take "
+             "minutes); merge overlapping patches",
+             fmtNum(cells));
+  }
   if (m.has("moving_obstacles")) {
     m.sequence("moving_obstacles", [&](const YAML::Node& n, const std::string& path) {
       YamlMap o(n, source, path);
@@ -208,10 +260,12 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
         if (!(mo.disappearAt > mo.appearAt))
           o.fail("disappear_at", "must be later than appear_at", fmtNum(mo.disappearAt));
       }
+      if (std::abs(mo.appearAt) > 1e6) o.fail("appear_at", "must lie in [-1e6, 1e6] s");
       if (o.has("path")) {
         o.sequence("path", [&](const YAML::Node& wn, const std::string& wpath) {
           YamlMap w(wn, source, wpath);
-          Waypoint wp{w.number("t"), w.vec2("center")};
+          Waypoint wp{w.number("t"), checkedPoint(w, "center")};
+          if (std::abs(wp.t) > 1e6) w.fail("t", "must lie in [-1e6, 1e6] s", fmtNum(wp.t));
           if (!mo.path.empty() && !(wp.t > mo.path.back().t))
             w.fail("t", "waypoint times must increase", fmtNum(wp.t));
           w.finish();
@@ -237,6 +291,10 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     s.goal.center = g.vec2("center");
     s.goal.radius = g.number("radius", 0.5);
     if (!(s.goal.radius > 0)) g.fail("radius", "must be positive", fmtNum(s.goal.radius));
+    const double diagonal = (s.bounds.max - s.bounds.min).norm();
+    if (s.goal.radius > diagonal)
+      g.fail("radius", fmt::format("larger than the map's diagonal ({:g} m)", diagonal),
+             fmtNum(s.goal.radius));
     if (!s.bounds.contains(s.goal.center))
       g.fail("center", "the goal lies outside the map bounds",
              fmt::format("[{:g}, {:g}]", s.goal.center.x(), s.goal.center.y()));

@@ -10,3 +10,6 @@ add_dependencies(test_cli_bench wos)
 target_compile_definitions(test_cli_bench PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
 # The parts of `wos bench robustness` that need no simulation (links the bench support library).
 wos_add_test(test_robustness SOURCES test_robustness.cpp DEPS wos_bench_support wos_test_support)
+wos_add_test(test_cli_bad_input SOURCES test_cli_bad_input.cpp DEPS wos_test_support nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_bad_input wos)
+target_compile_definitions(test_cli_bad_input PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")

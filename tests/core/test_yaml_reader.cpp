@@ -57,3 +57,31 @@ TEST(YamlReader, MissingFileIsAnInputError) {
   EXPECT_EQ(errorOf([] { readTextFile("/nonexistent/x.yaml"); }),
             "/nonexistent/x.yaml: cannot open file");
 }
+
+TEST(YamlReader, KeysArePlainNamesGivenOnce) {
+  EXPECT_EQ(errorOf([] { YamlMap(parseYaml("a: 1\nb: 2\na: 3\n", "f.yaml"), "f.yaml", ""); }),
+            "f.yaml: a: duplicate key (given more than once)");
+  EXPECT_EQ(errorOf([] { YamlMap(parseYaml("? [1, 2]\n: x\n", "f.yaml"), "f.yaml", "p"); }),
+            "f.yaml: p: a key must be a plain name (got <sequence of 2>)");
+}
+
+TEST(YamlReader, AMisspeltKeyIsNamedBeforeTheMissingOne) {
+  const auto node = parseYaml("name: x\npatchez: []\nfrictoin: 1\n", "f.yaml");
+  EXPECT_EQ(errorOf([&] {
+              YamlMap m(node, "f.yaml", "");
+              m.string("name");
+              m.number("patches");
+            }),
+            "f.yaml: patchez: unknown field (did you mean 'patches'?)");
+  EXPECT_EQ(errorOf([&] {
+              YamlMap m(node, "f.yaml", "");
+              m.string("name");
+              m.has("patchez");
+              m.optionalNumber("friction");
+              m.finish();
+            }),
+            "f.yaml: frictoin: unknown field (did you mean 'friction'?)");
+  // Far from every known key: no suggestion.
+  EXPECT_EQ(errorOf([&] { YamlMap(node, "f.yaml", "").number("height"); }),
+            "f.yaml: height: missing required field");
+}

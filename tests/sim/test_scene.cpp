@@ -96,6 +96,16 @@ TEST(Scene, GroundBoxWhenTheScenarioHasOne) {
   EXPECT_NEAR(m->geom_pos[3 * g + 2] - m->geom_size[3 * g + 2], -0.7, 1e-9);
 }
 
+TEST(Scene, AScenarioNameCannotInjectGeometry) {
+  // The name goes into an XML comment of the scene: a "-->" in it must not close that comment.
+  Scenario s = testing::flatScenario();
+  const ModelPtr plain = loadModelFromXml(sceneXml(s, testing::robotXml()));
+  s.name = "rod --> <geom name=\"injected\" type=\"box\" size=\"1 1 1\"/> <!-- ";
+  const ModelPtr m = loadModelFromXml(sceneXml(s, testing::robotXml()));
+  EXPECT_EQ(m->ngeom, plain->ngeom);
+  EXPECT_LT(mj_name2id(m.get(), mjOBJ_GEOM, "injected"), 0);
+}
+
 TEST(Scene, RejectsRobotWithoutWorldbody) {
   EXPECT_THROW(sceneXml(testing::flatScenario(), "<mujoco/>"), std::runtime_error);
 }

@@ -123,7 +123,7 @@ TEST(MapIo, MalformedFilesNameTheFileAndField) {
   e = withHeader("\"cells\": [\n    " + std::to_string(m.cellsX()),
                  "\"cells\": [\n    " + std::to_string(m.cellsX() + 1));
   EXPECT_NE(e.find("bad.elevation.npy"), std::string::npos) << e;
-  EXPECT_NE(e.find("shape"), std::string::npos) << e;
+  EXPECT_NE(e.find("too small for the header's cells"), std::string::npos) << e;
   writeAll(path, "{ not json");
   e = loadError(path);
   EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
@@ -132,6 +132,6 @@ TEST(MapIo, MalformedFilesNameTheFileAndField) {
   const std::string npy = readAll((dir / "bad.elevation.npy").string());
   writeAll((dir / "bad.elevation.npy").string(), npy.substr(0, npy.size() - 10));
   e = loadError(path);
-  EXPECT_NE(e.find("truncated"), std::string::npos) << e;
+  EXPECT_NE(e.find("size does not match its header"), std::string::npos) << e;
   EXPECT_NE(loadError((dir / "missing.json").string()).find("cannot open"), std::string::npos);
 }

@@ -23,8 +23,15 @@ struct FootstepPlan {
   /// Total duration of all steps [s].
   double duration() const;
   /// Checks the plan's internal consistency (sizes, steps joining the footsteps, alternation of
-  /// feet, finite values); returns an empty string if sound, else what is wrong.
+  /// feet, finite values) and its physical limits below; returns an empty string if sound, else
+  /// what is wrong.
   std::string validate() const;
+
+  static constexpr double kMaxCoordinate = 1.0e4;    ///< |x|, |y|, |z| of a footstep [m]
+  static constexpr double kMaxPhaseDuration = 10.0;  ///< a single or double support [s]
+  static constexpr double kMaxApexHeight = 1.0;      ///< a swing's apex height h [m]
+  static constexpr std::size_t kMaxSteps = 10000;    ///< steps of one plan
+  static constexpr double kMaxDuration = 3600.0;     ///< all the steps of one plan together [s]
 };
 
 }  // namespace wos

@@ -67,11 +67,18 @@ class ElevationMap {
   /// Name of the always-present height layer.
   static constexpr const char* kElevation = "elevation";
 
+  /// The most cells a map may have: 40 million (160 MB per layer).
+  static constexpr double kMaxCells = 4.0e7;
+
   /// An empty 0x0 map.
   ElevationMap() = default;
   /// A map covering `bounds` (rounded outwards to whole cells) at `resolution` [m], every elevation
-  /// cell set to `fill`.
+  /// cell set to `fill`. Throws std::invalid_argument beyond kMaxCells (check cellCount first).
   ElevationMap(const Bounds& bounds, double resolution, float fill = kUnknown);
+
+  /// The cells along x and y of a map over `bounds` at `resolution`, rounded as the constructor
+  /// rounds them, in floating point (no overflow; infinite or NaN for absurd input).
+  static Vec2 cellCounts(const Bounds& bounds, double resolution);
 
   /// Cell side [m].
   double resolution() const { return resolution_; }
@@ -131,6 +138,10 @@ class ElevationMap {
   /// Returning false from f stops the iteration early; the function returns false then.
   template <class F>
   bool forEachCellIn(const OrientedRect& rect, F&& f) const;
+  /// The same, but only the cells inside the map: the work is bounded by the map's size
+  /// however large the rectangle (a 10 km patch, a 1e300 m one).
+  template <class F>
+  bool forEachMapCellIn(const OrientedRect& rect, F&& f) const;
   /// Calls f(CellIndex) for every cell whose square overlaps the disc (positive area), in- or
   /// outside the map; early stop as above.
   template <class F>
@@ -143,8 +154,14 @@ class ElevationMap {
                           double& yhi);
 
  private:
-  template <class F>
+  template <bool Clip, class F>
   bool visitColumn(int ix, double ylo, double yhi, F& f) const;
+  template <bool Clip, class F>
+  bool visitRect(const OrientedRect& rect, F& f) const;
+  // floor/ceil index of a coordinate, in int range (clamped to [lo, hi] with Clip).
+  static int cellIndex(double v, int lo, int hi) {
+    return static_cast<int>(std::clamp(v, static_cast<double>(lo), static_cast<double>(hi)));
+  }
 
   Vec2 origin_ = Vec2::Zero();
   double resolution_ = 0.02;
@@ -155,48 +172,64 @@ class ElevationMap {
 
 // ---- template implementation ----
 
-template <class F>
+template <bool Clip, class F>
 bool ElevationMap::visitColumn(int ix, double ylo, double yhi, F& f) const {
   // Positive-area overlap: the cell's open y-range must intersect (ylo, yhi).
   constexpr double eps = 1e-9;
-  const int iy0 = static_cast<int>(std::floor((ylo + eps - origin_.y()) / resolution_));
-  const int iy1 = static_cast<int>(std::ceil((yhi - eps - origin_.y()) / resolution_)) - 1;
+  constexpr int kFar = 1 << 30;
+  const int lo = Clip ? 0 : -kFar, hi = Clip ? ny_ - 1 : kFar;
+  const int iy0 = cellIndex(std::floor((ylo + eps - origin_.y()) / resolution_), lo, hi + 1);
+  const int iy1 = cellIndex(std::ceil((yhi - eps - origin_.y()) / resolution_) - 1, lo - 1, hi);
   for (int iy = iy0; iy <= iy1; ++iy)
     if (!f(CellIndex{ix, iy})) return false;
   return true;
 }
 
-template <class F>
-bool ElevationMap::forEachCellIn(const OrientedRect& rect, F&& f) const {
+template <bool Clip, class F>
+bool ElevationMap::visitRect(const OrientedRect& rect, F& f) const {
   const auto poly = rect.corners();
   double xmin = poly[0].x(), xmax = poly[0].x();
   for (const auto& p : poly) xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
   constexpr double eps = 1e-9;
-  const int ix0 = static_cast<int>(std::floor((xmin + eps - origin_.x()) / resolution_));
-  const int ix1 = static_cast<int>(std::ceil((xmax - eps - origin_.x()) / resolution_)) - 1;
+  constexpr int kFar = 1 << 30;
+  const int lo = Clip ? 0 : -kFar, hi = Clip ? nx_ - 1 : kFar;
+  const int ix0 = cellIndex(std::floor((xmin + eps - origin_.x()) / resolution_), lo, hi + 1);
+  const int ix1 = cellIndex(std::ceil((xmax - eps - origin_.x()) / resolution_) - 1, lo - 1, hi);
   for (int ix = ix0; ix <= ix1; ++ix) {
     const double x0 = origin_.x() + ix * resolution_, x1 = x0 + resolution_;
     double ylo = 0, yhi = 0;
     if (!stripExtent(poly, x0 + eps, x1 - eps, ylo, yhi)) continue;
     if (yhi - ylo <= 2 * eps) continue;  // touches the strip along a line only
-    if (!visitColumn(ix, ylo, yhi, f)) return false;
+    if (!visitColumn<Clip>(ix, ylo, yhi, f)) return false;
   }
   return true;
 }
 
 template <class F>
+bool ElevationMap::forEachCellIn(const OrientedRect& rect, F&& f) const {
+  return visitRect<false>(rect, f);
+}
+
+template <class F>
+bool ElevationMap::forEachMapCellIn(const OrientedRect& rect, F&& f) const {
+  return visitRect<true>(rect, f);
+}
+
+template <class F>
 bool ElevationMap::forEachCellInDisc(const Vec2& c, double radius, F&& f) const {
   constexpr double eps = 1e-9;
-  const int ix0 = static_cast<int>(std::floor((c.x() - radius + eps - origin_.x()) / resolution_));
+  constexpr int kFar = 1 << 30;
+  const int ix0 =
+      cellIndex(std::floor((c.x() - radius + eps - origin_.x()) / resolution_), -kFar, kFar + 1);
   const int ix1 =
-      static_cast<int>(std::ceil((c.x() + radius - eps - origin_.x()) / resolution_)) - 1;
+      cellIndex(std::ceil((c.x() + radius - eps - origin_.x()) / resolution_) - 1, -kFar - 1, kFar);
   for (int ix = ix0; ix <= ix1; ++ix) {
     const double x0 = origin_.x() + ix * resolution_, x1 = x0 + resolution_;
     const double xc = std::clamp(c.x(), x0, x1);
     const double d2 = radius * radius - (xc - c.x()) * (xc - c.x());
     if (d2 <= eps * eps) continue;
     const double dy = std::sqrt(d2);
-    if (!visitColumn(ix, c.y() - dy, c.y() + dy, f)) return false;
+    if (!visitColumn<false>(ix, c.y() - dy, c.y() + dy, f)) return false;
   }
   return true;
 }
