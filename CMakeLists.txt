@@ -18,6 +18,8 @@ option(WOS_WERROR "Treat compiler warnings as errors" ON)
 option(WOS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WOS_BUILD_TESTS "Build the test suite" ON)
 option(WOS_BUILD_BENCH "Build the benchmarks" ON)
+option(WOS_FUZZ "Build only the file readers and their libFuzzer targets (clang; scripts/fuzz)"
+       OFF)
 
 include(cmake/WosHelpers.cmake)
 
@@ -34,6 +36,20 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # Every module that exists is built; a module is src/<name>/CMakeLists.txt.
 set(WOS_MODULES core terrain planning qp gait control sim perception viz pipeline)
+if(WOS_FUZZ)
+  # The readers of user files only, instrumented for libFuzzer, ASan and UBSan.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WOS_FUZZ needs clang (CXX=clang++)")
+  endif()
+  set(WOS_MODULES core terrain planning)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  foreach(module IN LISTS WOS_MODULES)
+    add_subdirectory(src/${module})
+  endforeach()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 foreach(module IN LISTS WOS_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
@@ -41,6 +57,7 @@ foreach(module IN LISTS WOS_MODULES)
 endforeach()
 
 add_subdirectory(apps/wos)
+include(cmake/WosPackaging.cmake)
 
 if(WOS_BUILD_TESTS)
   enable_testing()

@@ -41,17 +41,21 @@ std::vector<StoredPlan> listPlans(const std::string& dir) {
     plans.push_back({file.substr(0, at), std::stoi(digits), e.path().string()});
   }
   if (plans.empty()) throw InputError(dir, "--plans", "no NAME_seedN.json plan in the directory");
+  std::sort(plans.begin(), plans.end(), [&](const StoredPlan& a, const StoredPlan& b) {
+    return storedPlanBefore(a.scenario, a.seed, b.scenario, b.seed);
+  });
+  return plans;
+}
+
+bool storedPlanBefore(const std::string& a, int seedA, const std::string& b, int seedB) {
   // The order of docs/benchmarks.md: the paper's scenarios in the paper's order, then the rest.
-  const std::vector<std::string> order{"rod", "ditch", "corridor", "maze", "spacious"};
+  static const std::vector<std::string> order{"rod", "ditch", "corridor", "maze", "spacious"};
   const auto rank = [&](const std::string& s) {
     return static_cast<std::size_t>(std::find(order.begin(), order.end(), s) - order.begin());
   };
-  std::sort(plans.begin(), plans.end(), [&](const StoredPlan& a, const StoredPlan& b) {
-    if (rank(a.scenario) != rank(b.scenario)) return rank(a.scenario) < rank(b.scenario);
-    if (a.scenario != b.scenario) return a.scenario < b.scenario;
-    return a.seed < b.seed;
-  });
-  return plans;
+  if (rank(a) != rank(b)) return rank(a) < rank(b);
+  if (a != b) return a < b;
+  return seedA < seedB;
 }
 
 FootstepPlan readPlanFile(const std::string& path) {

@@ -32,6 +32,9 @@ std::string defaultPlanDirectory();
 /// paper's scenarios in the paper's order, then the others by name, each by seed. Throws
 /// InputError naming `dir` and --plans if it is not a directory or holds no plan.
 std::vector<StoredPlan> listPlans(const std::string& dir);
+/// True if the stored plan of scenario `a`, seed `seedA` comes before that of `b`, `seedB` in
+/// that order (listPlans; also the order of merged shards).
+bool storedPlanBefore(const std::string& a, int seedA, const std::string& b, int seedB);
 
 /// Reads a plan.json; throws InputError naming `path` if it is not JSON or not a plan.
 FootstepPlan readPlanFile(const std::string& path);

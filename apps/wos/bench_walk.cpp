@@ -9,8 +9,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "wos/pipeline/walk.hpp"
 
@@ -56,7 +58,8 @@ std::string markdownTable(const std::vector<nlohmann::json>& rows) {
 
 std::function<int()> addBenchWalk(CLI::App& bench) {
   struct Options {
-    std::string plans, output = "walks.jsonl", table, robot;
+    std::string plans, output = "walks.jsonl", table, robot, shard = "0/1";
+    std::vector<std::string> from;
     int jobs = 1;
     pipeline::WalkLoopOptions loop;
   };
@@ -108,9 +111,36 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
   walk->add_option("--jobs", o->jobs, "Parallel walks")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
+  walk->add_option("--shard", o->shard,
+                   "Walk only the plans whose index (in name order) mod N is I (I/N), e.g. one "
+                   "shard per host (docs/benchmarks.md, \"Campaigns across hosts\")")
+      ->capture_default_str();
+  walk->add_option("--from", o->from,
+                   "Walk nothing: build the table from these JSON-lines files (the shards' -o)");
   return [o]() {
-    const std::vector<StoredPlan> plans =
-        listPlans(o->plans.empty() ? defaultPlanDirectory() : o->plans);
+    if (!o->from.empty()) {  // merge shards: the rows in plan order, as one campaign's
+      std::vector<nlohmann::json> rows;
+      readJsonLines(o->from, "--from", [&](const nlohmann::json& j) { rows.push_back(j); });
+      std::stable_sort(rows.begin(), rows.end(),
+                       [](const nlohmann::json& a, const nlohmann::json& b) {
+                         return storedPlanBefore(a.value("scenario", ""), a.value("seed", 0),
+                                                 b.value("scenario", ""), b.value("seed", 0));
+                       });
+      const std::string table = markdownTable(rows);
+      if (o->table.empty())
+        std::cout << table;
+      else
+        writeTextFile(o->table, "--table", table);
+      return kOk;
+    }
+    const Shard shard = parseShard(o->shard);
+    std::vector<StoredPlan> plans;
+    {
+      const std::vector<StoredPlan> all =
+          listPlans(o->plans.empty() ? defaultPlanDirectory() : o->plans);
+      for (std::size_t k = 0; k < all.size(); ++k)
+        if (shard.holds(k)) plans.push_back(all[k]);
+    }
     // Everything is read before the first walk: a bad file stops the campaign at once.
     std::vector<WalkablePlan> walks;
     for (const StoredPlan& p : plans) walks.push_back(loadStoredPlan(p));

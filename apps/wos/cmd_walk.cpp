@@ -12,6 +12,7 @@
 #include "wos/core/error.hpp"
 #include "wos/pipeline/online_walk.hpp"
 #include "wos/pipeline/walk.hpp"
+#include "wos/planning/planner_factory.hpp"
 
 namespace wos::cli {
 namespace {
@@ -71,7 +72,9 @@ std::function<int()> setupWalk(CLI::App& app) {
       "  wos walk data/scenarios/corridor.yaml --online -o runs/corridor-online\n"
       "  wos walk data/scenarios/maze.yaml --online --localization drift --iterations-per-step "
       "3000 -o runs/maze-online");
-  app.add_option("scenario", req->scenarioPath, "Scenario file (YAML)")->required();
+  app.add_option("scenario", req->scenarioPath,
+                 "Scenario file (YAML), or a bundled name (rod, ...)")
+      ->required();
   app.add_option("-o,--output", req->runDirectory, "Run directory to create")->required();
   app.add_option("--criterion", req->criterion, "Planner criterion")
       ->check(CLI::IsMember({"steps", "height", "clearance"}))
@@ -302,6 +305,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->capture_default_str();
   return [req, online, onlineFlag, localization, sets, pushes, stepAdjustment]() {
     try {
+      req->scenarioPath = planning::resolveScenario(req->scenarioPath);  // a path or a name
       for (const std::string& text : *pushes) req->loop.pushes.push_back(parsePush(text));
       if (req->loop.footDamping && req->loop.stabilizer)
         throw InputError("command line", "--foot-damping",

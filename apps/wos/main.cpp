@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
 
 namespace wos::cli {
@@ -102,7 +103,7 @@ int main(int argc, char** argv) {
       "Run `wos COMMAND --help` for the options of each command.",
       "wos"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "wos 0.1.0");
+  app.set_version_flag("--version", "wos 0.1.0 (data: " + wos::dataDirectory() + ")");
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Print debug messages on stderr");
 

@@ -13,3 +13,19 @@ wos_add_test(test_robustness SOURCES test_robustness.cpp DEPS wos_bench_support 
 wos_add_test(test_cli_bad_input SOURCES test_cli_bad_input.cpp DEPS wos_test_support nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_bad_input wos)
 target_compile_definitions(test_cli_bad_input PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
+# `cmake --install` and the .deb, run from outside the checkout (not in the sanitizer build).
+if(NOT WOS_SANITIZE)
+  add_test(NAME Install.InstalledWosWalksRodFromOutsideTheCheckout
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/install_test)
+  set_tests_properties(Install.InstalledWosWalksRodFromOutsideTheCheckout PROPERTIES
+                       LABELS slow DEPENDS wos TIMEOUT 600)
+endif()
+# A campaign in shards with GNU parallel (-S :, this host), merged (not in the sanitizer build).
+if(NOT WOS_SANITIZE)
+  add_test(NAME Campaign.ShardsWithGnuParallelMergeIntoOneCampaign
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh $<TARGET_FILE:wos>
+                   ${PROJECT_SOURCE_DIR}/data ${PROJECT_BINARY_DIR}/campaign_test)
+  set_tests_properties(Campaign.ShardsWithGnuParallelMergeIntoOneCampaign PROPERTIES
+                       LABELS slow TIMEOUT 600)
+endif()

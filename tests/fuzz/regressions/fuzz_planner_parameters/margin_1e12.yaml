@@ -1,0 +1,1 @@
+footprint_margin: 1e12
