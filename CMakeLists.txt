@@ -32,6 +32,7 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(mujoco REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # Every module that exists is built; a module is src/<name>/CMakeLists.txt.

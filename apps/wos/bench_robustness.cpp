@@ -1,6 +1,6 @@
 // `wos bench robustness`: sweeps of walks over stored (and fresh) plans in MuJoCo, one JSON line
-// per run, the Markdown tables and the plot of the survived push impulse (docs/benchmarks.md,
-// "Robustness").
+// per run, the Markdown tables and the plot of the survived push impulse
+// (docs/benchmarks-history.md, "Robustness").
 #include "bench_robustness.hpp"
 
 #include <fmt/format.h>
@@ -366,7 +366,7 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       "(armature x0.5, x2, heavy soles), push (4 directions x 3 phases of a single support on\n"
       "--push-plans: the largest 0.1 s push survived, by bisection). Split with --shard I/N, "
       "merge\n"
-      "with --tables a.jsonl b.jsonl. docs/benchmarks.md, \"Robustness\".\n"
+      "with --tables a.jsonl b.jsonl. docs/benchmarks-history.md, \"Robustness\".\n"
       "Example: wos bench robustness --sweep friction --limit 2 --jobs 2 --out runs/rob");
   app->add_option("--plans", o->plans,
                   "Directory of stored plans (default: data/plans/walks, or "

@@ -7,5 +7,5 @@ if(TARGET mujoco::mujoco)
     DEPS wos::terrain wos::control
     # Private: no file outside src/sim and tests/sim can include mujoco.h (MuJoCo's types are
     # opaque in the sim headers).
-    PRIVATE_DEPS mujoco::mujoco fmt::fmt PkgConfig::CAIRO OpenGL::EGL OpenGL::OpenGL)
+    PRIVATE_DEPS mujoco::mujoco tinyxml2::tinyxml2 fmt::fmt PkgConfig::CAIRO OpenGL::EGL OpenGL::OpenGL)
 endif()

@@ -1,6 +1,7 @@
 #include "wos/sim/scene.hpp"
 
 #include <mujoco/mujoco.h>
+#include <tinyxml2.h>
 
 #include <fmt/format.h>
 
@@ -8,6 +9,8 @@
 #include <cctype>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace wos::sim {
 
@@ -52,39 +55,81 @@ std::string movingObstacleBodyName(std::size_t i) {
   return fmt::format("moving_obstacle_{}", i);
 }
 
+namespace {
+
+// One element <name a="v" ...> built in `doc`.
+tinyxml2::XMLElement* element(
+    tinyxml2::XMLDocument& doc, const char* name,
+    std::initializer_list<std::pair<const char*, std::string>> attributes) {
+  tinyxml2::XMLElement* e = doc.NewElement(name);
+  for (const auto& [key, value] : attributes) e->SetAttribute(key, value.c_str());
+  return e;
+}
+
+}  // namespace
+
 std::string sceneXml(const Scenario& s, const std::string& robotXml, const SceneOptions& options) {
-  const std::string tag = "<worldbody>";
-  const std::size_t at = robotXml.find(tag);
-  if (at == std::string::npos) throw std::runtime_error("robot MJCF has no <worldbody>");
+  // The robot's MJCF as a tree: the world goes in as elements, never as text (a commented-out
+  // <worldbody> or a name with "-->" cannot misplace it).
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(robotXml.c_str(), robotXml.size()) != tinyxml2::XML_SUCCESS)
+    throw std::runtime_error(std::string("robot MJCF is not well-formed XML: ") + doc.ErrorStr());
+  tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
+  if (root == nullptr) throw std::runtime_error("robot MJCF has no <mujoco> root element");
+  tinyxml2::XMLElement* worldbody = root->FirstChildElement("worldbody");
+  if (worldbody == nullptr) throw std::runtime_error("robot MJCF has no <worldbody>");
   const double lowest = lowestLevel(s);
   const double bottom = sceneBottom(s, options);
+  const std::string friction = "1 0.005 0.0001";
 
-  std::string world =
-      "\n    <!-- world of stairs generated from scenario '" + commentSafe(s.name) + "' -->\n";
-  world +=
-      "    <light name=\"sun\" directional=\"true\" pos=\"0 0 6\" dir=\"0.3 0.2 -1\" "
-      "diffuse=\"0.6 0.6 0.6\" specular=\"0.1 0.1 0.1\" castshadow=\"true\"/>\n"
-      "    <light name=\"fill\" directional=\"true\" pos=\"0 0 6\" dir=\"-0.3 -0.2 -1\" "
-      "diffuse=\"0.3 0.3 0.3\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
+  std::vector<tinyxml2::XMLNode*> world;
+  world.push_back(doc.NewComment(
+      (" world of stairs generated from scenario '" + commentSafe(s.name) + "' ").c_str()));
+  world.push_back(element(doc, "light",
+                          {{"name", "sun"},
+                           {"directional", "true"},
+                           {"pos", "0 0 6"},
+                           {"dir", "0.3 0.2 -1"},
+                           {"diffuse", "0.6 0.6 0.6"},
+                           {"specular", "0.1 0.1 0.1"},
+                           {"castshadow", "true"}}));
+  world.push_back(element(doc, "light",
+                          {{"name", "fill"},
+                           {"directional", "true"},
+                           {"pos", "0 0 6"},
+                           {"dir", "-0.3 -0.2 -1"},
+                           {"diffuse", "0.3 0.3 0.3"},
+                           {"specular", "0 0 0"},
+                           {"castshadow", "false"}}));
   if (s.ground) {
     const double top = *s.ground;
     const double hx = 0.5 * (s.bounds.max.x() - s.bounds.min.x()) + options.groundMargin;
     const double hy = 0.5 * (s.bounds.max.y() - s.bounds.min.y()) + options.groundMargin;
     const double cx = 0.5 * (s.bounds.max.x() + s.bounds.min.x());
     const double cy = 0.5 * (s.bounds.max.y() + s.bounds.min.y());
-    world += fmt::format(
-        "    <geom name=\"ground\" type=\"box\" pos=\"{} {} {}\" size=\"{} {} {}\" "
-        "material=\"wos_ground\" group=\"0\" friction=\"1 0.005 0.0001\"/>\n",
-        cx, cy, 0.5 * (top + bottom), hx, hy, std::max(0.5 * (top - bottom), 1e-3));
+    world.push_back(
+        element(doc, "geom",
+                {{"name", "ground"},
+                 {"type", "box"},
+                 {"pos", fmt::format("{} {} {}", cx, cy, 0.5 * (top + bottom))},
+                 {"size", fmt::format("{} {} {}", hx, hy, std::max(0.5 * (top - bottom), 1e-3))},
+                 {"material", "wos_ground"},
+                 {"group", "0"},
+                 {"friction", friction}}));
   }
   for (std::size_t i = 0; i < s.patches.size(); ++i) {
     const Patch& p = s.patches[i];
     const double halfHeight = std::max(0.5 * (p.height - bottom), 1e-3);
-    world += fmt::format(
-        "    <geom name=\"patch_{}\" type=\"box\" pos=\"{} {} {}\" size=\"{} {} {}\" "
-        "euler=\"0 0 {}\" rgba=\"{}\" group=\"0\" friction=\"1 0.005 0.0001\"/>\n",
-        i, p.center.x(), p.center.y(), p.height - halfHeight, 0.5 * p.size.x(), 0.5 * p.size.y(),
-        halfHeight, p.yaw, colourFor(p.height, lowest));
+    world.push_back(element(
+        doc, "geom",
+        {{"name", fmt::format("patch_{}", i)},
+         {"type", "box"},
+         {"pos", fmt::format("{} {} {}", p.center.x(), p.center.y(), p.height - halfHeight)},
+         {"size", fmt::format("{} {} {}", 0.5 * p.size.x(), 0.5 * p.size.y(), halfHeight)},
+         {"euler", fmt::format("0 0 {}", p.yaw)},
+         {"rgba", colourFor(p.height, lowest)},
+         {"group", "0"},
+         {"friction", friction}}));
   }
   // Moving obstacles (the dynamic Maze, Sec. 4.5): mocap boxes of the same prism as a patch,
   // placed as at t = 0 (far below the world while absent); Simulation::updateMovingObstacles
@@ -94,28 +139,61 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
     const Patch p = o.at(0.0);
     const double halfHeight = std::max(0.5 * (p.height - bottom), 1e-3);
     const double z = o.activeAt(0.0) ? p.height - halfHeight : hiddenObstacleZ(s, options);
-    world += fmt::format(
-        "    <body name=\"{}\" mocap=\"true\" pos=\"{} {} {}\" euler=\"0 0 {}\">\n"
-        "      <geom name=\"moving_obstacle_geom_{}\" type=\"box\" size=\"{} {} {}\" "
-        "group=\"0\" contype=\"0\" conaffinity=\"2\" rgba=\"0.8 0.35 0.2 1\" "
-        "friction=\"1 0.005 0.0001\"/>\n"
-        "    </body>\n",
-        movingObstacleBodyName(i), p.center.x(), p.center.y(), z, p.yaw, i, 0.5 * p.size.x(),
-        0.5 * p.size.y(), halfHeight);
+    tinyxml2::XMLElement* body =
+        element(doc, "body",
+                {{"name", movingObstacleBodyName(i)},
+                 {"mocap", "true"},
+                 {"pos", fmt::format("{} {} {}", p.center.x(), p.center.y(), z)},
+                 {"euler", fmt::format("0 0 {}", p.yaw)}});
+    body->InsertEndChild(
+        element(doc, "geom",
+                {{"name", fmt::format("moving_obstacle_geom_{}", i)},
+                 {"type", "box"},
+                 {"size", fmt::format("{} {} {}", 0.5 * p.size.x(), 0.5 * p.size.y(), halfHeight)},
+                 {"group", "0"},
+                 {"contype", "0"},
+                 {"conaffinity", "2"},
+                 {"rgba", "0.8 0.35 0.2 1"},
+                 {"friction", friction}}));
+    world.push_back(body);
   }
-  const std::string assets =
-      "  <asset>\n"
-      "    <texture name=\"wos_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.42 0.45 0.5\" "
-      "rgb2=\"0.36 0.39 0.44\" width=\"256\" height=\"256\"/>\n"
-      "    <material name=\"wos_ground\" texture=\"wos_grid\" texrepeat=\"8 8\" "
-      "texuniform=\"true\"/>\n"
-      "    <texture name=\"wos_sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.75 0.82 0.9\" "
-      "rgb2=\"0.95 0.97 1\" width=\"256\" height=\"256\"/>\n"
-      "  </asset>\n";
-  std::string xml = robotXml;
-  xml.insert(at + tag.size(), world);
-  xml.insert(at, assets);
-  return xml;
+  // The world first in the worldbody, in this order.
+  tinyxml2::XMLNode* after = nullptr;
+  for (tinyxml2::XMLNode* n : world)
+    after =
+        after == nullptr ? worldbody->InsertFirstChild(n) : worldbody->InsertAfterChild(after, n);
+
+  // The world's textures and material, in an <asset> section of their own before the worldbody.
+  tinyxml2::XMLElement* assets = doc.NewElement("asset");
+  assets->InsertEndChild(element(doc, "texture",
+                                 {{"name", "wos_grid"},
+                                  {"type", "2d"},
+                                  {"builtin", "checker"},
+                                  {"rgb1", "0.42 0.45 0.5"},
+                                  {"rgb2", "0.36 0.39 0.44"},
+                                  {"width", "256"},
+                                  {"height", "256"}}));
+  assets->InsertEndChild(element(doc, "material",
+                                 {{"name", "wos_ground"},
+                                  {"texture", "wos_grid"},
+                                  {"texrepeat", "8 8"},
+                                  {"texuniform", "true"}}));
+  assets->InsertEndChild(element(doc, "texture",
+                                 {{"name", "wos_sky"},
+                                  {"type", "skybox"},
+                                  {"builtin", "gradient"},
+                                  {"rgb1", "0.75 0.82 0.9"},
+                                  {"rgb2", "0.95 0.97 1"},
+                                  {"width", "256"},
+                                  {"height", "256"}}));
+  if (tinyxml2::XMLNode* before = worldbody->PreviousSibling())
+    root->InsertAfterChild(before, assets);
+  else
+    root->InsertFirstChild(assets);
+
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
 }
 
 }  // namespace wos::sim

@@ -222,7 +222,8 @@ TEST(WalkScenario, APushIsSurvivedOnlyWithStepAdjustment) {
   // landing out and brings it forward, and the robot walks on to the goal; without it the robot
   // falls (measured on 2026-12-22 with the stabiliser on and the swing feedback gain 2, the
   // push's start and direction rounded: with step adjustment 14 to 17 N s reach the goal,
-  // without it 14 does and 15 to 17 fall; docs/benchmarks.md, "The stabiliser on by default").
+  // without it 14 does and 15 to 17 fall; docs/benchmarks-history.md, "The stabiliser on by
+  // default").
   const Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml");
   const FootstepPlan plan = loadPlan("walks/spacious_seed4.json");
   const std::size_t step = 3;  // the 4th step: f^4 -> f^6 over f^5

@@ -106,6 +106,21 @@ TEST(Scene, AScenarioNameCannotInjectGeometry) {
   EXPECT_LT(mj_name2id(m.get(), mjOBJ_GEOM, "injected"), 0);
 }
 
+TEST(Scene, TheWorldGoesIntoTheParsedTreeNotAfterAnyText) {
+  // A commented-out <worldbody> before the real one (text insertion put the world into the
+  // comment): the scene is the same as without it.
+  const Scenario s = testing::flatScenario(0.3);
+  std::string robot = testing::robotXml();
+  const std::size_t at = robot.find("<mujoco");
+  ASSERT_NE(at, std::string::npos);
+  robot.insert(robot.find('>', at) + 1, "\n  <!-- <worldbody> an old note </worldbody> -->\n");
+  const ModelPtr plain = loadModelFromXml(sceneXml(s, testing::robotXml()));
+  const ModelPtr m = loadModelFromXml(sceneXml(s, robot));
+  EXPECT_EQ(m->ngeom, plain->ngeom);
+  EXPECT_GE(mj_name2id(m.get(), mjOBJ_GEOM, "patch_0"), 0);
+  EXPECT_THROW(sceneXml(s, "<mujoco><worldbody>"), std::runtime_error);  // not well-formed
+}
+
 TEST(Scene, RejectsRobotWithoutWorldbody) {
   EXPECT_THROW(sceneXml(testing::flatScenario(), "<mujoco/>"), std::runtime_error);
 }

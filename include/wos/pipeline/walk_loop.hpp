@@ -156,8 +156,8 @@ struct WalkLoopOptions {
   /// of the measured swing sole to its reference (the servos' tracking error, which the model's
   /// own swing foot does not see) [-]; 0: feed-forward only. 2 since 2026-12-22 (was 1): the
   /// stabiliser's ankle offsets, which the model does not see, moved landings by a few mm more,
-  /// onto risers and a torso onto a wall; 3 made the heavy-sole variant stamp (docs/benchmarks.md,
-  /// "The stabiliser on by default").
+  /// onto risers and a torso onto a wall; 3 made the heavy-sole variant stamp
+  /// (docs/benchmarks-history.md, "The stabiliser on by default").
   double swingFeedbackGain = 2.0;
   double swingFeedbackLimit = 0.05;  ///< bound on the norm of that target shift [m]
   /// Support-tilt compensation of the swing foot (in single support): when the estimated
@@ -189,8 +189,8 @@ struct WalkLoopOptions {
   /// admittance tracks each loaded sole's desired CoP (from the DCM feedback's desired ZMP, the
   /// wrench distributed over the feet), its foot force difference control adjusts the support
   /// soles' heights in double support. On by default since 2026-12-22, with swingFeedbackGain 2
-  /// (measured: docs/benchmarks.md, "The stabiliser on by default"). It and foot damping act on
-  /// the same ankle joints: the constructor refuses both at once. The CoM-shift DCM feedback
+  /// (measured: docs/benchmarks-history.md, "The stabiliser on by default"). It and foot damping
+  /// act on the same ankle joints: the constructor refuses both at once. The CoM-shift DCM feedback
   /// (dcmFeedbackGain) stays.
   bool stabilizer = true;
   /// Its gains and switches: lipm_walking_controller's HRP-4 values but the ankle admittance,
