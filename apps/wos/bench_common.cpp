@@ -94,7 +94,10 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
   return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log, loop);
 }
 
-JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option) : out_(path) {
+JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option,
+                                 const std::vector<std::string>& inputs) {
+  checkOutputTarget(path, option, inputs);
+  out_.open(path);
   if (!out_) throw InputError(path, option, "cannot write the file");
 }
 

@@ -64,8 +64,10 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
 /// A JSON-lines file written by the threads of a campaign, one flushed line per record.
 class JsonLinesWriter {
  public:
-  /// Creates (truncates) `path`; throws InputError naming `path` and `option` if it cannot.
-  JsonLinesWriter(const std::string& path, const std::string& option);
+  /// Creates (truncates) `path`; throws InputError naming `path` and `option` if it cannot, or
+  /// if it is not a regular file or one of the campaign's `inputs` (checkOutputTarget).
+  JsonLinesWriter(const std::string& path, const std::string& option,
+                  const std::vector<std::string>& inputs = {});
   /// Appends one line (thread-safe).
   void write(const nlohmann::json& record);
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "wos/core/output_file.hpp"
 #include "wos/pipeline/walk.hpp"
 
 namespace wos::cli {
@@ -145,7 +146,10 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     std::vector<WalkablePlan> walks;
     for (const StoredPlan& p : plans) walks.push_back(loadStoredPlan(p));
     const std::string robotXml = readRobotXml(o->robot);
-    JsonLinesWriter out(o->output, "--output");
+    std::vector<std::string> inputs{o->robot};
+    for (const StoredPlan& p : plans) inputs.push_back(p.path);
+    checkOutputPaths({{"--output", o->output}, {"--table", o->table}}, inputs);
+    JsonLinesWriter out(o->output, "--output", inputs);
     std::vector<nlohmann::json> rows(plans.size());
     const ParallelOutcome done = runInParallel(
         plans.size(), o->jobs, "walks", "strict successes",

@@ -72,13 +72,16 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
   }
   const cli::Shard shard = cli::parseShard(o.shard);
   // Scenarios and one feasibility checker per (scenario, criterion), shared by the threads.
-  std::vector<std::string> names;
+  std::vector<std::string> names, inputs{o.params};
   std::vector<PlanningProblem> problems;
   for (const std::string& s : o.scenarios) {
-    const Scenario sc = loadScenario(resolveScenario(s));
+    inputs.push_back(resolveScenario(s));
+    const Scenario sc = loadScenario(inputs.back());
     names.push_back(sc.name);
     problems.push_back(PlanningProblem::fromScenario(sc));
   }
+  checkOutputPaths({{"-o", o.output}, {"--table", o.table}}, inputs);
+  checkOutputTarget(o.output, "-o", inputs);
   std::vector<std::string> sets = o.sets;
   if (app.count("--weight")) sets.push_back(fmt::format("astar_weight={}", o.weight));
   std::vector<PlannerParameters> params;

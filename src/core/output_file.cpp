@@ -50,28 +50,35 @@ void checkOutputPaths(const std::vector<std::pair<std::string, std::string>>& ou
   }
 }
 
-OutputFile::OutputFile(std::string path, std::string field, const std::vector<std::string>& inputs)
-    : path_(std::move(path)), field_(std::move(field)) {
-  if (path_.empty()) throw InputError("command line", field_, "the output file name is empty");
-  const fs::path p(path_);
+void checkOutputTarget(const std::string& path, const std::string& field,
+                       const std::vector<std::string>& inputs) {
+  if (path.empty()) throw InputError("command line", field, "the output file name is empty");
+  const fs::path p(path);
   const std::string name = p.filename().string();
   if (name.empty() || name == "." || name == "..")
-    throw InputError(path_, field_, "not a file name (a folder?)");
+    throw InputError(path, field, "not a file name (a folder?)");
   if (name.size() > kMaxNameBytes)
-    throw InputError(path_.substr(0, 60) + "...", field_,
+    throw InputError(path.substr(0, 60) + "...", field,
                      "file name longer than 255 bytes (" + std::to_string(name.size()) + ")");
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError(path_, field_, "its folder does not exist");
+  if (!fs::is_directory(dir, ec)) throw InputError(path, field, "its folder does not exist");
   const fs::file_status st = fs::status(p, ec);
   if (fs::exists(st)) {
-    if (fs::is_directory(st)) throw InputError(path_, field_, "is a folder, not a file");
+    if (fs::is_directory(st)) throw InputError(path, field, "is a folder, not a file");
     if (!fs::is_regular_file(st))
-      throw InputError(path_, field_, "not a regular file (a device or a pipe): not replaced");
+      throw InputError(path, field, "not a regular file (a device or a pipe): not replaced");
   }
   for (const std::string& in : inputs)
-    if (sameFile(path_, in))
-      throw InputError(path_, field_, "is one of this command's input files: not overwritten");
+    if (sameFile(path, in))
+      throw InputError(path, field, "is one of this command's input files: not overwritten");
+}
+
+OutputFile::OutputFile(std::string path, std::string field, const std::vector<std::string>& inputs)
+    : path_(std::move(path)), field_(std::move(field)) {
+  checkOutputTarget(path_, field_, inputs);
+  const fs::path p(path_);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::string pattern = (dir / ".wos-tmp-XXXXXX").string();
   const int fd = ::mkstemp(pattern.data());
   if (fd < 0)

@@ -125,6 +125,9 @@ TEST(CliBadInput, NumbersOnTheCommandLine) {
 TEST(CliBadInput, OutputsNeverOverwriteInputsOrDevices) {
   put(dir() / "mine.yaml", slurp(kRod));
   put(dir() / "mine.json", slurp(kRodPlan));
+  fs::remove_all(dir() / "plans");  // a folder of stored plans: one of the bundled Rod
+  fs::create_directories(dir() / "plans");
+  put(dir() / "plans" / "rod_seed1.json", slurp(kRodPlan));
   const std::string longName(300, 'a');
   for (const Case& c : std::vector<Case>{
            {"plan onto its scenario", "plan mine.yaml -o mine.yaml", {"mine.yaml", "-o", "input"}},
@@ -137,8 +140,17 @@ TEST(CliBadInput, OutputsNeverOverwriteInputsOrDevices) {
            {"a folder", "plan mine.yaml -o .", {"-o"}},
            {"no such folder", "plan mine.yaml -o nowhere/p.json", {"folder does not exist"}},
            {"300-byte name", "plan mine.yaml -o " + longName + ".json", {"longer than 255"}},
+           {"campaign onto a stored plan",
+            "bench walk --plans plans -o plans/rod_seed1.json",
+            {"rod_seed1.json", "--output", "input"}},
+           {"campaign onto its scenario",
+            "bench plan --scenarios mine.yaml --runs 1 --iterations 10 -o mine.yaml",
+            {"mine.yaml", "-o", "input"}},
+           {"campaign table onto its output",
+            "bench plan --scenarios mine.yaml --runs 1 --iterations 10 -o c.jsonl --table c.jsonl",
+            {"--table", "same file"}},
        })
-    expectRefused(c, {"mine.yaml", "mine.json"});
+    expectRefused(c, {"mine.yaml", "mine.json", "plans/rod_seed1.json"});
   EXPECT_FALSE(fs::exists(dir() / "nowhere"));
   // No temporary file is left behind by the refused or failed writes.
   for (const fs::directory_entry& e : fs::directory_iterator(dir()))

@@ -42,6 +42,12 @@ class OutputFile {
   bool opened_ = false, committed_ = false;
 };
 
+/// The checks of OutputFile's constructor alone, for outputs written as a stream (the JSON lines
+/// of a campaign): throws InputError naming `path` and `field` if the name is empty or too long,
+/// its folder does not exist, the target is not a regular file, or it is one of the `inputs`.
+void checkOutputTarget(const std::string& path, const std::string& field,
+                       const std::vector<std::string>& inputs = {});
+
 /// Writes `text` to `path` through OutputFile (same checks and errors).
 void writeTextFile(const std::string& path, const std::string& text, const std::string& field,
                    const std::vector<std::string>& inputs = {});
