@@ -413,10 +413,11 @@ bool OnlineWalk::step() {
       job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
       waitForJob() == planning::ReplanOutcome::InvalidStart)
     repairLanding();
-  // A step after which the robot must come to rest (no plan, or a landing not repaired) ends
-  // the motion as soon as that is known: during its single support the step becomes the plan's
-  // last and leads the DCM to the stance midpoint. Applied only at the boundary, the DCM had been
-  // led on to the next step, and IS-MPC's QP could not bring it back in time.
+  // A step after which the robot must come to rest (no plan, or a landing not repaired): the
+  // rest is applied as soon as that is known, during the step's single support, so that IS-MPC
+  // plans the stop from then on (the box rests on the landing, then slides to the stance
+  // midpoint: GaitGenerator::replacePlan). Applied only at the boundary, the DCM had been led on
+  // to the next step and the QP could not bring it back in time.
   if (job_ && job_->outcome && !job_->row.atStop && loop.swinging() &&
       (*job_->outcome == planning::ReplanOutcome::NoPlan ||
        *job_->outcome == planning::ReplanOutcome::InvalidStart))
