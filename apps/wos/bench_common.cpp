@@ -58,18 +58,6 @@ bool storedPlanBefore(const std::string& a, int seedA, const std::string& b, int
   return seedA < seedB;
 }
 
-FootstepPlan readPlanFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot read the plan");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, "", std::string("not JSON: ") + e.what());
-  }
-  return planning::planFromJson(j, path);
-}
-
 WalkablePlan loadStoredPlan(const StoredPlan& p) {
   WalkablePlan w;
   w.scenario = p.scenario;
@@ -77,7 +65,7 @@ WalkablePlan loadStoredPlan(const StoredPlan& p) {
   w.path = p.path;
   w.scenarioFile = planning::resolveScenario(p.scenario);
   w.world = loadScenario(w.scenarioFile);
-  w.plan = readPlanFile(p.path);
+  w.plan = planning::loadPlanFile(p.path);
   return w;
 }
 
@@ -94,9 +82,8 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
   return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log, loop);
 }
 
-JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option,
-                                 const std::vector<std::string>& inputs) {
-  checkOutputTarget(path, option, inputs);
+JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option) {
+  checkOutputTarget(path, option);
   out_.open(path);
   if (!out_) throw InputError(path, option, "cannot write the file");
 }

@@ -36,9 +36,6 @@ std::vector<StoredPlan> listPlans(const std::string& dir);
 /// that order (listPlans; also the order of merged shards).
 bool storedPlanBefore(const std::string& a, int seedA, const std::string& b, int seedB);
 
-/// Reads a plan.json; throws InputError naming `path` if it is not JSON or not a plan.
-FootstepPlan readPlanFile(const std::string& path);
-
 /// A plan ready to walk, with its scenario (read before the first walk of a campaign).
 struct WalkablePlan {
   std::string scenario;      ///< scenario name
@@ -65,9 +62,8 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
 class JsonLinesWriter {
  public:
   /// Creates (truncates) `path`; throws InputError naming `path` and `option` if it cannot, or
-  /// if it is not a regular file or one of the campaign's `inputs` (checkOutputTarget).
-  JsonLinesWriter(const std::string& path, const std::string& option,
-                  const std::vector<std::string>& inputs = {});
+  /// if it is not a regular file (checkOutputTarget; callers check it against their inputs).
+  JsonLinesWriter(const std::string& path, const std::string& option);
   /// Appends one line (thread-safe).
   void write(const nlohmann::json& record);
 

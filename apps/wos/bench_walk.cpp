@@ -149,7 +149,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     std::vector<std::string> inputs{o->robot};
     for (const StoredPlan& p : plans) inputs.push_back(p.path);
     checkOutputPaths({{"--output", o->output}, {"--table", o->table}}, inputs);
-    JsonLinesWriter out(o->output, "--output", inputs);
+    JsonLinesWriter out(o->output, "--output");
     std::vector<nlohmann::json> rows(plans.size());
     const ParallelOutcome done = runInParallel(
         plans.size(), o->jobs, "walks", "strict successes",

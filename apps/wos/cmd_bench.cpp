@@ -81,7 +81,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
     problems.push_back(PlanningProblem::fromScenario(sc));
   }
   checkOutputPaths({{"-o", o.output}, {"--table", o.table}}, inputs);
-  checkOutputTarget(o.output, "-o", inputs);
+  checkOutputTarget(o.output, "-o");  // not a device or folder (the inputs: checked above)
   std::vector<std::string> sets = o.sets;
   if (app.count("--weight")) sets.push_back(fmt::format("astar_weight={}", o.weight));
   std::vector<PlannerParameters> params;

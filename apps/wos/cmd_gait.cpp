@@ -49,14 +49,8 @@ int runGait(const GaitRequest& req) {
     scenario = loadScenario(req.scenarioPath);
     map = buildElevationMap(*scenario);
   }
-  const std::string text = readTextFile(req.planPath);
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(req.planPath, "", std::string("not valid JSON: ") + e.what());
-  }
-  const FootstepPlan plan = planning::planFromJson(doc, req.planPath);
+  const FootstepPlan plan = planning::loadPlanFile(req.planPath, &doc);
   gait::GaitParams params = req.params;
   params.boxSize = Vec3::Constant(req.boxSize);
   if (doc.contains("footprint") && doc["footprint"].is_object()) {

@@ -245,15 +245,7 @@ WalkSummary runWalk(const WalkRequest& request) {
   WalkSummary summary;
   std::optional<FootstepPlan> plan;
   if (!request.planPath.empty()) {
-    std::ifstream in(request.planPath);
-    if (!in) throw InputError(request.planPath, "", "cannot read the plan");
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(request.planPath, "", std::string("not JSON: ") + e.what());
-    }
-    plan = planning::planFromJson(j, request.planPath);
+    plan = planning::loadPlanFile(request.planPath);
     if (plan->stepCount() == 0) throw InputError(request.planPath, "steps", "the plan is empty");
     checkPlanFitsScenario(*plan, scenario, request.planPath);
   } else {

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "wos/core/error.hpp"
+#include "wos/core/yaml_reader.hpp"
 
 namespace wos::planning {
 namespace {
@@ -159,6 +160,18 @@ FootstepPlan planFromJson(const nlohmann::json& j, const std::string& source) {
   }
   const std::string bad = plan.validate();
   if (!bad.empty() && !plan.footsteps.empty()) throw InputError(source, "footsteps", bad);
+  return plan;
+}
+
+FootstepPlan loadPlanFile(const std::string& path, nlohmann::json* document) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readTextFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  FootstepPlan plan = planFromJson(j, path);
+  if (document) *document = std::move(j);
   return plan;
 }
 

@@ -1,6 +1,7 @@
 #include "wos/sim/mujoco_handles.hpp"
 
 #include "wos/core/data_directory.hpp"
+#include "wos/core/yaml_reader.hpp"
 
 #include <mujoco/mujoco.h>
 
@@ -45,11 +46,7 @@ DataPtr makeData(const mjModel* model) {
 }
 
 std::string readTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot read the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return wos::readTextFile(path);  // core's: a folder or a missing file named as such
 }
 
 std::string dataDirectory() {

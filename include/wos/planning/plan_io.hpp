@@ -38,5 +38,9 @@ nlohmann::json treeToJson(const FootstepTree& tree);
 /// Reads the footsteps and steps of a plan.json back into a FootstepPlan (for gait generation).
 /// Throws InputError naming `source` on a malformed document.
 FootstepPlan planFromJson(const nlohmann::json& j, const std::string& source = "plan.json");
+/// Reads the plan.json file `path` (planFromJson); `document`, if given, receives the whole
+/// JSON document. Throws InputError naming `path` if it cannot be read (a folder, a missing
+/// file), is not JSON, or is not a plan.
+FootstepPlan loadPlanFile(const std::string& path, nlohmann::json* document = nullptr);
 
 }  // namespace wos::planning
