@@ -17,5 +17,6 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
 # The shared libraries' packages (libmujoco, libyaml-cpp, cairo, EGL, ...) found by dpkg-shlibdeps.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg")  # walk.mp4
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libjs-three")  # three.js, inlined by `wos view`
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg")    # walk.mp4
 include(CPack)

@@ -13,6 +13,7 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/simulation.hpp"
 
 namespace wos::cli {
 
@@ -70,7 +71,10 @@ WalkablePlan loadStoredPlan(const StoredPlan& p) {
 }
 
 std::string readRobotXml(const std::string& path) {
-  return sim::readTextFile(path.empty() ? sim::defaultRobotPath() : path);
+  const std::string file = path.empty() ? sim::defaultRobotPath() : path;
+  std::string xml = sim::readTextFile(file);
+  sim::checkRobotModel(xml, file);  // a bad model is named once, before the first run
+  return xml;
 }
 
 nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
@@ -82,8 +86,9 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
   return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log, loop);
 }
 
-JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option) {
-  checkOutputTarget(path, option);
+JsonLinesWriter::JsonLinesWriter(const std::string& path, const std::string& option,
+                                 const std::vector<std::string>& inputs) {
+  checkOutputTarget(path, option, inputs);
   out_.open(path);
   if (!out_) throw InputError(path, option, "cannot write the file");
 }
@@ -159,10 +164,6 @@ void readJsonLines(const std::vector<std::string>& files, const std::string& opt
       }
     }
   }
-}
-
-void writeTextFile(const std::string& path, const std::string& option, const std::string& text) {
-  wos::writeTextFile(path, text, option);
 }
 
 std::string capitalised(std::string s) {

@@ -61,9 +61,11 @@ nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
 /// A JSON-lines file written by the threads of a campaign, one flushed line per record.
 class JsonLinesWriter {
  public:
-  /// Creates (truncates) `path`; throws InputError naming `path` and `option` if it cannot, or
-  /// if it is not a regular file (checkOutputTarget; callers check it against their inputs).
-  JsonLinesWriter(const std::string& path, const std::string& option);
+  /// Creates (truncates) `path`; throws InputError naming `path` and `option` if it cannot, if
+  /// it is neither a regular file nor /dev/null, or if it is one of the `inputs`
+  /// (checkOutputTarget).
+  JsonLinesWriter(const std::string& path, const std::string& option,
+                  const std::vector<std::string>& inputs = {});
   /// Appends one line (thread-safe).
   void write(const nlohmann::json& record);
 
@@ -102,9 +104,6 @@ nlohmann::json walkRecord(const std::string& scenario, const std::string& scenar
 /// (a bad record).
 void readJsonLines(const std::vector<std::string>& files, const std::string& option,
                    const std::function<void(const nlohmann::json&)>& each);
-
-/// Writes `text` to `path`; throws InputError naming `path` and `option` if it cannot.
-void writeTextFile(const std::string& path, const std::string& option, const std::string& text);
 
 /// "rod" -> "Rod".
 std::string capitalised(std::string s);

@@ -23,6 +23,7 @@
 #include "parallel_runs.hpp"
 #include "robustness.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 #include "wos/pipeline/walk.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/planner_factory.hpp"
@@ -215,9 +216,13 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   return j;
 }
 
-void writeOutputs(const std::vector<nlohmann::json>& records, const fs::path& dir) {
-  writeTextFile((dir / "robustness.md").string(), "--out", robustnessTables(records));
-  drawImpulsePlot(records, (dir / "impulse.png").string());
+// DIR/robustness.md and DIR/impulse.png, neither of them one of the `inputs`.
+void writeOutputs(const std::vector<nlohmann::json>& records, const fs::path& dir,
+                  const std::vector<std::string>& inputs) {
+  const std::string table = (dir / "robustness.md").string(), plot = (dir / "impulse.png").string();
+  checkOutputPaths({{"--out", table}, {"--out", plot}}, inputs);
+  wos::writeTextFile(table, robustnessTables(records), "--out");
+  drawImpulsePlot(records, plot);
 }
 
 int runRobustness(const Options& o) {
@@ -232,7 +237,7 @@ int runRobustness(const Options& o) {
         throw std::invalid_argument("not a robustness record (no \"sweep\" or \"run_index\")");
       records.push_back(j);
     });
-    writeOutputs(records, dir);
+    writeOutputs(records, dir, o.tables);
     std::cerr << fmt::format("{} records -> {}\n", records.size(),
                              (dir / "robustness.md").string());
     return kOk;
@@ -300,7 +305,12 @@ int runRobustness(const Options& o) {
     if (!planned.failure.empty()) throw std::runtime_error("planning failed: " + planned.failure);
   }
   const std::string robotXml = readRobotXml(o.robot);
-  JsonLinesWriter out((dir / "robustness.jsonl").string(), "--out");
+  std::vector<std::string> inputs{o.robot};
+  for (const StoredPlan& p : stored) inputs.push_back(p.path);
+  checkOutputPaths(
+      {{"--out", (dir / "robustness.md").string()}, {"--out", (dir / "impulse.png").string()}},
+      inputs);  // refused before the first walk, not after the campaign
+  JsonLinesWriter out((dir / "robustness.jsonl").string(), "--out", inputs);
 
   std::vector<std::once_flag> timingOnce(pushPlans.size());
   std::vector<PushTiming> timings(pushPlans.size());
@@ -344,7 +354,7 @@ int runRobustness(const Options& o) {
       },
       [&](std::size_t k) { return fmt::format("run {} ({})", runs[k].index, runs[k].sweep); });
   if (!done.failure.empty()) throw std::runtime_error("a run failed: " + done.failure);
-  writeOutputs(records, dir);
+  writeOutputs(records, dir, inputs);
   std::cerr << fmt::format("{} runs (shard {}/{}), {} strict successes -> {}\n", runs.size(),
                            shard.index, shard.count, done.successes, dir.string());
   return kOk;

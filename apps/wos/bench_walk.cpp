@@ -131,7 +131,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
       if (o->table.empty())
         std::cout << table;
       else
-        writeTextFile(o->table, "--table", table);
+        wos::writeTextFile(o->table, table, "--table");
       return kOk;
     }
     const Shard shard = parseShard(o->shard);
@@ -164,7 +164,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     if (o->table.empty())
       std::cout << table;
     else
-      writeTextFile(o->table, "--table", table);
+      wos::writeTextFile(o->table, table, "--table");
     std::cerr << fmt::format("{} walks, {} successes under the strict definition -> {}{}\n",
                              plans.size(), done.successes, o->output,
                              o->table.empty() ? "" : ", " + o->table);

@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
 
 namespace wos::cli {
 
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
       "Typical session:\n"
       "  wos show data/scenarios/rod.yaml -o rod.png        # look at a scenario\n"
       "  wos plan data/scenarios/rod.yaml -o plan.json --png plan.png\n"
+      "  wos walk rod -o run && wos view run                 # walk it, replay it in 3D\n"
       "Run `wos COMMAND --help` for the options of each command.",
       "wos"};
   app.require_subcommand(1);
@@ -126,6 +128,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("wos"));
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%^%l%$] %v");
+  wos::removeTemporaryOutputsOnSignals();  // a Ctrl-C leaves no .wos-tmp-XXXXXX behind
   for (auto& [sub, action] : actions) {
     if (!sub->parsed()) continue;
     try {

@@ -1,6 +1,7 @@
 #include "parallel_runs.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -36,19 +37,35 @@ ParallelOutcome runInParallel(std::size_t count, int jobs, const std::string& wh
   std::vector<std::thread> pool;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) pool.emplace_back(worker);
-  while (done.load() < count) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    const std::size_t d = done.load();
+  // On a terminal, a bar redrawn in place; into a log file, a line at each tenth of the runs.
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  std::size_t printedTenth = 0;
+  bool printedAll = false;
+  const auto report = [&](std::size_t d) {
     const int width = 30;
     const int fill = static_cast<int>(width * d / count);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << fmt::format("\r[{}{}] {}/{} {}, {} {}, {:.0f} s", std::string(fill, '='),
-                             std::string(width - fill, ' '), d, count, what, ok.load(),
-                             successLabel, el)
-              << std::flush;
+    const std::string line =
+        fmt::format("[{}{}] {}/{} {}, {} {}, {:.0f} s", std::string(fill, '='),
+                    std::string(width - fill, ' '), d, count, what, ok.load(), successLabel, el);
+    if (terminal) {
+      std::cerr << "\r" << line << std::flush;
+    } else if (const std::size_t tenth = 10 * d / count;
+               tenth > printedTenth || (d == count && !printedAll)) {
+      printedTenth = tenth;
+      printedAll = d == count;
+      std::cerr << line << "\n";
+    }
+  };
+  while (done.load() < count) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    report(done.load());
   }
   for (std::thread& t : pool) t.join();
-  std::cerr << "\n";
+  if (terminal)
+    std::cerr << "\n";
+  else if (count > 0)
+    report(count);
   outcome.successes = ok.load();
   return outcome;
 }

@@ -25,10 +25,12 @@ std::string resolveDataFile(const std::string& nameOrPath, const std::string& su
                             const std::string& field, const std::string& what) {
   std::error_code ec;
   const fs::file_status st = fs::status(nameOrPath, ec);
-  if (fs::is_directory(st)) throw InputError(nameOrPath, field, "is a folder, not a file");
-  if (fs::exists(st)) return nameOrPath;
+  if (fs::exists(st) && !fs::is_directory(st)) return nameOrPath;
+  // A bundled name wins over a folder of the same name (`wos walk rod -o rod`, then `wos plan
+  // rod`).
   const std::string bundled = dataDirectory() + "/" + subdir + "/" + nameOrPath + ".yaml";
   if (nameOrPath.find('/') == std::string::npos && fs::is_regular_file(bundled, ec)) return bundled;
+  if (fs::is_directory(st)) throw InputError(nameOrPath, field, "is a folder, not a file");
   throw InputError(
       nameOrPath, field,
       "no such file, nor a bundled " + what + " of that name (looked for " + bundled + ")");

@@ -3,7 +3,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +24,34 @@ namespace {
 
 constexpr std::size_t kMaxNameBytes = 255;  // NAME_MAX of Linux file systems
 
+// The temporary files the signal handler removes: the c_str() of each live OutputFile's temp_
+// (stable while it lives). Lock-free slots, so that the handler only reads atomics and calls
+// unlink(), both async-signal-safe.
+constexpr int kSignalSlots = 256;
+std::array<std::atomic<const char*>, kSignalSlots> gTemporaryFiles{};
+
+int registerTemporary(const char* path) {
+  for (int i = 0; i < kSignalSlots; ++i) {
+    const char* expected = nullptr;
+    if (gTemporaryFiles[static_cast<std::size_t>(i)].compare_exchange_strong(expected, path))
+      return i;
+  }
+  return -1;  // more than 256 outputs at once: this one is only removed by its destructor
+}
+
+void unregisterTemporary(int slot) {
+  if (slot >= 0) gTemporaryFiles[static_cast<std::size_t>(slot)].store(nullptr);
+}
+
+extern "C" void removeTemporariesAndExit(int sig) {
+  for (std::atomic<const char*>& slot : gTemporaryFiles) {
+    const char* p = slot.exchange(nullptr);
+    if (p != nullptr) ::unlink(p);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
 fs::path normalised(const std::string& p) {
   std::error_code ec;
   const fs::path a = fs::weakly_canonical(fs::absolute(p, ec), ec);
@@ -28,6 +59,23 @@ fs::path normalised(const std::string& p) {
 }
 
 }  // namespace
+
+void removeTemporaryOutputsOnSignals() {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction action {};
+    action.sa_handler = removeTemporariesAndExit;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    ::sigaction(sig, &action, nullptr);
+  }
+}
+
+bool isNullDevice(const std::string& path) {
+  struct stat a {
+  }, b{};
+  return !path.empty() && ::stat(path.c_str(), &a) == 0 && ::stat("/dev/null", &b) == 0 &&
+         S_ISCHR(a.st_mode) && a.st_rdev == b.st_rdev;
+}
 
 bool sameFile(const std::string& a, const std::string& b) {
   if (a.empty() || b.empty()) return false;
@@ -53,6 +101,7 @@ void checkOutputPaths(const std::vector<std::pair<std::string, std::string>>& ou
 void checkOutputTarget(const std::string& path, const std::string& field,
                        const std::vector<std::string>& inputs) {
   if (path.empty()) throw InputError("command line", field, "the output file name is empty");
+  if (isNullDevice(path)) return;  // discarded: nothing to overwrite
   const fs::path p(path);
   const std::string name = p.filename().string();
   if (name.empty() || name == "." || name == "..")
@@ -67,7 +116,9 @@ void checkOutputTarget(const std::string& path, const std::string& field,
   if (fs::exists(st)) {
     if (fs::is_directory(st)) throw InputError(path, field, "is a folder, not a file");
     if (!fs::is_regular_file(st))
-      throw InputError(path, field, "not a regular file (a device or a pipe): not replaced");
+      throw InputError(path, field,
+                       "not a regular file (a device or a pipe; only /dev/null is taken): "
+                       "not replaced");
   }
   for (const std::string& in : inputs)
     if (sameFile(path, in))
@@ -77,6 +128,11 @@ void checkOutputTarget(const std::string& path, const std::string& field,
 OutputFile::OutputFile(std::string path, std::string field, const std::vector<std::string>& inputs)
     : path_(std::move(path)), field_(std::move(field)) {
   checkOutputTarget(path_, field_, inputs);
+  if (isNullDevice(path_)) {  // written directly, never renamed over
+    discard_ = true;
+    temp_ = path_;
+    return;
+  }
   const fs::path p(path_);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::string pattern = (dir / ".wos-tmp-XXXXXX").string();
@@ -93,10 +149,12 @@ OutputFile::OutputFile(std::string path, std::string field, const std::vector<st
   (void)::fchmod(fd, mode);
   ::close(fd);
   temp_ = pattern;
+  slot_ = registerTemporary(temp_.c_str());
 }
 
 OutputFile::~OutputFile() {
-  if (committed_ || temp_.empty()) return;
+  unregisterTemporary(slot_);
+  if (committed_ || temp_.empty() || discard_) return;
   if (out_.is_open()) out_.close();
   std::remove(temp_.c_str());
 }
@@ -119,12 +177,18 @@ void OutputFile::commit() {
     if (!good || out_.fail())
       throw InputError(path_, field_, "writing failed (no space left on the device?)");
   }
+  if (discard_) {
+    committed_ = true;
+    return;
+  }
   std::error_code ec;
   if (!fs::is_regular_file(temp_, ec))
     throw InputError(path_, field_, "the output was not written");
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw InputError(path_, field_,
                      std::string("cannot replace the file: ") + std::strerror(errno));
+  unregisterTemporary(slot_);
+  slot_ = -1;
   committed_ = true;
 }
 

@@ -18,6 +18,7 @@
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/simulation.hpp"
 #include "wos/terrain/map_io.hpp"
 #include "wos/viz/map_painter.hpp"
 
@@ -234,6 +235,27 @@ void OnlineWalk::launch(const Stance& next, bool atStop) {
   job.row.simTime = loop_->time();
   job.row.knownCells = knownCells(*map);
   job.row.atStop = atStop;
+  // The cells of M_z^j that changed since the last invocation's (for replays; not the loop).
+  const std::size_t cells =
+      static_cast<std::size_t>(map->cellsX()) * static_cast<std::size_t>(map->cellsY());
+  if (recordedMap_.size() != cells) recordedMap_.assign(cells, ElevationMap::kUnknown);
+  for (int iy = 0; iy < map->cellsY(); ++iy)
+    for (int ix = 0; ix < map->cellsX(); ++ix) {
+      const std::size_t i = static_cast<std::size_t>(ix) +
+                            static_cast<std::size_t>(iy) * static_cast<std::size_t>(map->cellsX());
+      const float z = map->at({ix, iy}), before = recordedMap_[i];
+      bool same = false;
+      if (std::isnan(z) || std::isnan(before))
+        same = std::isnan(z) && std::isnan(before);
+      else if (std::isinf(z) || std::isinf(before))
+        same = z == before;
+      else
+        same = std::abs(z - before) <= kMapChange;
+      if (same) continue;
+      recordedMap_[i] = z;
+      job.row.mapCells.push_back(static_cast<std::uint32_t>(i));
+      job.row.mapHeights.push_back(z);
+    }
   const planning::PlannerTerminationCondition ptc = budget();
   job.result = std::async(std::launch::async, [this, next, map, ptc]() {
     return planner_.replan(next, scenario_.goal, map, scenario_.foot, ptc);
@@ -248,6 +270,7 @@ planning::ReplanOutcome OnlineWalk::waitForJob() {
   job_->row.waitSeconds = secondsSince(t0);
   job_->row.stats = planner_.statistics();
   job_->row.stats.outcome = o;
+  if (planner_.plan()) job_->row.plan = planner_.plan()->footsteps;
   report_.invocations.push_back(job_->row);
   if (options_.progress) {
     const PlannerInvocation& r = report_.invocations.back();
@@ -468,6 +491,46 @@ std::string plannerCsvHeader() {
          "at_stop,wait_s,update_s,added,rejected_r1,rejected_r2,rejected_swing,rejected_body";
 }
 
+void writeReplansJson(const std::string& path, const ElevationMap& map,
+                      const std::vector<PlannerInvocation>& rows) {
+  nlohmann::json j;
+  j["origin"] = {map.origin().x(), map.origin().y()};
+  j["resolution"] = map.resolution();
+  j["cells"] = {map.cellsX(), map.cellsY()};
+  j["map_change_m"] = OnlineWalk::kMapChange;
+  j["invocations"] = nlohmann::json::array();
+  for (const PlannerInvocation& r : rows) {
+    nlohmann::json inv = {{"t", r.simTime},
+                          {"step", r.step},
+                          {"outcome", planning::toString(r.stats.outcome)},
+                          {"at_stop", r.atStop}};
+    nlohmann::json plan = nlohmann::json::array();
+    for (const Footstep& f : r.plan)
+      plan.push_back(
+          {f.position.x(), f.position.y(), f.position.z(), f.theta, std::string(toString(f.foot))});
+    inv["plan"] = std::move(plan);
+    nlohmann::json cells = nlohmann::json::array(), heights = nlohmann::json::array(),
+                   unknown = nlohmann::json::array(), holes = nlohmann::json::array();
+    for (std::size_t k = 0; k < r.mapCells.size(); ++k) {
+      const float z = r.mapHeights[k];
+      if (ElevationMap::isUnknown(z)) {
+        unknown.push_back(r.mapCells[k]);
+      } else if (std::isinf(z)) {
+        holes.push_back(r.mapCells[k]);
+      } else {
+        cells.push_back(r.mapCells[k]);
+        heights.push_back(std::round(static_cast<double>(z) * 1e4) / 1e4);
+      }
+    }
+    inv["map_cells"] = std::move(cells);
+    inv["map_heights"] = std::move(heights);
+    inv["map_unknown_cells"] = std::move(unknown);
+    inv["map_hole_cells"] = std::move(holes);
+    j["invocations"].push_back(std::move(inv));
+  }
+  writeTextFile(path, j.dump() + "\n", "run directory");
+}
+
 void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocation>& rows) {
   OutputFile file(path, "run directory");
   std::ostream& out = file.stream();
@@ -568,6 +631,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   const Scenario scenario = loadScenario(wr.scenarioPath);
   const std::string robotPath = wr.robotPath.empty() ? sim::defaultRobotPath() : wr.robotPath;
   const std::string robotXml = sim::readTextFile(robotPath);
+  sim::checkRobotModel(robotXml, robotPath);
   const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;
@@ -614,6 +678,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   drawMapPicture(*walk, finalMap, outputs.path("map.png"));
   saveElevationMap(finalMap, outputs.path("map.json"));
   writePlannerCsv(outputs.path("planner.csv"), walk->report().invocations);
+  writeReplansJson(outputs.path("replans.json"), walk->map(), walk->report().invocations);
   if (report != nullptr) *report = walk->report();
   return summary;
 }

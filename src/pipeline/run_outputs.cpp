@@ -177,8 +177,28 @@ void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& pl
   writeTextFile(path, steps.dump(2) + "\n", "run directory");
 }
 
+void writeTrajectoryCsv(const std::string& path, const std::vector<std::string>& qposNames,
+                        const std::vector<double>& rows) {
+  const std::size_t width = 1 + qposNames.size();
+  if (qposNames.empty() || rows.size() % width != 0)
+    throw std::invalid_argument("trajectory.csv: rows do not match the qpos names");
+  std::string text = "t";
+  for (const std::string& n : qposNames) text += "," + n;
+  text += "\n";
+  for (std::size_t k = 0; k < rows.size(); k += width) {
+    text += fmt::format("{:.3f}", rows[k]);
+    for (std::size_t i = 1; i < width; ++i) text += fmt::format(",{:.6f}", rows[k + i]);
+    text += "\n";
+  }
+  writeTextFile(path, text, "run directory");
+}
+
 struct WalkRecorder::Impl {
   std::filesystem::path dir;
+  int trajectoryPeriod = 2;            // MPC steps between two rows of trajectory.csv
+  std::vector<double> trajectory;      // rows of 1 + nq values: t, qpos
+  Eigen::VectorXd q, v;                // scratch of getState
+  std::vector<std::string> qposNames;  // trajectory.csv's header after "t"
   int snapshots = 0;
   double snapshotPeriod = 1.0;
   int snapshotIndex = 0;
@@ -209,13 +229,34 @@ WalkRecorder::WalkRecorder(const WalkLoop& loop, const std::filesystem::path& di
   }
   const double delta = loop.gaitGenerator().params().delta;
   impl_->framePeriod = std::max(1, static_cast<int>(std::lround(1.0 / (videoFps * delta))));
+  // trajectory.csv: qpos at 50 Hz, room for the whole walk reserved now.
+  const sim::Simulation& sim = loop.simulation();
+  impl_->trajectoryPeriod = std::max(1, static_cast<int>(std::lround(kTrajectoryPeriod / delta)));
+  impl_->qposNames = {"root_x", "root_y", "root_z", "root_qw", "root_qx", "root_qy", "root_qz"};
+  for (const std::string& j : sim.layout().jointNames) impl_->qposNames.push_back(j);
+  if (static_cast<int>(impl_->qposNames.size()) != sim.nq()) {  // not root + hinges: by index
+    impl_->qposNames.clear();
+    for (int i = 0; i < sim.nq(); ++i) impl_->qposNames.push_back(fmt::format("q{}", i));
+  }
+  const double rows = std::ceil(std::max(0.0, loop.endTime() - loop.time()) / kTrajectoryPeriod);
+  impl_->trajectory.reserve(static_cast<std::size_t>(rows + 2) *
+                            static_cast<std::size_t>(1 + sim.nq()));
+  recordState(loop);
 }
 
 WalkRecorder::~WalkRecorder() = default;
 
+void WalkRecorder::recordState(const WalkLoop& loop) {
+  Impl& r = *impl_;
+  loop.simulation().getState(r.q, r.v);
+  r.trajectory.push_back(loop.time());
+  r.trajectory.insert(r.trajectory.end(), r.q.data(), r.q.data() + r.q.size());
+}
+
 void WalkRecorder::afterMpcStep(const WalkLoop& loop) {
   Impl& r = *impl_;
   ++r.mpcSteps;
+  if (r.mpcSteps % r.trajectoryPeriod == 0) recordState(loop);
   if (!r.renderer) return;
   const bool frame = r.video && r.mpcSteps % r.framePeriod == 0;
   const bool snapshot =
@@ -232,6 +273,7 @@ void WalkRecorder::afterMpcStep(const WalkLoop& loop) {
 bool WalkRecorder::finish(const WalkLoop& loop) {
   Impl& r = *impl_;
   bool ok = true;
+  writeTrajectoryCsv((r.dir / "trajectory.csv").string(), r.qposNames, r.trajectory);
   if (r.video) {
     ok = r.video->close();
     if (!ok) std::fprintf(stderr, "wos walk: ffmpeg failed\n");

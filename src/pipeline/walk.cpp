@@ -16,6 +16,8 @@
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
+#include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/simulation.hpp"
 
 namespace wos::pipeline {
 
@@ -133,6 +135,13 @@ WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
 std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   nlohmann::json j;
   j["scenario"] = r.scenarioPath;
+  // Absolute paths of the world and the robot, for `wos view` run from anywhere.
+  std::error_code ec;
+  const std::filesystem::path scenarioFile = std::filesystem::absolute(r.scenarioPath, ec);
+  j["scenario_file"] = ec ? r.scenarioPath : scenarioFile.lexically_normal().string();
+  const std::string robot = r.robotPath.empty() ? sim::defaultRobotPath() : r.robotPath;
+  const std::filesystem::path robotFile = std::filesystem::absolute(robot, ec);
+  j["robot"] = ec ? robot : robotFile.lexically_normal().string();
   j["criterion"] = r.criterion;
   j["budget_s"] = r.budget;
   j["max_budget_s"] = r.maxBudget;
@@ -237,8 +246,10 @@ void checkPlanFitsScenario(const FootstepPlan& plan, const Scenario& scenario,
 
 WalkSummary runWalk(const WalkRequest& request) {
   const Scenario scenario = loadScenario(request.scenarioPath);
-  const std::string robotXml =
-      sim::readTextFile(request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath);
+  const std::string robotPath =
+      request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath;
+  const std::string robotXml = sim::readTextFile(robotPath);
+  sim::checkRobotModel(robotXml, robotPath);  // before the planner's budget is spent
   const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).

@@ -245,6 +245,8 @@ bool WalkLoop::stepMpc() {
   const sim::ContactReport c = sim_.contacts();
   row.leftForce = c.footForce[0].z();
   row.rightForce = c.footForce[1].z();
+  row.footForce = c.footForce;
+  row.box = g.box;
   row.singleSupport = g.singleSupport ? 1 : 0;
   row.qpIterations = g.qpIterations;
   row.qpSolveTime = g.qpSolveTime;

@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <utility>
 
+#include "wos/core/error.hpp"
 #include "wos/sim/scene.hpp"
 
 namespace wos::sim {
@@ -530,6 +532,28 @@ bool Simulation::jointRange(const std::string& name, double margin, double& lowe
 Vec3 Simulation::com() const {
   const mjtNum* c = data_->subtree_com + 3 * layout_.rootBody;
   return {c[0], c[1], c[2]};
+}
+
+void checkRobotModel(const std::string& robotXml, const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  try {
+    (void)loadModelFromXml(robotXml, name.empty() ? std::string("robot.xml") : name);
+  } catch (const std::exception& e) {
+    throw InputError(path, "robot model", e.what());
+  }
+  // A 4 x 4 m floor, the feet 0.2 m apart at its centre.
+  Scenario flat;
+  flat.name = "robot model check";
+  flat.bounds = {Vec2(-2.0, -2.0), Vec2(2.0, 2.0)};
+  flat.patches.push_back({Vec2::Zero(), Vec2(4.0, 4.0), 0.0, 0.0, "floor"});
+  flat.startLeft = {Vec2(0.0, 0.1), 0.0};
+  flat.startRight = {Vec2(0.0, -0.1), 0.0};
+  flat.goal = {Vec2(1.0, 0.0), 0.5};
+  try {
+    const Simulation sim(flat, robotXml);
+  } catch (const std::exception& e) {
+    throw InputError(path, "robot model", e.what());
+  }
 }
 
 }  // namespace wos::sim

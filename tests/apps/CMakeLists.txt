@@ -29,3 +29,16 @@ if(NOT WOS_SANITIZE)
   set_tests_properties(Campaign.ShardsWithGnuParallelMergeIntoOneCampaign PROPERTIES
                        LABELS slow TIMEOUT 600)
 endif()
+# `wos view`: replays loaded in headless Chromium (a walk, a plan, an on-line walk); "slow", so
+# not in the sanitizer pass (which skips that label and does not build it).
+if(NOT WOS_SANITIZE)
+  add_executable(test_view test_view.cpp)
+  target_link_libraries(test_view PRIVATE wos_test_support nlohmann_json::nlohmann_json
+                                          PkgConfig::CAIRO GTest::gtest GTest::gtest_main
+                                          wos_warnings)
+  target_compile_definitions(test_view PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               WOS_BINARY="$<TARGET_FILE:wos>")
+  add_dependencies(test_view wos)
+  gtest_discover_tests(test_view DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
+                       ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()

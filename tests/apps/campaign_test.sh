@@ -1,7 +1,7 @@
 #!/bin/bash
 # A campaign split across hosts with GNU parallel, tested on this host alone (`-S :`), then
-# merged (issue 16): `wos bench plan` and `wos bench walk` in 2 shards give the same runs as
-# one unsharded campaign. Usage: campaign_test.sh WOS DATA_DIR WORK_DIR
+# merged (issue 16): `wos bench plan`, `wos bench walk` and `wos bench robustness` in 2 shards
+# give the same runs as one unsharded campaign. Usage: campaign_test.sh WOS DATA_DIR WORK_DIR
 set -euo pipefail
 wos=$1
 data=$2
@@ -37,4 +37,19 @@ parallel --will-cite -S "$hosts" --workdir "$work" \
 grep -n "^| Rod \|^| Spacious " walk_merged.md | head -2 | cut -d: -f1 | tr '\n' ' ' |
   awk '{ exit !($1 < $2) }'
 grep -q "2 of 2 walks reach the goal" walk_merged.md
+
+# 3. Robustness: the sensing sweep (ground truth, estimated) of the two plans, 4 runs in 2
+# shards, each writing its own folder, merged by --tables into one set of tables and plot.
+parallel --will-cite -S "$hosts" --workdir "$work" \
+  "$wos bench robustness --plans plans --sweep sensing --shard {}/2 --out robust{} > /dev/null" \
+  ::: 0 1
+"$wos" bench robustness --tables robust1/robustness.jsonl robust0/robustness.jsonl \
+  --out robust_merged
+# Every run index of the campaign once, two in each shard.
+[[ $(jq -s -c '[.[].run_index] | sort' robust0/robustness.jsonl robust1/robustness.jsonl) == \
+  "[0,1,2,3]" ]]
+[[ $(wc -l < robust0/robustness.jsonl) -eq 2 && $(wc -l < robust1/robustness.jsonl) -eq 2 ]]
+grep -q "ground truth" robust_merged/robustness.md
+grep -q "estimated" robust_merged/robustness.md
+[[ -s robust_merged/impulse.png || ! -e robust_merged/impulse.png ]]
 echo "campaign test passed"

@@ -1,7 +1,8 @@
 #!/bin/bash
 # The installed wos (issue 16): `cmake --install` into a fresh prefix and the .deb of `cpack`,
 # each run from outside the checkout: `wos --version` names the installed data folder, a
-# bundled scenario is planned by name, and a stored plan is walked to the goal.
+# bundled scenario is planned by name, a stored plan is walked to the goal and replayed (`wos
+# view`, its page template from the installed data).
 # Usage: install_test.sh BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1
@@ -23,6 +24,9 @@ check() {  # check PREFIX: the wos installed in PREFIX works on its own data
   "$wos" walk rod --plan "$prefix/share/wos/plans/walks/rod_seed1.json" -o "$work/run" \
     --friction 0.5 --snapshots 0 --no-video
   grep -q '"success": true' "$work/run/summary.json"
+  "$wos" view "$work/run" -o "$work/replay.html"  # the page template from the installed data
+  grep -q 'wos-replay' "$work/replay.html"
+  rm -f "$work/replay.html"
   rm -rf "$work/run" "$work/plan.json"
 }
 
@@ -34,6 +38,7 @@ check "$work/prefix"
 (cd "$build" && cpack -G DEB -B "$work/deb" > /dev/null)
 deb=$(ls "$work"/deb/wos_*.deb)
 dpkg-deb --info "$deb" | grep -E "Package: wos|Depends:.*libmujoco"
+dpkg-deb --info "$deb" | grep -E "Depends:.*libjs-three"
 dpkg-deb -x "$deb" "$work/root"
 check "$work/root/usr"
 echo "install test passed"

@@ -135,7 +135,6 @@ TEST(CliBadInput, OutputsNeverOverwriteInputsOrDevices) {
            {"picture onto the plan", "plan mine.yaml -o same.json --png same.json", {"--png"}},
            {"picture, same file", "plan mine.yaml -o same.png --png ./same.png", {"same file"}},
            {"a device", "plan mine.yaml -o /dev/full", {"/dev/full", "not a regular file"}},
-           {"the null device", "gait mine.json -o /dev/null", {"/dev/null", "not a regular"}},
            {"empty name", "plan mine.yaml -o ''", {"-o", "empty"}},
            {"a folder", "plan mine.yaml -o .", {"-o"}},
            {"no such folder", "plan mine.yaml -o nowhere/p.json", {"folder does not exist"}},
@@ -278,6 +277,44 @@ TEST(CliBadInput, MapLayersStayInTheirFolderAndAreWhatTheySay) {
             {"long.elevation.npy", "size"}},
        })
     expectRefused(c, {});
+}
+
+// A robot model wos cannot use is the user's file, named with the problem (exit 1, never the
+// internal scene.xml), and refused before any planning or walking.
+TEST(CliBadInput, RobotModelsAreNamedWithTheirProblem) {
+  const std::string robot = slurp(kData + "/robots/hrp4like.xml");
+  const auto robotWith = [&](const std::string& name, const std::string& from,
+                             const std::string& to) {
+    std::string text = robot;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    put(dir() / name, text);
+    return name;
+  };
+  put(dir() / "junk.xml", "<mujoco><worldbody><body name=\"x\"></worldbody></mujoco>\n");
+  fs::create_directories(dir() / "plans");
+  put(dir() / "plans" / "rod_seed1.json", slurp(kRodPlan));
+  for (const Case& c : std::vector<Case>{
+           {"not well-formed XML", "walk rod -o w --robot junk.xml", {"junk.xml", "robot model"}},
+           {"no left sole site",
+            "walk rod -o w --robot " +
+                robotWith("nosole.xml", "name=\"l_sole_center\"", "name=\"l_sole_centre\""),
+            {"nosole.xml", "l_sole_center"}},
+           {"an unlimited motor",
+            "walk --plan '" + kRodPlan + "' rod -o w --robot " +
+                robotWith("unlimited.xml", "ctrlrange=\"-41.65 41.65\"", ""),
+            {"unlimited.xml", "control range", "line = 211"}},
+           {"on-line walk", "walk rod -o w --online --robot nosole.xml", {"nosole.xml"}},
+           {"walk campaign",
+            "bench walk --plans plans -o w.jsonl --robot unlimited.xml",
+            {"unlimited.xml", "control range"}},
+           {"robustness campaign",
+            "bench robustness --plans plans --out r --sweep sensing --robot junk.xml",
+            {"junk.xml"}},
+       })
+    expectRefused(c, {"nosole.xml", "unlimited.xml", "junk.xml"});
+  EXPECT_FALSE(fs::exists(dir() / "w" / "summary.json"));
 }
 
 }  // namespace

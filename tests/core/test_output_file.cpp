@@ -1,6 +1,9 @@
 // The output layer: atomic writes, inputs and devices refused, no temporary files left.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -60,7 +63,8 @@ TEST(OutputFile, RefusesInputsFoldersDevicesAndBadNames) {
   EXPECT_THROW(OutputFile(in.string(), "-o", {in.string()}), InputError);
   EXPECT_THROW(OutputFile((d / "." / "in.yaml").string(), "-o", {in.string()}), InputError);
   EXPECT_THROW(OutputFile(d.string(), "-o"), InputError);
-  EXPECT_THROW(OutputFile("/dev/null", "-o"), InputError);
+  EXPECT_THROW(OutputFile("/dev/full", "-o"), InputError);
+  EXPECT_THROW(OutputFile("/dev/zero", "-o"), InputError);
   EXPECT_THROW(OutputFile("", "-o"), InputError);
   EXPECT_THROW(OutputFile((d / "no" / "x.txt").string(), "-o"), InputError);
   EXPECT_THROW(OutputFile((d / std::string(256, 'a')).string(), "-o"), InputError);
@@ -71,5 +75,43 @@ TEST(OutputFile, RefusesInputsFoldersDevicesAndBadNames) {
       checkOutputPaths({{"-o", (d / "a.json").string()}, {"--png", ""}}, {in.string(), ""}));
   EXPECT_EQ(slurp(in), "x: 1\n");
   EXPECT_EQ(temporaries(d), 0);
+  fs::remove_all(d);
+}
+
+TEST(OutputFile, TheNullDeviceDiscardsAnOutputAndStaysADevice) {
+  ASSERT_TRUE(isNullDevice("/dev/null"));
+  EXPECT_FALSE(isNullDevice("/dev/full"));
+  EXPECT_FALSE(isNullDevice(""));
+  EXPECT_NO_THROW(checkOutputTarget("/dev/null", "-o"));
+  OutputFile f("/dev/null", "-o");
+  EXPECT_EQ(f.temporaryPath(), "/dev/null");
+  f.stream() << "discarded\n";
+  EXPECT_NO_THROW(f.commit());
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));  // not renamed over
+  EXPECT_TRUE(isNullDevice("/dev/null"));
+}
+
+TEST(OutputFile, ASignalRemovesTheTemporaryFilesAndEndsTheProcessAsTheSignalWould) {
+  const fs::path d = dir();
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {  // the child: two outputs in progress when the signal comes
+      removeTemporaryOutputsOnSignals();
+      OutputFile a((d / "a.json").string(), "-o"), b((d / "b.png").string(), "--png");
+      a.stream() << "half";
+      if (temporaries(d) != 2) ::_exit(10);
+      std::raise(sig);
+      ::_exit(11);  // not reached: the default action ends the process
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status)) << "exit status " << WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) {
+      EXPECT_EQ(WTERMSIG(status), sig);
+    }
+    EXPECT_EQ(temporaries(d), 0);
+    EXPECT_FALSE(fs::exists(d / "a.json"));
+  }
   fs::remove_all(d);
 }

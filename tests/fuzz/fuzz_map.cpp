@@ -5,9 +5,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include "wos/core/error.hpp"
 #include "wos/terrain/map_io.hpp"
@@ -16,13 +18,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The two files live in a folder of the working directory (scripts/fuzz runs in build-fuzz/),
+// one per process, removed when the fuzzer exits.
+// (Never destroyed, so that the atexit handler may still read it.)
 const fs::path& folder() {
-  static const fs::path d = [] {
-    const fs::path p = fs::temp_directory_path() / ("wos_fuzz_map_" + std::to_string(::getpid()));
-    fs::create_directories(p);
+  static const fs::path* const d = [] {
+    const auto* p =
+        new fs::path(fs::current_path() / ("fuzz_map_files_" + std::to_string(::getpid())));
+    fs::create_directories(*p);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(folder(), ec);
+    });
     return p;
   }();
-  return d;
+  return *d;
 }
 
 void put(const fs::path& p, const std::string& bytes) {

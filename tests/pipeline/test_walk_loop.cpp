@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -334,6 +336,14 @@ TEST(WalkLoop, LogCsvHasOneRowPerMpcStep) {
   const std::string text = sim::readTextFile(path);
   EXPECT_EQ(text.rfind(logCsvHeader(), 0), 0u);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 51);
+  // Every row has as many fields as the header names (session 18 found 48 against 45).
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  const auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
+  const long columns = fields(line);
+  EXPECT_EQ(columns, 58);
+  while (std::getline(lines, line)) ASSERT_EQ(fields(line), columns) << line;
 }
 
 TEST(Walk, TouchdownInGoal) {

@@ -1,4 +1,5 @@
-wos_add_test(test_planning SOURCES test_planning.cpp plan_checker.cpp DEPS wos::planning)
+wos_add_test(test_planning SOURCES test_planning.cpp plan_checker.cpp DEPS wos::planning
+             wos_test_support)
 
 # Statistical runs on the scenario files: long, label "slow" (skipped by the sanitizer pass).
 # Not built by the sanitizer pass (scripts/test), which skips the "slow" label.

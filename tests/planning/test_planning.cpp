@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <random>
 #include <set>
 
@@ -17,6 +20,7 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/reachable_region.hpp"
 #include "wos/planning/selection_index.hpp"
+#include "wos_test_temp.hpp"
 
 using namespace wos;
 using namespace wos::planning;
@@ -892,4 +896,64 @@ TEST(PlanIo, JsonHasTheDocumentedFields) {
   ASSERT_EQ(back.footsteps.size(), plan->footsteps.size());
   EXPECT_NEAR(back.footsteps.back().position.x(), plan->footsteps.back().position.x(), 1e-12);
   EXPECT_EQ(back.validate(), "");
+}
+
+// Property (issue 16): a plan written as `wos plan` writes it (planToJson, dump(1)) and read back
+// from the file (loadPlanFile) is the same plan, to the last bit, for plans of several seeds,
+// scenarios and both planners; and writing the read plan again gives the same JSON.
+// (The stream line below names a run without a plan, which fails the count at the end.)
+TEST(PlanIo, APlanWrittenAndReadBackIsTheSamePlan) {
+  const std::filesystem::path file = test::tempFile("wos_test_plan_io", "plan.json");
+  int plans = 0;
+  for (const Scenario& s : {ptest::flatScenario(4, 3, 3.2), ptest::stairsScenario()})
+    for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+      const PlanningProblem prob = problemOf(s);
+      std::unique_ptr<PlannerBase> planner;
+      if (seed == 4)
+        planner = std::make_unique<AStarFootstepPlanner>();
+      else
+        planner = std::make_unique<FootstepPlanner>(PlannerParameters{}, seed);
+      const PlannerStatus set = planner->setup(prob);
+      const PlannerStatus st = planner->solve(solutionFound() || iterationBudget(100000));
+      const auto plan = planner->bestPlan();
+      if (!plan) {
+        std::cout << s.name << " seed " << seed << ": no plan " << toString(set) << " "
+                  << toString(st) << " " << planner->message() << "\n";
+        continue;
+      }
+      PlanRunInfo info;
+      info.scenario = s.name;
+      info.seed = seed;
+      info.parameters = PlannerParameters{};  // both planners run with the defaults
+      info.foot = prob.foot;
+      std::ofstream(file) << planToJson(*planner, st, info, false).dump(1) << "\n";
+      nlohmann::json document;
+      const FootstepPlan back = loadPlanFile(file.string(), &document);
+      ++plans;
+      ASSERT_EQ(back.footsteps.size(), plan->footsteps.size());
+      ASSERT_EQ(back.steps.size(), plan->steps.size());
+      for (std::size_t k = 0; k < plan->footsteps.size(); ++k) {
+        const Footstep &a = plan->footsteps[k], &b = back.footsteps[k];
+        EXPECT_EQ(a.foot, b.foot) << s.name << " seed " << seed << " footstep " << k;
+        EXPECT_EQ(a.position, b.position) << s.name << " seed " << seed << " footstep " << k;
+        EXPECT_EQ(a.theta, b.theta) << s.name << " seed " << seed << " footstep " << k;
+      }
+      for (std::size_t k = 0; k < plan->steps.size(); ++k) {
+        const SwingTrajectory &a = plan->steps[k], &b = back.steps[k];
+        EXPECT_EQ(a.from.position, b.from.position) << "step " << k;
+        EXPECT_EQ(a.to.position, b.to.position) << "step " << k;
+        EXPECT_EQ(a.from.theta, b.from.theta) << "step " << k;
+        EXPECT_EQ(a.to.theta, b.to.theta) << "step " << k;
+        EXPECT_EQ(a.to.foot, b.to.foot) << "step " << k;
+        EXPECT_EQ(a.apexHeight, b.apexHeight) << "step " << k;
+        EXPECT_EQ(a.singleSupportDuration, b.singleSupportDuration) << "step " << k;
+        EXPECT_EQ(a.doubleSupportDuration, b.doubleSupportDuration) << "step " << k;
+        for (const double tau : {0.0, 0.3, 0.5, 1.0})
+          EXPECT_EQ(a.atPhase(tau).position, b.atPhase(tau).position) << "step " << k;
+      }
+      EXPECT_EQ(footstepsToJson(back), document["footsteps"]);
+      EXPECT_EQ(stepsToJson(back, info.samplesPerStep), document["steps"]);
+    }
+  EXPECT_EQ(plans, 8);  // every run found a plan: the property was tried on all of them
+  std::filesystem::remove(file);
 }

@@ -12,8 +12,9 @@ namespace wos {
 std::string dataDirectory();
 
 /// A bundled file: `nameOrPath` itself if it names an existing file (a pipe such as
-/// /dev/fd/63 too), else dataDirectory()/SUBDIR/NAME.yaml. Throws InputError (naming `field`
-/// and every place looked in) if neither exists, or if `nameOrPath` is a folder.
+/// /dev/fd/63 too), else dataDirectory()/SUBDIR/NAME.yaml (also when a folder of that name
+/// exists: a run directory named `rod` does not hide the bundled Rod). Throws InputError (naming
+/// `field` and every place looked in) if neither exists, or if `nameOrPath` is only a folder.
 std::string resolveDataFile(const std::string& nameOrPath, const std::string& subdir,
                             const std::string& field, const std::string& what);
 

@@ -2,9 +2,12 @@
 /// @file output_file.hpp
 /// The one output layer of wos: every file a command writes goes through OutputFile. It refuses
 /// to overwrite one of the command's inputs or anything but a regular file (a directory, a
-/// device such as /dev/null or /dev/full), writes to a temporary file beside the target, checks
+/// device such as /dev/full, a pipe), writes to a temporary file beside the target, checks
 /// every write, and renames the temporary file onto the target only once all of it is written:
-/// a failed run leaves no half-written output, and an earlier output stays as it was.
+/// a failed run leaves no half-written output, and an earlier output stays as it was. The one
+/// device taken is /dev/null, written directly: `-o /dev/null` discards an output. A temporary
+/// file is removed when its OutputFile goes, and also on SIGINT, SIGTERM or SIGHUP once
+/// removeTemporaryOutputsOnSignals() was called.
 
 #include <fstream>
 #include <string>
@@ -27,7 +30,8 @@ class OutputFile {
 
   /// The target's path.
   const std::string& path() const { return path_; }
-  /// The temporary file beside the target, for writers that take a file name (cairo, fopen).
+  /// The temporary file beside the target, for writers that take a file name (cairo, fopen);
+  /// /dev/null itself when the target is /dev/null.
   const std::string& temporaryPath() const { return temp_; }
   /// A stream on the temporary file (opened on first use).
   std::ostream& stream();
@@ -39,12 +43,21 @@ class OutputFile {
  private:
   std::string path_, field_, temp_;
   std::ofstream out_;
-  bool opened_ = false, committed_ = false;
+  bool opened_ = false, committed_ = false, discard_ = false;
+  int slot_ = -1;  // the temporary file's entry in the signal handler's table (-1: none)
 };
+
+/// Installs handlers of SIGINT, SIGTERM and SIGHUP that remove every OutputFile's temporary file
+/// still open, then end the process as the signal would have (the command line calls it once).
+void removeTemporaryOutputsOnSignals();
+
+/// True if `path` is the null device (/dev/null, or another name of it).
+bool isNullDevice(const std::string& path);
 
 /// The checks of OutputFile's constructor alone, for outputs written as a stream (the JSON lines
 /// of a campaign): throws InputError naming `path` and `field` if the name is empty or too long,
-/// its folder does not exist, the target is not a regular file, or it is one of the `inputs`.
+/// its folder does not exist, the target is neither a regular file nor /dev/null, or it is one
+/// of the `inputs`.
 void checkOutputTarget(const std::string& path, const std::string& field,
                        const std::vector<std::string>& inputs = {});
 

@@ -88,6 +88,13 @@ struct PlannerInvocation {
   bool atStop = false;               ///< part of the unlimited-budget search at a Fig. 17 stop
   double waitSeconds = 0.0;          ///< wall time the simulation waited for it at t_s^{j+1} [s]
   planning::ReplanStatistics stats;  ///< the planner's counters
+  std::vector<Footstep> plan;        ///< the footsteps of the plan it returned (empty: none)
+  /// The cells of M_z^j that changed since the previous invocation's map (became known, or moved
+  /// by more than OnlineWalk::kMapChange): index ix + iy * cellsX, and their heights [m]
+  /// (kUnknown / kHole as in ElevationMap). Replaying them in order rebuilds each M_z^j to within
+  /// kMapChange (replans.json, `wos view`).
+  std::vector<std::uint32_t> mapCells;
+  std::vector<float> mapHeights;  ///< the heights of mapCells [m]
 };
 
 /// How an on-line run ended and what it measured.
@@ -153,6 +160,9 @@ class OnlineWalk {
   /// True once the run is over.
   bool finished() const { return finished_; }
 
+  /// A map cell's height change that PlannerInvocation::mapCells records [m].
+  static constexpr float kMapChange = 0.01f;
+
  private:
   struct Job {
     std::future<planning::ReplanOutcome> result;
@@ -191,6 +201,7 @@ class OnlineWalk {
   control::Pose opticalInHead_;  // the camera's optical frame in the head frame (constant)
   std::mt19937_64 noiseRng_;
   std::optional<Job> job_;
+  std::vector<float> recordedMap_;  // each cell's height as the invocations' map deltas left it
   OnlineReport report_;
   double nextFrameTime_ = 0.0;
   double frameSecondsSum_ = 0.0;
@@ -221,5 +232,11 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report = n
 std::string plannerCsvHeader();
 /// Writes one row per invocation; throws std::runtime_error if the file cannot be written.
 void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocation>& rows);
+/// Writes replans.json: the map's grid (origin, resolution, cells), then per invocation its time,
+/// step, outcome, the plan it returned ([x, y, z, theta, foot] per footstep) and the cells of
+/// its map that changed since the previous one (map_cells with map_heights [m],
+/// map_unknown_cells, map_hole_cells; cell index ix + iy * cells[0]). `wos view` replays it.
+void writeReplansJson(const std::string& path, const ElevationMap& map,
+                      const std::vector<PlannerInvocation>& rows);
 
 }  // namespace wos::pipeline

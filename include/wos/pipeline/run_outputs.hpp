@@ -49,9 +49,16 @@ void writeFootstepsJson(const std::string& path, const std::vector<Footstep>& pl
                         const std::vector<Footstep>& landed,
                         const std::vector<Footstep>& trueLanded);
 
-/// Offscreen snapshots (snapshot_N.png every `snapshotPeriod` [s] of simulated time, at most
-/// `snapshots`), an MP4 (walk.mp4 through ffmpeg) and fall.png of a loop while it runs. Without
-/// an offscreen GL context it records nothing and says so once on stderr.
+/// Writes trajectory.csv: a header "t,NAME..." (`qposNames`, one per qpos value) and one line per
+/// row of `rows` (t [s], then the qpos values: positions [m], quaternions, joint angles [rad]).
+void writeTrajectoryCsv(const std::string& path, const std::vector<std::string>& qposNames,
+                        const std::vector<double>& rows);
+
+/// What a loop records while it runs: the simulated robot's qpos every kTrajectoryPeriod
+/// (trajectory.csv, what `wos view` poses the robot from), offscreen snapshots (snapshot_N.png
+/// every `snapshotPeriod` [s] of simulated time, at most `snapshots`), an MP4 (walk.mp4 through
+/// ffmpeg) and fall.png. Without an offscreen GL context it renders nothing and says so once on
+/// stderr (trajectory.csv is still written).
 class WalkRecorder {
  public:
   /// Opens the renderer (and ffmpeg if `video`) for `loop`'s model; writes into `directory`.
@@ -65,10 +72,15 @@ class WalkRecorder {
   WalkRecorder& operator=(const WalkRecorder&) = delete;
   /// Called after every MPC step: renders a video frame or a snapshot when one is due.
   void afterMpcStep(const WalkLoop& loop);
-  /// Closes the video and renders fall.png if the robot fell; false if ffmpeg failed.
+  /// Writes trajectory.csv, closes the video and renders fall.png if the robot fell; false if
+  /// ffmpeg failed.
   bool finish(const WalkLoop& loop);
 
+  /// Period of trajectory.csv's rows [s] (50 Hz).
+  static constexpr double kTrajectoryPeriod = 0.02;
+
  private:
+  void recordState(const WalkLoop& loop);  // one row of trajectory.csv
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -280,6 +280,9 @@ struct WalkLogRow {
   double maxTorqueRatio = 0.0;  ///< peak over this MPC step of |applied torque| / limit [-]
   double maxSpeedRatio = 0.0;   ///< peak over this MPC step of |joint speed| / speed limit [-]
   double qpSolveTime = 0.0;     ///< QP wall time [s]
+  gait::BoxPose box;            ///< IS-MPC's moving box: centre p_mc [m] and yaw theta_mc [rad]
+  /// Ground reaction on each foot (left, right), world frame, at the end of this MPC step [N].
+  std::array<Vec3, 2> footForce{Vec3::Zero(), Vec3::Zero()};
 };
 
 /// What the step adjustment did in a walk (WalkLoopOptions::stepAdjustment).

@@ -251,4 +251,10 @@ class Simulation {
   double hiddenZ_ = 0.0;                    // z of an absent obstacle's centre [m]
 };
 
+/// Checks a robot MJCF before any walk, as wos will use it: MuJoCo compiles it alone (its errors
+/// then give the line numbers of the user's own file), then in a flat scene, where its layout is
+/// read (the root joint, sites, foot geoms, actuators' ctrlrange, speed limits). Throws
+/// InputError naming `path` (the file the text came from) and the problem.
+void checkRobotModel(const std::string& robotXml, const std::string& path);
+
 }  // namespace wos::sim

@@ -1,0 +1,92 @@
+// `wos view`: an interactive 3D replay of a run directory or a plan, one HTML file (issue 17).
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <string>
+
+#include "command.hpp"
+#include "wos/core/error.hpp"
+#include "wos/core/output_file.hpp"
+#include "wos/pipeline/replay.hpp"
+#include "wos/planning/planner_factory.hpp"
+
+namespace wos::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Options of `wos view`.
+struct ViewOptions {
+  std::string input;     ///< a run directory of `wos walk`, or a plan.json
+  std::string scenario;  ///< the plan's scenario (file or bundled name)
+  std::string output;    ///< the replay page
+  bool tree = false;     ///< draw the plan's RRT* tree (a plan written with `wos plan --tree`)
+};
+
+std::function<int()> setupView(CLI::App& app) {
+  auto o = std::make_shared<ViewOptions>();
+  app.footer(
+      "\nWrites one self-contained HTML page that opens from the file system (no server, nothing\n"
+      "fetched): the world as the simulator built it, the robot drawn from its MJCF's own shapes\n"
+      "and posed from the run's trajectory.csv (50 Hz), the planned footsteps and where the feet\n"
+      "landed, the swing paths, the CoM, IS-MPC's ZMP reference and moving box, the measured ZMP,\n"
+      "and each sole's ground reaction force as an arrow at its centre of pressure (1 m per kN).\n"
+      "On-line runs add the elevation map and the plan of each planner invocation (replans.json),\n"
+      "and the invocations on the timeline. In the page: play / pause (space), speed, follow or orbit camera (drag to turn,\n"
+      "wheel to zoom, right-drag to pan), layers on and off, the timeline (lift-offs, "
+      "touch-downs,\n"
+      "replans, stops, the fall or the goal) to scrub, a click on a footstep shows its data.\n"
+      "The URL's hash sets the view: #t=3.5&eye=x,y,z&target=x,y,z&hide=forces,map&play=1.\n"
+      "three.js comes from Debian's libjs-three (or $WOS_THREE_DIR). docs/viewer.md has more.\n\n"
+      "Examples:\n"
+      "  wos walk rod -o run && wos view run -o run/replay.html\n"
+      "  wos plan rod -o plan.json --tree && wos view plan.json --scenario rod --tree -o "
+      "plan.html");
+  app.add_option("input", o->input, "A run directory of `wos walk`, or a plan.json")->required();
+  app.add_option("-o,--output", o->output, "Replay page to write (default: RUN_DIR/replay.html)");
+  app.add_option("--scenario", o->scenario,
+                 "The plan's scenario (file or bundled name; for a plan.json only)");
+  app.add_flag("--tree", o->tree, "Draw the planner's tree (a plan.json written with --tree)");
+  return [o]() {
+    std::error_code ec;
+    const bool runDirectory = fs::is_directory(o->input, ec);
+    if (!runDirectory && !fs::is_regular_file(o->input, ec))
+      throw InputError(o->input, "input", "no such run directory or plan file");
+    std::string output = o->output;
+    if (output.empty()) {
+      if (!runDirectory) throw InputError("command line", "-o", "required for a plan.json");
+      output = (fs::path(o->input) / "replay.html").string();
+    }
+    nlohmann::json data;
+    if (runDirectory) {
+      if (!o->scenario.empty())
+        throw InputError("command line", "--scenario",
+                         "only for a plan.json (a run names its own)");
+      checkOutputPaths({{"-o", output}}, {(fs::path(o->input) / "summary.json").string(),
+                                          (fs::path(o->input) / "log.csv").string(),
+                                          (fs::path(o->input) / "trajectory.csv").string()});
+      OutputFile out(output, "-o");
+      data = pipeline::runReplayData(o->input);
+      out.stream() << pipeline::replayHtml(data);
+      out.commit();
+    } else {
+      if (o->scenario.empty())
+        throw InputError("command line", "--scenario", "required with a plan.json");
+      const std::string scenario = planning::resolveScenario(o->scenario);
+      OutputFile out(output, "-o", {o->input, scenario});
+      data = pipeline::planReplayData(o->input, scenario, o->tree);
+      out.stream() << pipeline::replayHtml(data);
+      out.commit();
+    }
+    spdlog::info("wrote {} ({:.1f} MB; {} frames)", output,
+                 static_cast<double>(fs::file_size(output, ec)) / 1e6,
+                 data["frames"]["count"].get<std::size_t>());
+    return static_cast<int>(kOk);
+  };
+}
+
+const Register reg{
+    {"view", "Write an interactive 3D replay (HTML) of a walk or a plan", setupView, 55}};
+
+}  // namespace
+}  // namespace wos::cli
