@@ -13,6 +13,7 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos/sim/simulation.hpp"
 
 namespace wos::cli {
@@ -72,7 +73,7 @@ WalkablePlan loadStoredPlan(const StoredPlan& p) {
 
 std::string readRobotXml(const std::string& path) {
   const std::string file = path.empty() ? sim::defaultRobotPath() : path;
-  std::string xml = sim::readTextFile(file);
+  std::string xml = sim::loadRobotModel(file);
   sim::checkRobotModel(xml, file);  // a bad model is named once, before the first run
   return xml;
 }

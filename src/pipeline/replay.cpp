@@ -19,6 +19,7 @@
 #include "wos/core/yaml_reader.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos/sim/replay_model.hpp"
 #include "wos/sim/simulation.hpp"
 #include "wos/terrain/map_io.hpp"
@@ -269,7 +270,7 @@ json runReplayData(const std::string& runDir) {
     throw InputError(summaryPath, "scenario_file", "missing: not the summary of a walk");
   const std::string robotPath = summaryString(summary, "robot", sim::defaultRobotPath());
   const Scenario scenario = loadScenario(scenarioPath);
-  const std::string robotXml = sim::readTextFile(robotPath);
+  const std::string robotXml = sim::loadRobotModel(robotPath);
   sim::checkRobotModel(robotXml, robotPath);
   sim::Simulation sim(scenario, robotXml);
   const sim::ReplayModel model = sim::replayModel(sim);
@@ -426,7 +427,7 @@ json planReplayData(const std::string& planPath, const std::string& scenarioPath
   const FootstepPlan plan = planning::loadPlanFile(planPath, &document);
   const Scenario scenario = loadScenario(scenarioPath);
   const std::string robotPath = sim::defaultRobotPath();
-  const std::string robotXml = sim::readTextFile(robotPath);
+  const std::string robotXml = sim::loadRobotModel(robotPath);
   sim::Simulation sim(scenario, robotXml);
   const sim::ReplayModel model = sim::replayModel(sim);
   json j;

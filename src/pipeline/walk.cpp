@@ -17,6 +17,7 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos/sim/simulation.hpp"
 
 namespace wos::pipeline {
@@ -248,7 +249,7 @@ WalkSummary runWalk(const WalkRequest& request) {
   const Scenario scenario = loadScenario(request.scenarioPath);
   const std::string robotPath =
       request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath;
-  const std::string robotXml = sim::readTextFile(robotPath);
+  const std::string robotXml = sim::loadRobotModel(robotPath);
   sim::checkRobotModel(robotXml, robotPath);  // before the planner's budget is spent
   const RunOutputs outputs(request.runDirectory);
 

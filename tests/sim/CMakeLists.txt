@@ -1,6 +1,7 @@
 if(TARGET wos_sim)
   wos_add_test(test_sim
     SOURCES test_scene.cpp test_kinematic_model.cpp test_standing.cpp test_render.cpp
+            test_robot_model.cpp
     DEPS wos::sim mujoco::mujoco wos_test_support)
   # The depth camera and moving obstacles; its own executable because it counts allocations
   # (wos_test_alloc replaces the global operator new).

@@ -1,0 +1,33 @@
+#pragma once
+/// @file robot_model.hpp
+/// Robot models as users have them (issue 14): an MJCF file with its meshes and textures in
+/// folders beside it, <include>d parts, and attributes of MuJoCo versions newer than Debian's
+/// 2.2.2. loadRobotModel makes of it one self-contained MJCF text that the rest of wos compiles
+/// from memory (sceneXml, Simulation) wherever the working directory is.
+
+#include <string>
+#include <vector>
+
+namespace wos::sim {
+
+/// What loadRobotModel changed in a model, for the user (one line each).
+struct RobotModelNotes {
+  std::vector<std::string> conversions;  ///< e.g. "autolimits: limited=\"true\" on 24 joints"
+};
+
+/// Reads the MJCF file `path` and returns it self-contained (docs/robot.md, "Loading a model"):
+/// - every <include file="..."/> replaced by the children of the included file's <mujoco>
+///   (MuJoCo's rule: the file relative to the main model's folder), recursively;
+/// - every asset file (mesh, hfield, texture, skin) made an absolute path, from the main model's
+///   folder and the compiler's meshdir / texturedir / assetdir (which are then removed);
+/// - attributes of newer MuJoCo versions converted where the meaning is the same: the implicit
+///   limits of MuJoCo >= 2.3.3 (compiler autolimits, default true): limited="true" on joints and
+///   tendons with a range, ctrllimited / forcelimited on actuators with a ctrlrange / forcerange,
+///   unless the model states them (on the element or in a default class) or sets
+///   autolimits="false"; a joint's actuatorfrcrange becomes the forcerange of the actuators on
+///   that joint (MuJoCo 2.2.2 clamps actuator forces per actuator).
+/// Throws InputError naming the file (and the element or attribute) if it cannot be read, is not
+/// XML, includes a missing file or itself, or refers to an asset file that does not exist.
+std::string loadRobotModel(const std::string& path, RobotModelNotes* notes = nullptr);
+
+}  // namespace wos::sim
