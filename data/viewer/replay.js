@@ -23,7 +23,9 @@
   };
 
   // ---- Data -----------------------------------------------------------------------------------
+  const startMs = performance.now();
   const data = JSON.parse(document.getElementById('wos-data').textContent);
+  const parsedMs = performance.now();
   function bytes(b64) {
     const s = atob(b64 || '');
     const u = new Uint8Array(s.length);
@@ -571,12 +573,17 @@
   }
   controls.addEventListener('change', function () { if (!playing) renderer.render(scene, camera); });
 
+  const builtMs = performance.now();
   resize();
   initialCamera();
   setTime(hash.t !== undefined ? Number(hash.t) : tStart);
   setPlaying(hash.play === '1');
   window.wosReplay = { setTime: setTime, data: data, scene: scene, camera: camera };
-  status.dataset.readyMs = performance.now().toFixed(0);  // page start to drawn [ms]
+  // Timings [ms]: the page's start to drawn, and the script's parts (start, JSON parsed, scene
+  // built, first frame drawn).
+  status.dataset.readyMs = performance.now().toFixed(0);
+  status.dataset.timingsMs = [startMs, parsedMs - startMs, builtMs - parsedMs,
+    performance.now() - builtMs].map(function (v) { return v.toFixed(0); }).join(',');
   status.dataset.ready = '1';
   status.dataset.frames = String(frameCount);
   requestAnimationFrame(tick);

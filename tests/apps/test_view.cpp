@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -190,6 +191,10 @@ TEST(View, AWalksReplayShowsTheRobotWhereItWasAndTheFeetWhereLogCsvSays) {
   for (const double t : {2.0, 3.5, 5.0}) {
     const auto s = status(chromium(page, "t=" + std::to_string(t)));
     expectLoaded(s, "walk replay");
+    // Reported, not asserted (wall time): from the page's start to its first frame drawn.
+    if (s.count("ready-ms") != 0)
+      std::cout << "replay drawn after " << s.at("ready-ms") << " ms (script start, JSON, scene, "
+                << "first frame: " << (s.count("timings-ms") ? s.at("timings-ms") : "") << ")\n";
     const auto row = logRow(dir() / "run" / "log.csv", t - 0.01);
     ASSERT_FALSE(row.empty()) << t;
     const std::vector<double> left = numbers(s.at("left-sole")),

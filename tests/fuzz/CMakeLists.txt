@@ -8,3 +8,10 @@ foreach(target IN ITEMS fuzz_scenario fuzz_plan fuzz_planner_parameters fuzz_map
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The robot model loader: src/sim/robot_model.cpp needs tinyxml2 and core only (not MuJoCo, which
+# the fuzz build does not instrument), so it is compiled into its target directly.
+add_executable(fuzz_robot_model fuzz_robot_model.cpp ${PROJECT_SOURCE_DIR}/src/sim/robot_model.cpp)
+target_include_directories(fuzz_robot_model PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(fuzz_robot_model PRIVATE wos::core tinyxml2::tinyxml2 wos_warnings)
+target_compile_options(fuzz_robot_model PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_robot_model PRIVATE -fsanitize=fuzzer)
