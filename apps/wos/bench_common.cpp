@@ -13,8 +13,6 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
-#include "wos/sim/robot_model.hpp"
-#include "wos/sim/simulation.hpp"
 
 namespace wos::cli {
 
@@ -69,13 +67,6 @@ WalkablePlan loadStoredPlan(const StoredPlan& p) {
   w.world = loadScenario(w.scenarioFile);
   w.plan = planning::loadPlanFile(p.path);
   return w;
-}
-
-std::string readRobotXml(const std::string& path) {
-  const std::string file = path.empty() ? sim::defaultRobotPath() : path;
-  std::string xml = sim::loadRobotModel(file);
-  sim::checkRobotModel(xml, file);  // a bad model is named once, before the first run
-  return xml;
 }
 
 nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,

@@ -49,9 +49,6 @@ struct WalkablePlan {
 /// Reads a stored plan and its scenario (found as wos plan finds it); throws InputError.
 WalkablePlan loadStoredPlan(const StoredPlan& p);
 
-/// The robot MJCF text of `path` ("" : data/robots/hrp4like.xml).
-std::string readRobotXml(const std::string& path);
-
 /// Walks `p` in MuJoCo with `loop` (pipeline::walkPlan) and returns its walkRecord; the summary
 /// goes to `summary` if given.
 nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,

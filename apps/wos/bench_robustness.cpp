@@ -27,6 +27,7 @@
 #include "wos/pipeline/walk.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/planner_factory.hpp"
+#include "wos/sim/simulation.hpp"
 
 namespace wos::cli {
 namespace {
@@ -216,13 +217,18 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   return j;
 }
 
-// DIR/robustness.md and DIR/impulse.png, neither of them one of the `inputs`.
-void writeOutputs(const std::vector<nlohmann::json>& records, const fs::path& dir,
-                  const std::vector<std::string>& inputs) {
-  const std::string table = (dir / "robustness.md").string(), plot = (dir / "impulse.png").string();
-  checkOutputPaths({{"--out", table}, {"--out", plot}}, inputs);
-  wos::writeTextFile(table, robustnessTables(records), "--out");
-  drawImpulsePlot(records, plot);
+// Refuses DIR/robustness.md and DIR/impulse.png if one of them is one of the `inputs` (before
+// the work that fills them).
+void checkOutputs(const fs::path& dir, const std::vector<std::string>& inputs) {
+  checkOutputPaths(
+      {{"--out", (dir / "robustness.md").string()}, {"--out", (dir / "impulse.png").string()}},
+      inputs);
+}
+
+// DIR/robustness.md and DIR/impulse.png (checkOutputs first).
+void writeOutputs(const std::vector<nlohmann::json>& records, const fs::path& dir) {
+  wos::writeTextFile((dir / "robustness.md").string(), robustnessTables(records), "--out");
+  drawImpulsePlot(records, (dir / "impulse.png").string());
 }
 
 int runRobustness(const Options& o) {
@@ -231,13 +237,14 @@ int runRobustness(const Options& o) {
   if (ec || !fs::is_directory(o.out)) throw InputError(o.out, "--out", "cannot create directory");
   const fs::path dir(o.out);
   if (!o.tables.empty()) {  // rebuild the tables and the plot from JSON lines of any shards
+    checkOutputs(dir, o.tables);
     std::vector<nlohmann::json> records;
     readJsonLines(o.tables, "--tables", [&](const nlohmann::json& j) {
       if (!j.is_object() || !j.contains("sweep") || !j.contains("run_index"))
         throw std::invalid_argument("not a robustness record (no \"sweep\" or \"run_index\")");
       records.push_back(j);
     });
-    writeOutputs(records, dir, o.tables);
+    writeOutputs(records, dir);
     std::cerr << fmt::format("{} records -> {}\n", records.size(),
                              (dir / "robustness.md").string());
     return kOk;
@@ -304,12 +311,10 @@ int runRobustness(const Options& o) {
         });
     if (!planned.failure.empty()) throw std::runtime_error("planning failed: " + planned.failure);
   }
-  const std::string robotXml = readRobotXml(o.robot);
+  const std::string robotXml = sim::readRobotModel(o.robot);  // named once, before any walk
   std::vector<std::string> inputs{o.robot};
   for (const StoredPlan& p : stored) inputs.push_back(p.path);
-  checkOutputPaths(
-      {{"--out", (dir / "robustness.md").string()}, {"--out", (dir / "impulse.png").string()}},
-      inputs);  // refused before the first walk, not after the campaign
+  checkOutputs(dir, inputs);  // refused before the first walk, not after the campaign
   JsonLinesWriter out((dir / "robustness.jsonl").string(), "--out", inputs);
 
   std::vector<std::once_flag> timingOnce(pushPlans.size());
@@ -354,7 +359,7 @@ int runRobustness(const Options& o) {
       },
       [&](std::size_t k) { return fmt::format("run {} ({})", runs[k].index, runs[k].sweep); });
   if (!done.failure.empty()) throw std::runtime_error("a run failed: " + done.failure);
-  writeOutputs(records, dir, inputs);
+  writeOutputs(records, dir);
   std::cerr << fmt::format("{} runs (shard {}/{}), {} strict successes -> {}\n", runs.size(),
                            shard.index, shard.count, done.successes, dir.string());
   return kOk;

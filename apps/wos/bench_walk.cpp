@@ -16,6 +16,7 @@
 
 #include "wos/core/output_file.hpp"
 #include "wos/pipeline/walk.hpp"
+#include "wos/sim/simulation.hpp"
 
 namespace wos::cli {
 namespace {
@@ -145,7 +146,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     // Everything is read before the first walk: a bad file stops the campaign at once.
     std::vector<WalkablePlan> walks;
     for (const StoredPlan& p : plans) walks.push_back(loadStoredPlan(p));
-    const std::string robotXml = readRobotXml(o->robot);
+    const std::string robotXml = sim::readRobotModel(o->robot);  // named once, before any walk
     std::vector<std::string> inputs{o->robot};
     for (const StoredPlan& p : plans) inputs.push_back(p.path);
     checkOutputPaths({{"--output", o->output}, {"--table", o->table}}, inputs);

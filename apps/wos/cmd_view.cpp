@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "wos/core/error.hpp"
@@ -31,17 +32,17 @@ std::function<int()> setupView(CLI::App& app) {
       "and posed from the run's trajectory.csv (50 Hz), the planned footsteps and where the feet\n"
       "landed, the swing paths, the CoM, IS-MPC's ZMP reference and moving box, the measured ZMP,\n"
       "and each sole's ground reaction force as an arrow at its centre of pressure (1 m per kN).\n"
-      "On-line runs add the elevation map and the plan of each planner invocation (replans.json),\n"
-      "and the invocations on the timeline. In the page: play / pause (space), speed, follow or orbit camera (drag to turn,\n"
-      "wheel to zoom, right-drag to pan), layers on and off, the timeline (lift-offs, "
-      "touch-downs,\n"
-      "replans, stops, the fall or the goal) to scrub, a click on a footstep shows its data.\n"
+      "On-line runs add the elevation map and the plan of each planner invocation (replans.json)\n"
+      "and the invocations on the timeline. In the page: play / pause (space), speed, follow or\n"
+      "orbit camera (drag to turn, wheel to zoom, right-drag to pan), layers on and off, the\n"
+      "timeline (lift-offs, touch-downs, replans, stops, the fall or the goal) to scrub, a click\n"
+      "on a footstep shows its data.\n"
       "The URL's hash sets the view: #t=3.5&eye=x,y,z&target=x,y,z&hide=forces,map&play=1.\n"
       "three.js comes from Debian's libjs-three (or $WOS_THREE_DIR). docs/viewer.md has more.\n\n"
       "Examples:\n"
       "  wos walk rod -o run && wos view run -o run/replay.html\n"
-      "  wos plan rod -o plan.json --tree && wos view plan.json --scenario rod --tree -o "
-      "plan.html");
+      "  wos plan rod -o plan.json --tree\n"
+      "  wos view plan.json --scenario rod --tree -o plan.html");
   app.add_option("input", o->input, "A run directory of `wos walk`, or a plan.json")->required();
   app.add_option("-o,--output", o->output, "Replay page to write (default: RUN_DIR/replay.html)");
   app.add_option("--scenario", o->scenario,
@@ -57,27 +58,28 @@ std::function<int()> setupView(CLI::App& app) {
       if (!runDirectory) throw InputError("command line", "-o", "required for a plan.json");
       output = (fs::path(o->input) / "replay.html").string();
     }
-    nlohmann::json data;
+    // The inputs the page is made of, which the output may not replace.
+    std::vector<std::string> inputs;
+    std::string scenario;
     if (runDirectory) {
       if (!o->scenario.empty())
         throw InputError("command line", "--scenario",
                          "only for a plan.json (a run names its own)");
-      checkOutputPaths({{"-o", output}}, {(fs::path(o->input) / "summary.json").string(),
-                                          (fs::path(o->input) / "log.csv").string(),
-                                          (fs::path(o->input) / "trajectory.csv").string()});
-      OutputFile out(output, "-o");
-      data = pipeline::runReplayData(o->input);
-      out.stream() << pipeline::replayHtml(data);
-      out.commit();
+      for (const char* f : {"summary.json", "log.csv", "trajectory.csv", "footsteps.json",
+                            "plan.json", "replans.json", "map.json"})
+        inputs.push_back((fs::path(o->input) / f).string());
     } else {
       if (o->scenario.empty())
         throw InputError("command line", "--scenario", "required with a plan.json");
-      const std::string scenario = planning::resolveScenario(o->scenario);
-      OutputFile out(output, "-o", {o->input, scenario});
-      data = pipeline::planReplayData(o->input, scenario, o->tree);
-      out.stream() << pipeline::replayHtml(data);
-      out.commit();
+      scenario = planning::resolveScenario(o->scenario);
+      inputs = {o->input, scenario};
     }
+    OutputFile out(output, "-o", inputs);
+    const nlohmann::json data = runDirectory
+                                    ? pipeline::runReplayData(o->input)
+                                    : pipeline::planReplayData(o->input, scenario, o->tree);
+    out.stream() << pipeline::replayHtml(data);
+    out.commit();
     spdlog::info("wrote {} ({:.1f} MB; {} frames)", output,
                  static_cast<double>(fs::file_size(output, ec)) / 1e6,
                  data["frames"]["count"].get<std::size_t>());

@@ -48,8 +48,7 @@ extern "C" void removeTemporariesAndExit(int sig) {
     const char* p = slot.exchange(nullptr);
     if (p != nullptr) ::unlink(p);
   }
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
+  std::raise(sig);  // SA_RESETHAND restored the default action
 }
 
 fs::path normalised(const std::string& p) {

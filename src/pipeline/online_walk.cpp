@@ -18,7 +18,6 @@
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/sim/mujoco_handles.hpp"
-#include "wos/sim/robot_model.hpp"
 #include "wos/sim/simulation.hpp"
 #include "wos/terrain/map_io.hpp"
 #include "wos/viz/map_painter.hpp"
@@ -631,8 +630,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   const WalkRequest& wr = request.walk;
   const Scenario scenario = loadScenario(wr.scenarioPath);
   const std::string robotPath = wr.robotPath.empty() ? sim::defaultRobotPath() : wr.robotPath;
-  const std::string robotXml = sim::loadRobotModel(robotPath);
-  sim::checkRobotModel(robotXml, robotPath);
+  const std::string robotXml = sim::readRobotModel(robotPath);
   const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;

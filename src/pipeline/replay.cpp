@@ -16,10 +16,10 @@
 #include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
 #include "wos/core/footstep_plan.hpp"
+#include "wos/core/json_file.hpp"
 #include "wos/core/yaml_reader.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
-#include "wos/sim/robot_model.hpp"
 #include "wos/sim/replay_model.hpp"
 #include "wos/sim/simulation.hpp"
 #include "wos/terrain/map_io.hpp"
@@ -115,14 +115,6 @@ Csv readCsv(const std::string& path) {
   return csv;
 }
 
-json readJsonFile(const std::string& path) {
-  try {
-    return json::parse(readTextFile(path));
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-}
-
 const char* shapeName(sim::GeomShape s) {
   switch (s) {
     case sim::GeomShape::Plane:
@@ -175,17 +167,6 @@ void addModel(const sim::ReplayModel& m, json& j) {
     j["sites"].push_back({{"name", s.name}, {"body", s.body}, {"pos", vec(s.position)}});
 }
 
-json footstepsJson(const std::vector<Footstep>& steps) {
-  json a = json::array();
-  for (const Footstep& f : steps)
-    a.push_back({{"foot", std::string(toString(f.foot))},
-                 {"x", f.position.x()},
-                 {"y", f.position.y()},
-                 {"z", f.position.z()},
-                 {"theta", f.theta}});
-  return a;
-}
-
 // The swing paths of a plan.json's steps: the sampled points' x, y, z.
 json swingPaths(const json& plan) {
   json paths = json::array();
@@ -226,35 +207,6 @@ std::string summaryString(const json& summary, const char* key, const std::strin
                                                            : fallback;
 }
 
-// Reads a planner.csv of an on-line run into replan events (time, step, outcome).
-void addReplans(const fs::path& dir, json& j) {
-  const fs::path path = dir / "planner.csv";
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return;
-  std::istringstream in(readTextFile(path.string()));
-  std::string line;
-  if (!std::getline(in, line)) return;
-  const std::vector<std::string> names = splitCommas(line);
-  const auto col = [&](const std::string& n) {
-    const auto it = std::find(names.begin(), names.end(), n);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-  };
-  const int t = col("t"), step = col("j"), outcome = col("outcome"), stop = col("at_stop");
-  if (t < 0) return;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = splitCommas(line);
-    if (cells.size() != names.size()) continue;
-    json e = {
-        {"t", std::strtod(cells[static_cast<std::size_t>(t)].c_str(), nullptr)},
-        {"kind", stop >= 0 && cells[static_cast<std::size_t>(stop)] == "1" ? "stop" : "replan"}};
-    std::string text = "planner invocation";
-    if (step >= 0) text += " for step " + cells[static_cast<std::size_t>(step)];
-    if (outcome >= 0) text += ": " + cells[static_cast<std::size_t>(outcome)];
-    e["text"] = text;
-    j["events"].push_back(std::move(e));
-  }
-}
-
 }  // namespace
 
 json runReplayData(const std::string& runDir) {
@@ -270,8 +222,7 @@ json runReplayData(const std::string& runDir) {
     throw InputError(summaryPath, "scenario_file", "missing: not the summary of a walk");
   const std::string robotPath = summaryString(summary, "robot", sim::defaultRobotPath());
   const Scenario scenario = loadScenario(scenarioPath);
-  const std::string robotXml = sim::loadRobotModel(robotPath);
-  sim::checkRobotModel(robotXml, robotPath);
+  const std::string robotXml = sim::readRobotModel(robotPath);
   sim::Simulation sim(scenario, robotXml);
   const sim::ReplayModel model = sim::replayModel(sim);
 
@@ -396,7 +347,24 @@ json runReplayData(const std::string& runDir) {
     if (before > 0.5 && now < 0.5)
       j["events"].push_back({{"t", t}, {"kind", "touchdown"}, {"text", "touch-down"}});
   }
-  addReplans(dir, j);
+  // The planner invocations of an on-line run (replans.json, read below).
+  const std::string replansPath = (dir / "replans.json").string();
+  if (fs::is_regular_file(replansPath, ec)) {
+    json replans = readJsonFile(replansPath);
+    if (!replans.is_object() || !replans.contains("invocations") ||
+        !replans["invocations"].is_array() || !replans.contains("cells"))
+      throw InputError(replansPath, "invocations", "not the replans.json of an on-line walk");
+    for (const json& inv : replans["invocations"]) {
+      if (!inv.is_object() || !inv.contains("t") || !inv["t"].is_number())
+        throw InputError(replansPath, "invocations[].t", "missing or not a number");
+      j["events"].push_back(
+          {{"t", inv["t"]},
+           {"kind", inv.value("at_stop", false) ? "stop" : "replan"},
+           {"text", "planner invocation for step " + std::to_string(inv.value("step", 0)) + ": " +
+                        inv.value("outcome", std::string())}});
+    }
+    j["replans"] = std::move(replans);
+  }
   const double end = times.back();
   if (summary.value("fell", false))
     j["events"].push_back({{"t", end},
@@ -408,17 +376,9 @@ json runReplayData(const std::string& runDir) {
     return a["t"].get<double>() < b["t"].get<double>();
   });
 
-  // The on-line map as the walk left it, and as each planner invocation had it (replans.json).
+  // The on-line map as the walk left it (drawn when there is no replans.json).
   const std::string mapPath = (dir / "map.json").string();
   if (fs::is_regular_file(mapPath, ec)) j["map"] = mapJson(loadElevationMap(mapPath));
-  const std::string replansPath = (dir / "replans.json").string();
-  if (fs::is_regular_file(replansPath, ec)) {
-    json replans = readJsonFile(replansPath);
-    if (!replans.is_object() || !replans.contains("invocations") ||
-        !replans["invocations"].is_array() || !replans.contains("cells"))
-      throw InputError(replansPath, "invocations", "not the replans.json of an on-line walk");
-    j["replans"] = std::move(replans);
-  }
   return j;
 }
 
@@ -426,8 +386,7 @@ json planReplayData(const std::string& planPath, const std::string& scenarioPath
   json document;
   const FootstepPlan plan = planning::loadPlanFile(planPath, &document);
   const Scenario scenario = loadScenario(scenarioPath);
-  const std::string robotPath = sim::defaultRobotPath();
-  const std::string robotXml = sim::loadRobotModel(robotPath);
+  const std::string robotXml = sim::readRobotModel("");  // the default robot
   sim::Simulation sim(scenario, robotXml);
   const sim::ReplayModel model = sim::replayModel(sim);
   json j;
@@ -448,7 +407,7 @@ json planReplayData(const std::string& planPath, const std::string& scenarioPath
   sim::appendBodyPoses(sim, 0.0, q, poses);
   j["frames"] = {{"count", 1}, {"t", floats({0.0f})}, {"poses", floats(poses)}};
   j["series"] = json::object();
-  j["footsteps"] = {{"planned", footstepsJson(plan.footsteps)}};
+  j["footsteps"] = {{"planned", planning::footstepsToJson(plan)}};
   j["swings"] = swingPaths(document);
   j["events"] = json::array();
   if (withTree && document.contains("tree")) j["tree"] = document["tree"];

@@ -17,7 +17,6 @@
 #include "wos/planning/plan_io.hpp"
 #include "wos/planning/planner_factory.hpp"
 #include "wos/sim/mujoco_handles.hpp"
-#include "wos/sim/robot_model.hpp"
 #include "wos/sim/simulation.hpp"
 
 namespace wos::pipeline {
@@ -247,10 +246,8 @@ void checkPlanFitsScenario(const FootstepPlan& plan, const Scenario& scenario,
 
 WalkSummary runWalk(const WalkRequest& request) {
   const Scenario scenario = loadScenario(request.scenarioPath);
-  const std::string robotPath =
-      request.robotPath.empty() ? sim::defaultRobotPath() : request.robotPath;
-  const std::string robotXml = sim::loadRobotModel(robotPath);
-  sim::checkRobotModel(robotXml, robotPath);  // before the planner's budget is spent
+  // Checked before the planner's budget is spent.
+  const std::string robotXml = sim::readRobotModel(request.robotPath);
   const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).

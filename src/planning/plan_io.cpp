@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "wos/core/error.hpp"
+#include "wos/core/json_file.hpp"
 #include "wos/core/yaml_reader.hpp"
 
 namespace wos::planning {
@@ -164,12 +165,7 @@ FootstepPlan planFromJson(const nlohmann::json& j, const std::string& source) {
 }
 
 FootstepPlan loadPlanFile(const std::string& path, nlohmann::json* document) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readTextFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  nlohmann::json j = readJsonFile(path);
   FootstepPlan plan = planFromJson(j, path);
   if (document) *document = std::move(j);
   return plan;

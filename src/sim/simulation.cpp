@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "wos/core/error.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos/sim/scene.hpp"
 
 namespace wos::sim {
@@ -532,6 +533,13 @@ bool Simulation::jointRange(const std::string& name, double margin, double& lowe
 Vec3 Simulation::com() const {
   const mjtNum* c = data_->subtree_com + 3 * layout_.rootBody;
   return {c[0], c[1], c[2]};
+}
+
+std::string readRobotModel(const std::string& path) {
+  const std::string file = path.empty() ? defaultRobotPath() : path;
+  std::string xml = loadRobotModel(file);
+  checkRobotModel(xml, file);
+  return xml;
 }
 
 void checkRobotModel(const std::string& robotXml, const std::string& path) {

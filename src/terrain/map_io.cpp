@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wos/core/error.hpp"
+#include "wos/core/json_file.hpp"
 #include "wos/core/output_file.hpp"
 
 namespace wos {
@@ -213,14 +214,7 @@ void saveElevationMap(const ElevationMap& map, const std::string& path) {
 
 ElevationMap loadElevationMap(const std::string& path) {
   namespace fs = std::filesystem;
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the map header");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = readJsonFile(path);
   const auto field = [&](const char* name) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(name)) throw InputError(path, name, "missing");
     return j[name];

@@ -148,6 +148,16 @@ int differingPixels(const Image& a, const Image& b) {
   return n;
 }
 
+// The pixels the `layers` (comma-separated) change in a screenshot of `page` at `hash`: the page
+// with them against the page with them hidden.
+int layerPixels(const fs::path& page, const std::string& hash, const std::string& layers) {
+  const std::string with = (dir() / "with.png").string(),
+                    without = (dir() / "without.png").string();
+  chromium(page, hash, with);
+  chromium(page, hash + (hash.empty() ? "" : "&") + "hide=" + layers, without);
+  return differingPixels(readPng(with), readPng(without));
+}
+
 // log.csv's row stamped t (its measurements are those at t + 10 ms), by column name.
 std::map<std::string, double> logRow(const fs::path& log, double t) {
   std::istringstream in(slurp(log));
@@ -241,11 +251,7 @@ TEST(View, APlansReplayDrawsItsFootsteps) {
       << slurp(dir() / "wos.out");
   const fs::path page = dir() / "plan.html";
   expectLoaded(status(chromium(page, "")), "plan replay");
-  const std::string with = (dir() / "with.png").string(),
-                    without = (dir() / "without.png").string();
-  chromium(page, "", with);
-  chromium(page, "hide=planned,swings", without);
-  EXPECT_GT(differingPixels(readPng(with), readPng(without)), 1000) << "no footsteps drawn";
+  EXPECT_GT(layerPixels(page, "", "planned,swings"), 1000) << "no footsteps drawn";
 }
 
 TEST(View, AnOnlineWalksReplayLoadsWithItsMapAndReplans) {
@@ -258,11 +264,7 @@ TEST(View, AnOnlineWalksReplayLoadsWithItsMapAndReplans) {
   EXPECT_NE(dom.find("data-layer=\"map\""), std::string::npos) << "no map layer";
   const std::string html = slurp(page);
   EXPECT_NE(html.find("\"kind\":\"replan\""), std::string::npos) << "no replan on the timeline";
-  const std::string with = (dir() / "with.png").string(),
-                    without = (dir() / "without.png").string();
-  chromium(page, "t=3", with);
-  chromium(page, "t=3&hide=map", without);
-  EXPECT_GT(differingPixels(readPng(with), readPng(without)), 1000) << "no map drawn";
+  EXPECT_GT(layerPixels(page, "t=3", "map"), 1000) << "no map drawn";
 }
 
 TEST(View, BadInputIsNamed) {

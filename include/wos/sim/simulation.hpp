@@ -257,4 +257,9 @@ class Simulation {
 /// InputError naming `path` (the file the text came from) and the problem.
 void checkRobotModel(const std::string& robotXml, const std::string& path);
 
+/// The robot every command walks: the MJCF of `path` (empty: defaultRobotPath()) made
+/// self-contained by loadRobotModel (robot_model.hpp), then checked by checkRobotModel, before
+/// any planning or walking. Throws InputError naming the file.
+std::string readRobotModel(const std::string& path);
+
 }  // namespace wos::sim
