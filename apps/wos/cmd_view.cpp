@@ -1,6 +1,8 @@
 // `wos view`: an interactive 3D replay of a run directory or a plan, one HTML file (issue 17).
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -80,8 +82,9 @@ std::function<int()> setupView(CLI::App& app) {
                                     : pipeline::planReplayData(o->input, scenario, o->tree);
     out.stream() << pipeline::replayHtml(data);
     out.commit();
-    spdlog::info("wrote {} ({:.1f} MB; {} frames)", output,
-                 static_cast<double>(fs::file_size(output, ec)) / 1e6,
+    const std::uintmax_t bytes = fs::file_size(output, ec);  // none for /dev/null
+    spdlog::info("wrote {} ({}{} frames)", output,
+                 ec ? std::string() : fmt::format("{:.1f} MB; ", static_cast<double>(bytes) / 1e6),
                  data["frames"]["count"].get<std::size_t>());
     return static_cast<int>(kOk);
   };
