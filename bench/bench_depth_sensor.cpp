@@ -42,7 +42,7 @@ void depthCapture(benchmark::State& state, bool reference) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const Scenario scenario =
       loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/maze_dynamic.yaml");
-  sim::Simulation s(scenario, sim::readTextFile(sim::defaultRobotPath()));
+  sim::Simulation s(scenario, sim::readTextFile(sim::defaultRobotModelPath()));
   s.updateMovingObstacles(45.0);  // both moving obstacles in the world
   if (state.range(2) == 0) {
     placeRobot(s, 0.0, 9.2, -std::numbers::pi / 2, 0.3,

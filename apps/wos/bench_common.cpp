@@ -69,11 +69,11 @@ WalkablePlan loadStoredPlan(const StoredPlan& p) {
   return w;
 }
 
-nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
+nlohmann::json walkAndRecord(const WalkablePlan& p, const sim::Robot& robot,
                              const pipeline::WalkLoopOptions& loop,
                              pipeline::WalkSummary* summary) {
   std::vector<pipeline::WalkLogRow> log;
-  const pipeline::WalkSummary s = pipeline::walkPlan(p.world, robotXml, p.plan, loop, &log);
+  const pipeline::WalkSummary s = pipeline::walkPlan(p.world, robot, p.plan, loop, &log);
   if (summary != nullptr) *summary = s;
   return walkRecord(p.scenario, p.scenarioFile, p.seed, p.path, s, log, loop);
 }

@@ -51,7 +51,7 @@ WalkablePlan loadStoredPlan(const StoredPlan& p);
 
 /// Walks `p` in MuJoCo with `loop` (pipeline::walkPlan) and returns its walkRecord; the summary
 /// goes to `summary` if given.
-nlohmann::json walkAndRecord(const WalkablePlan& p, const std::string& robotXml,
+nlohmann::json walkAndRecord(const WalkablePlan& p, const sim::Robot& robot,
                              const pipeline::WalkLoopOptions& loop,
                              pipeline::WalkSummary* summary = nullptr);
 

@@ -93,8 +93,8 @@ struct PushTiming {
   double mass = 0.0;         // the robot's mass [kg]
 };
 
-PushTiming pushTiming(const WalkablePlan& p, const std::string& robotXml, std::size_t nth) {
-  const pipeline::WalkLoop loop(p.world, robotXml, p.plan, pipeline::WalkLoopOptions{});
+PushTiming pushTiming(const WalkablePlan& p, const sim::Robot& robot, std::size_t nth) {
+  const pipeline::WalkLoop loop(p.world, robot, p.plan, pipeline::WalkLoopOptions{});
   PushTiming t;
   t.step = pushStep(p.plan, nth);
   t.start = loop.stepStart(t.step);
@@ -111,14 +111,13 @@ struct PushedWalk {
   pipeline::WalkLoopOptions options;  // the options it ran with
 };
 
-PushedWalk pushedWalk(const WalkablePlan& p, const std::string& robotXml,
-                      const pipeline::Push& push, double after,
-                      const pipeline::WalkLoopOptions& base) {
+PushedWalk pushedWalk(const WalkablePlan& p, const sim::Robot& robot, const pipeline::Push& push,
+                      double after, const pipeline::WalkLoopOptions& base) {
   pipeline::WalkLoopOptions o = base;
   o.pushes = {push};
   PushedWalk w;
   w.options = o;
-  pipeline::WalkLoop loop(p.world, robotXml, p.plan, o);
+  pipeline::WalkLoop loop(p.world, robot, p.plan, o);
   const double stop = push.start + push.duration + after;
   const auto t0 = std::chrono::steady_clock::now();
   while (loop.time() < stop - 1e-9 && loop.stepMpc()) {
@@ -167,7 +166,7 @@ bool flatPlan(const FootstepPlan& plan) {
   });
 }
 
-nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, const PushCase& c,
+nlohmann::json pushRecord(const WalkablePlan& p, const sim::Robot& robot, const PushCase& c,
                           const PushTiming& timing, const Options& o) {
   pipeline::Push push;
   push.start = timing.start + c.phase * timing.singleSupport;
@@ -177,7 +176,7 @@ nlohmann::json pushRecord(const WalkablePlan& p, const std::string& robotXml, co
   const ImpulseBisection b = bisectImpulse(o.maxImpulse, o.resolution, [&](double impulse) {
     const Vec2 f = world * impulse / o.pushDuration;
     push.force = Vec3(f.x(), f.y(), 0.0);
-    PushedWalk w = pushedWalk(p, robotXml, push, o.afterPush, o.base);
+    PushedWalk w = pushedWalk(p, robot, push, o.afterPush, o.base);
     const bool survived = !w.summary.fell;
     walks[impulse] = std::move(w);
     return survived;
@@ -311,7 +310,7 @@ int runRobustness(const Options& o) {
         });
     if (!planned.failure.empty()) throw std::runtime_error("planning failed: " + planned.failure);
   }
-  const std::string robotXml = sim::readRobotModel(o.robot);  // named once, before any walk
+  const sim::Robot robot = sim::readRobot(o.robot);  // named once, before any walk
   std::vector<std::string> inputs{o.robot};
   for (const StoredPlan& p : stored) inputs.push_back(p.path);
   checkOutputs(dir, inputs);  // refused before the first walk, not after the campaign
@@ -328,8 +327,8 @@ int runRobustness(const Options& o) {
         if (r.sweep == "push") {
           const WalkablePlan& p = pushSlots[r.plan].walk;
           std::call_once(timingOnce[r.plan],
-                         [&] { timings[r.plan] = pushTiming(p, robotXml, o.pushNth); });
-          j = pushRecord(p, robotXml, pushCases()[r.point], timings[r.plan], o);
+                         [&] { timings[r.plan] = pushTiming(p, robot, o.pushNth); });
+          j = pushRecord(p, robot, pushCases()[r.point], timings[r.plan], o);
           j["plan_set"] = "stored";
         } else {
           const SweepPoint point = sweepPoints(r.sweep)[r.point];
@@ -338,7 +337,7 @@ int runRobustness(const Options& o) {
           if (slot.planned) {
             pipeline::WalkLoopOptions loop = o.base;
             point.apply(loop);
-            j = walkAndRecord(slot.walk, robotXml, loop);
+            j = walkAndRecord(slot.walk, robot, loop);
           } else {
             j = {{"scenario", slot.walk.scenario},
                  {"seed", slot.walk.seed},
@@ -423,7 +422,8 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       ->check(finite())
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
-  app->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  app->add_option("--robot", o->robot,
+                  "Robot profile (.yaml) or MJCF (default: data/robots/hrp4like.yaml)");
   addStabilizerOptions(*app, o->base);
   addSwingFeedbackOptions(*app, o->base);
   addLocalizationOption(*app, o->base);

@@ -77,7 +77,8 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
                    "$WOS_DATA_DIR/plans/walks)");
   walk->add_option("-o,--output", o->output, "JSON lines output")->capture_default_str();
   walk->add_option("--table", o->table, "Markdown table output");
-  walk->add_option("--robot", o->robot, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  walk->add_option("--robot", o->robot,
+                   "Robot profile (.yaml) or MJCF (default: data/robots/hrp4like.yaml)");
   walk->add_option("--friction", o->loop.frictionOverride,
                    "Friction coefficient of every walk (default: each scenario's, else 0.7)")
       ->check(finite())
@@ -146,7 +147,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     // Everything is read before the first walk: a bad file stops the campaign at once.
     std::vector<WalkablePlan> walks;
     for (const StoredPlan& p : plans) walks.push_back(loadStoredPlan(p));
-    const std::string robotXml = sim::readRobotModel(o->robot);  // named once, before any walk
+    const sim::Robot robot = sim::readRobot(o->robot);  // named once, before any walk
     std::vector<std::string> inputs{o->robot};
     for (const StoredPlan& p : plans) inputs.push_back(p.path);
     checkOutputPaths({{"--output", o->output}, {"--table", o->table}}, inputs);
@@ -155,7 +156,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     const ParallelOutcome done = runInParallel(
         plans.size(), o->jobs, "walks", "strict successes",
         [&](std::size_t k) {
-          rows[k] = walkAndRecord(walks[k], robotXml, o->loop);
+          rows[k] = walkAndRecord(walks[k], robot, o->loop);
           out.write(rows[k]);
           return rows[k]["success"].get<bool>();
         },

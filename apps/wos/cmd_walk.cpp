@@ -99,13 +99,17 @@ std::function<int()> setupWalk(CLI::App& app) {
   app.add_option("--plan", req->planPath,
                  "Walk this stored plan.json (from wos plan) instead of planning");
   app.add_option("--body-radius", req->bodyRadius,
-                 "Planner's body-cylinder radius r_b for this robot [m] (<= 0: the paper's)")
+                 "Planner's body-cylinder radius r_b for this robot [m] (<= 0: the paper's; "
+                 "default: the robot profile's body.radius)")
       ->check(finite())
+      ->each([req](const std::string&) { req->robotBodyModel = false; })
       ->capture_default_str();
   app.add_option("--support-body-radius", req->supportBodyRadius,
                  "Planner's support body disc r_s about each landing for this robot [m] (the "
-                 "torso over the support foot; <= 0: off, as in the paper)")
+                 "torso over the support foot; <= 0: off, as in the paper; default: the robot "
+                 "profile's body.support_radius)")
       ->check(finite())
+      ->each([req](const std::string&) { req->robotBodyModel = false; })
       ->capture_default_str();
   app.add_option("--footprint-margin", req->footprintMargin,
                  "Off-line planner's enlarged footprint (R1, R3) for the plan to be walked [m] "
@@ -173,7 +177,10 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--robot", req->robotPath, "Robot MJCF (default: data/robots/hrp4like.xml)");
+  app.add_option("--robot", req->robotPath,
+                 "Robot profile (.yaml: the model file and which joint, site and geom is which; "
+                 "docs/robot.md, \"Bring your robot\") or a bare MJCF that follows the hrp4like "
+                 "naming (default: data/robots/hrp4like.yaml)");
   app.add_option("--snapshots", req->snapshots, "Number of offscreen snapshots")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();

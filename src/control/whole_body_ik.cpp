@@ -26,8 +26,10 @@ WholeBodyIk::WholeBodyIk(const KinematicModel& model, const Eigen::VectorXd& nom
     : settings_(settings),
       nv_(model.nv()),
       nj_(model.jointCount()),
-      neckYaw_(model.jointIndex("NECK_Y")),
-      neckPitch_(model.jointIndex("NECK_P")),
+      neckYaw_(settings.neckYawJoint != -1 ? std::max(-1, settings.neckYawJoint)
+                                           : model.jointIndex("NECK_Y")),
+      neckPitch_(settings.neckPitchJoint != -1 ? std::max(-1, settings.neckPitchJoint)
+                                               : model.jointIndex("NECK_P")),
       nominal_(nominalPosture),
       jacobian6_(6, nv_),
       j1_(kLevel1Rows, nv_),

@@ -210,6 +210,29 @@ void YamlMap::sequence(const std::string& key,
     fn(n[i], fieldPath(key) + "[" + std::to_string(i) + "]");
 }
 
+YAML::Node YamlMap::node(const std::string& key) {
+  return require(key);
+}
+
+std::vector<std::string> YamlMap::keys() const {
+  std::vector<std::string> out;
+  for (auto it = node_.begin(); it != node_.end(); ++it) out.push_back(it->first.Scalar());
+  return out;
+}
+
+std::vector<std::string> YamlMap::stringList(const std::string& key, bool allowEmpty) {
+  std::vector<std::string> out;
+  sequence(
+      key,
+      [&](const YAML::Node& item, const std::string& itemPath) {
+        if (!item.IsScalar() || item.Scalar().empty())
+          throw InputError(file_, itemPath, "expected a name", describe(item));
+        out.push_back(item.Scalar());
+      },
+      allowEmpty);
+  return out;
+}
+
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();

@@ -61,7 +61,7 @@ FootstepPlan restingPlan(const Stance& s) {
 
 }  // namespace
 
-OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, OnlineOptions options)
+OnlineWalk::OnlineWalk(const Scenario& scenario, const sim::Robot& robot, OnlineOptions options)
     : scenario_(scenario),
       options_(std::move(options)),
       planner_(options_.planner, options_.sensor, options_.seed),
@@ -72,10 +72,10 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
   // the true map, which is used for nothing else.
   const ElevationMap truth = buildElevationMap(scenario_, 0.0);
   const Stance start = initialStance(scenario_, truth);
-  loop_ = std::make_unique<WalkLoop>(scenario_, robotXml, restingPlan(start), options_.loop);
-  sensor_ = std::make_unique<sim::DepthSensor>(loop_->simulation(), "head_camera",
-                                               options_.imageWidth, options_.imageHeight,
-                                               options_.minRange, options_.maxRange);
+  loop_ = std::make_unique<WalkLoop>(scenario_, robot, restingPlan(start), options_.loop);
+  sensor_ = std::make_unique<sim::DepthSensor>(
+      loop_->simulation(), loop_->simulation().profile().camera, options_.imageWidth,
+      options_.imageHeight, options_.minRange, options_.maxRange);
   {
     // The optical frame in the head frame (both on the head link: a constant offset).
     Eigen::Matrix3d r;
@@ -106,8 +106,9 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const std::string& robotXml, On
   }
   const sim::Simulation& sim = loop_->simulation();
   double lo = 0, hi = 0;
-  if (sim.jointRange("NECK_Y", 0.02, lo, hi)) neckYawLimit_ = std::min(-lo, hi);
-  if (sim.jointRange("NECK_P", 0.02, lo, hi)) neckPitchLow_ = lo, neckPitchHigh_ = hi;
+  if (sim.jointRange(sim.profile().neckYaw, 0.02, lo, hi)) neckYawLimit_ = std::min(-lo, hi);
+  if (sim.jointRange(sim.profile().neckPitch, 0.02, lo, hi))
+    neckPitchLow_ = lo, neckPitchHigh_ = hi;
 
   // M_z^0: what the camera sees at the start, and the cells around the initial stance.
   mapper_ = std::make_unique<perception::ElevationMapper>(scenario_.bounds, scenario_.resolution,
@@ -627,20 +628,26 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
 }  // namespace
 
 WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
-  const WalkRequest& wr = request.walk;
-  const Scenario scenario = loadScenario(wr.scenarioPath);
-  const std::string robotPath = wr.robotPath.empty() ? sim::defaultRobotPath() : wr.robotPath;
-  const std::string robotXml = sim::readRobotModel(robotPath);
+  Scenario scenario = loadScenario(request.walk.scenarioPath);
+  const std::string robotPath =
+      request.walk.robotPath.empty() ? sim::defaultRobotPath() : request.walk.robotPath;
+  const sim::Robot robot = sim::readRobot(robotPath);
+  const WalkRequest wr = forRobot(request.walk, robot.profile);
+  {
+    const sim::Simulation probe(scenario, robot);
+    scenario.foot = probe.layout().commonSole();
+  }
   const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;
   options.seed = wr.seed;
+  options.planner = withRobotParameters(options.planner, robot.profile);
   options.planner.setCriterion(planning::parseCriterion(wr.criterion));
   applyBodyModel(wr, options.planner);
 
   std::unique_ptr<OnlineWalk> walk;
   try {
-    walk = std::make_unique<OnlineWalk>(scenario, robotXml, options);
+    walk = std::make_unique<OnlineWalk>(scenario, robot, options);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

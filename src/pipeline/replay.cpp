@@ -222,8 +222,8 @@ json runReplayData(const std::string& runDir) {
     throw InputError(summaryPath, "scenario_file", "missing: not the summary of a walk");
   const std::string robotPath = summaryString(summary, "robot", sim::defaultRobotPath());
   const Scenario scenario = loadScenario(scenarioPath);
-  const std::string robotXml = sim::readRobotModel(robotPath);
-  sim::Simulation sim(scenario, robotXml);
+  const sim::Robot robot = sim::readRobot(robotPath);
+  sim::Simulation sim(scenario, robot);
   const sim::ReplayModel model = sim::replayModel(sim);
 
   json j;
@@ -386,8 +386,8 @@ json planReplayData(const std::string& planPath, const std::string& scenarioPath
   json document;
   const FootstepPlan plan = planning::loadPlanFile(planPath, &document);
   const Scenario scenario = loadScenario(scenarioPath);
-  const std::string robotXml = sim::readRobotModel("");  // the default robot
-  sim::Simulation sim(scenario, robotXml);
+  const sim::Robot robot = sim::readRobot("");  // the default robot
+  sim::Simulation sim(scenario, robot);
   const sim::ReplayModel model = sim::replayModel(sim);
   json j;
   j["format"] = "wos-replay";

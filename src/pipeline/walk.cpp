@@ -117,12 +117,11 @@ bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& go
   return false;
 }
 
-WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
-                     const FootstepPlan& plan, const WalkLoopOptions& options,
-                     std::vector<WalkLogRow>* log) {
+WalkSummary walkPlan(const Scenario& scenario, const sim::Robot& robot, const FootstepPlan& plan,
+                     const WalkLoopOptions& options, std::vector<WalkLogRow>* log) {
   WalkSummary s;
   s.planned = true;
-  WalkLoop loop(scenario, robotXml, plan, options);
+  WalkLoop loop(scenario, robot, plan, options);
   const Clock::time_point start = Clock::now();
   loop.run();
   s.wallTime = seconds(Clock::now() - start);
@@ -213,6 +212,19 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   return j.dump(2) + "\n";
 }
 
+WalkRequest forRobot(WalkRequest request, const RobotProfile& robot) {
+  if (!request.robotBodyModel) return request;
+  if (robot.bodyRadius) request.bodyRadius = *robot.bodyRadius;
+  if (robot.supportBodyRadius) request.supportBodyRadius = *robot.supportBodyRadius;
+  return request;
+}
+
+planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
+                                                const RobotProfile& robot) {
+  if (robot.plannerYaml.empty()) return params;
+  return planning::parsePlannerParameters(robot.plannerYaml, robot.file + " (planner)", params);
+}
+
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params) {
   if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
   params.rS = std::max(0.0, request.supportBodyRadius);
@@ -244,10 +256,17 @@ void checkPlanFitsScenario(const FootstepPlan& plan, const Scenario& scenario,
 
 }  // namespace
 
-WalkSummary runWalk(const WalkRequest& request) {
-  const Scenario scenario = loadScenario(request.scenarioPath);
+WalkSummary runWalk(const WalkRequest& given) {
+  Scenario scenario = loadScenario(given.scenarioPath);
   // Checked before the planner's budget is spent.
-  const std::string robotXml = sim::readRobotModel(request.robotPath);
+  const sim::Robot robot = sim::readRobot(given.robotPath);
+  const WalkRequest request = forRobot(given, robot.profile);
+  (void)withRobotParameters({}, robot.profile);  // its planner keys, checked even for a --plan
+  // The robot's sole is the footprint the planner checks (R1, R3).
+  {
+    const sim::Simulation probe(scenario, robot);
+    scenario.foot = probe.layout().commonSole();
+  }
   const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).
@@ -258,8 +277,10 @@ WalkSummary runWalk(const WalkRequest& request) {
     if (plan->stepCount() == 0) throw InputError(request.planPath, "steps", "the plan is empty");
     checkPlanFitsScenario(*plan, scenario, request.planPath);
   } else {
-    planning::PlannerParameters params = planning::makeParameters(
-        planning::parseCriterion(request.criterion), request.plannerParams, {});
+    planning::PlannerParameters params =
+        withRobotParameters(planning::makeParameters(planning::parseCriterion(request.criterion),
+                                                     request.plannerParams, {}),
+                            robot.profile);
     applyBodyModel(request, params);
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
     params.validate("--body-radius/--support-body-radius/--footprint-margin");
@@ -288,7 +309,7 @@ WalkSummary runWalk(const WalkRequest& request) {
   summary.planned = true;
 
   // 2-3. Gait generation and closed-loop simulation (Sec. 3.3-3.5).
-  WalkLoop loop(scenario, robotXml, *plan, request.loop, request.gait);
+  WalkLoop loop(scenario, robot, *plan, request.loop, request.gait);
   WalkRecorder recorder(loop, outputs.directory(), request.snapshots,
                         request.snapshots > 0 ? loop.endTime() / request.snapshots : 1.0,
                         request.video, request.videoFps);

@@ -19,15 +19,23 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 
-// The controller's settings with the shoulder rolls (SHOULDER_R in their names) left out of the
-// level-1 tasks, if the walk keeps the arms close to the body.
-control::IkSettings ikSettingsFor(control::IkSettings s, const sim::RobotLayout& layout,
+// The joint index (0-based, after the floating base) of `name` in `layout` (-1: none).
+int jointIndexOf(const sim::RobotLayout& layout, const std::string& name) {
+  if (name.empty()) return -1;
+  const auto it = std::find(layout.jointNames.begin(), layout.jointNames.end(), name);
+  return it == layout.jointNames.end() ? -1 : static_cast<int>(it - layout.jointNames.begin());
+}
+
+// The controller's settings for the robot: its neck joints (the profile's), and its shoulder
+// rolls left out of the level-1 tasks if the walk keeps the arms close to the body.
+control::IkSettings ikSettingsFor(control::IkSettings s, const sim::Simulation& sim,
                                   bool armsHoldPosture) {
+  const RobotProfile& p = sim.profile();
+  s.neckYawJoint = p.neckYaw.empty() ? -2 : jointIndexOf(sim.layout(), p.neckYaw);
+  s.neckPitchJoint = p.neckPitch.empty() ? -2 : jointIndexOf(sim.layout(), p.neckPitch);
   if (!armsHoldPosture) return s;
-  for (int j = 0; j < layout.jointCount; ++j) {
-    const std::string& n = layout.jointNames[static_cast<std::size_t>(j)];
-    if (n.find("SHOULDER_R") != std::string::npos) s.postureOnlyJoints.push_back(j);
-  }
+  for (const std::string& name : p.shoulderRoll)
+    if (const int j = jointIndexOf(sim.layout(), name); j >= 0) s.postureOnlyJoints.push_back(j);
   return s;
 }
 
@@ -83,29 +91,30 @@ control::ContactDetectorSettings detectorSettings(control::ContactDetectorSettin
 
 }  // namespace
 
-WalkLoop::WalkLoop(const Scenario& scenario, const std::string& robotXml, const FootstepPlan& plan,
+WalkLoop::WalkLoop(const Scenario& scenario, const sim::Robot& robot, const FootstepPlan& plan,
                    const WalkLoopOptions& options, const gait::GaitParams& gaitParams)
-    : WalkLoop(scenario, buildElevationMap(scenario), robotXml, plan, options, gaitParams) {}
+    : WalkLoop(scenario, buildElevationMap(scenario), robot, plan, options, gaitParams) {}
 
-WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std::string& robotXml,
+WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim::Robot& robot,
                    const FootstepPlan& plan, const WalkLoopOptions& options,
                    const gait::GaitParams& gaitParams)
     : plan_(prepareSteps(plan, map, scenario.foot, options, profiles_)),
       options_(options),
-      sim_(scenario, robotXml, simulationOptions(options, scenario)),
+      sim_(scenario, robot, simulationOptions(options, scenario)),
       kinematics_(sim_.controllerModel(), sim_.layout()),
       estimator_(sim_),
       estimatorKinematics_(sim_.controllerModel(), sim_.layout()),
       sensors_(sim_, options.sensors),
-      contactDetector_(detectorSettings(options.contactDetection, sim_.weight(), scenario.foot)),
+      contactDetector_(
+          detectorSettings(options.contactDetection, sim_.weight(), sim_.layout().commonSole())),
       baseEstimator_(estimatorKinematics_, options.baseEstimator),
       gravity_(sim_.controllerModel(), sim_.layout()),
-      ik_(kinematics_, sim::nominalPosture(kinematics_),
-          ikSettingsFor(options.ik, sim_.layout(), options.armsHoldPosture)),
+      ik_(kinematics_, sim::nominalPosture(kinematics_, sim_.profile()),
+          ikSettingsFor(options.ik, sim_, options.armsHoldPosture)),
       gait_(plan_, gaitParams),
       footDamping_(options.footDampingSettings),
       stabilizer_(options.stabilizerSettings),
-      foot_(scenario.foot),
+      foot_(sim_.layout().commonSole()),
       momentum_(sim_.controllerModel(), sim_.layout()),
       quality_(sim_.weight(), sim_.layout().jointNames, options.quality) {
   controlDt_ = options.physicsStep * options.physicsStepsPerControl;
@@ -129,7 +138,7 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
         "> 0, maxRelocalizationYawStep finite and >= 0");
   Stance stance{plan.footsteps[0], plan.footsteps[1]};
   const sim::StandingResult standing =
-      sim::standingConfiguration(kinematics_, stance, gait_.state().com);
+      sim::standingConfiguration(kinematics_, stance, gait_.state().com, sim_.profile());
   if (!standing.converged) {
     throw std::runtime_error(
         "walk loop: the initial stance is out of the robot's reach (CoM error " +
@@ -144,11 +153,10 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const std:
   qdCommand_ = Eigen::VectorXd::Zero(nj);
   qServo_ = qCommand_;
   qdServo_ = qdCommand_;
-  for (int i = 0; i < 2; ++i) {
-    const std::string side = i == 0 ? "L_" : "R_";
-    ankleRoll_[static_cast<std::size_t>(i)] = kinematics_.jointIndex(side + "ANKLE_R");
-    anklePitch_[static_cast<std::size_t>(i)] = kinematics_.jointIndex(side + "ANKLE_P");
-    if (ankleRoll_[static_cast<std::size_t>(i)] < 0 || anklePitch_[static_cast<std::size_t>(i)] < 0)
+  for (std::size_t i = 0; i < 2; ++i) {
+    ankleRoll_[i] = jointIndexOf(sim_.layout(), sim_.profile().ankleRoll[i]);
+    anklePitch_[i] = jointIndexOf(sim_.layout(), sim_.profile().anklePitch[i]);
+    if (ankleRoll_[i] < 0 || anklePitch_[i] < 0)
       throw std::runtime_error("walk loop: robot model lacks the ankle joints");
   }
   // The kinematic controller keeps every joint within a fraction of its speed limit, leaving the

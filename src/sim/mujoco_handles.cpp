@@ -53,8 +53,12 @@ std::string dataDirectory() {
   return wos::dataDirectory();
 }
 
-std::string defaultRobotPath() {
+std::string defaultRobotModelPath() {
   return dataDirectory() + "/robots/hrp4like.xml";
+}
+
+std::string defaultRobotPath() {
+  return dataDirectory() + "/robots/hrp4like.yaml";
 }
 
 }  // namespace wos::sim

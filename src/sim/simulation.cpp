@@ -20,46 +20,162 @@ namespace wos::sim {
 
 namespace {
 
-int requireId(const mjModel* m, mjtObj type, const char* name) {
-  const int id = mj_name2id(m, type, name);
-  if (id < 0) throw std::runtime_error(std::string("robot model lacks '") + name + "'");
-  return id;
+// The id of the part `name` of type `type`, which `profile` names; a missing one is an
+// InputError naming the profile's file and field (a bare model: a std::runtime_error).
+int requireId(const mjModel* m, mjtObj type, const std::string& name, const RobotProfile& profile,
+              const char* kind) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id >= 0) return id;
+  if (!profile.file.empty()) {
+    throw InputError(
+        profile.file, profile.fieldNaming(name),
+        std::string("the model (") + profile.model + ") has no " + kind + " of that name",
+        "'" + name + "'");
+  }
+  throw std::runtime_error("robot model lacks the " + std::string(kind) + " '" + name +
+                           "' (a bare model must follow the hrp4like naming; a robot profile "
+                           "names the parts of any model: docs/robot.md)");
 }
 
-bool isLegJoint(const std::string& name) {
-  return name.find("HIP") != std::string::npos || name.find("KNEE") != std::string::npos ||
-         name.find("ANKLE") != std::string::npos;
+// The bounding box, in the sole site's frame, of the geom g at the model's reference pose.
+void accumulateBounds(const mjModel* m, const mjData* d, int g, const Eigen::Matrix3d& siteR,
+                      const Vec3& siteP, Vec2& lo, Vec2& hi) {
+  Eigen::Matrix3d r;
+  const mjtNum* x = d->geom_xmat + 9 * g;
+  r << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+  const Vec3 p(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+  const auto add = [&](const Vec3& local) {
+    const Vec3 q = siteR.transpose() * (p + r * local - siteP);
+    lo = lo.cwiseMin(q.head<2>());
+    hi = hi.cwiseMax(q.head<2>());
+  };
+  const mjtNum* size = m->geom_size + 3 * g;
+  Vec3 half;
+  switch (m->geom_type[g]) {
+    case mjGEOM_MESH: {
+      const int mesh = m->geom_dataid[g];
+      for (int v = 0; v < m->mesh_vertnum[mesh]; ++v) {
+        const float* q = m->mesh_vert + 3 * (m->mesh_vertadr[mesh] + v);
+        add(Vec3(q[0], q[1], q[2]));
+      }
+      return;
+    }
+    case mjGEOM_BOX:
+    case mjGEOM_ELLIPSOID:
+      half = Vec3(size[0], size[1], size[2]);
+      break;
+    case mjGEOM_SPHERE:
+      half = Vec3::Constant(size[0]);
+      break;
+    case mjGEOM_CAPSULE:
+      half = Vec3(size[0], size[0], size[1] + size[0]);
+      break;
+    case mjGEOM_CYLINDER:
+      half = Vec3(size[0], size[0], size[1]);
+      break;
+    default:
+      half = Vec3::Constant(m->geom_rbound[g]);
+      break;
+  }
+  for (int c = 0; c < 8; ++c)
+    add(Vec3((c & 1) ? half.x() : -half.x(), (c & 2) ? half.y() : -half.y(),
+             (c & 4) ? half.z() : -half.z()));
 }
 
 }  // namespace
 
-RobotLayout::RobotLayout(const mjModel* m) {
-  rootBody = requireId(m, mjOBJ_BODY, "body");
+RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
+  rootBody = requireId(m, mjOBJ_BODY, profile.baseBody, profile, "body");
   firstRobotBody = rootBody;
-  const int root = requireId(m, mjOBJ_JOINT, "root");
-  if (m->jnt_type[root] != mjJNT_FREE || m->jnt_qposadr[root] != 0 || m->jnt_dofadr[root] != 0) {
-    throw std::runtime_error("robot model: 'root' must be the first joint and free");
+  const int root = requireId(m, mjOBJ_JOINT, profile.baseJoint, profile, "joint");
+  if (m->jnt_type[root] != mjJNT_FREE || m->jnt_qposadr[root] != 0 || m->jnt_dofadr[root] != 0 ||
+      m->jnt_bodyid[root] != rootBody) {
+    throw std::runtime_error("robot model: '" + profile.baseJoint +
+                             "' must be the first joint, free, on the base body '" +
+                             profile.baseBody + "'");
   }
   jointCount = m->njnt - 1;
   for (int j = 1; j < m->njnt; ++j) {
     if (m->jnt_type[j] != mjJNT_HINGE || m->jnt_qposadr[j] != 6 + j || m->jnt_dofadr[j] != 5 + j) {
-      throw std::runtime_error("robot model: every joint after 'root' must be a hinge, in order");
+      throw std::runtime_error("robot model: every joint after '" + profile.baseJoint +
+                               "' must be a hinge, in order");
     }
     jointNames.emplace_back(mj_id2name(m, mjOBJ_JOINT, j));
+  }
+  legJoint.assign(static_cast<std::size_t>(jointCount), 0);
+  waistJoint.assign(static_cast<std::size_t>(jointCount), 0);
+  for (const auto& [field, name] : profile.namedJoints()) {
+    const int j = requireId(m, mjOBJ_JOINT, name, profile, "joint") - 1;
+    if (j < 0)
+      throw InputError(profile.file, field, "is the floating base's joint", "'" + name + "'");
+    if (field.rfind("joints.hip", 0) == 0 || field.rfind("joints.knee", 0) == 0 ||
+        field.rfind("joints.ankle", 0) == 0)
+      legJoint[static_cast<std::size_t>(j)] = 1;
+    if (field.rfind("joints.waist", 0) == 0) waistJoint[static_cast<std::size_t>(j)] = 1;
+  }
+  for (const auto& [name, value] : profile.nominalPosture) {
+    (void)value;
+    (void)requireId(m, mjOBJ_JOINT, name, profile, "joint");
   }
   actuatorJoint.resize(static_cast<std::size_t>(m->nu));
   for (int a = 0; a < m->nu; ++a) {
     if (m->actuator_trntype[a] != mjTRN_JOINT) throw std::runtime_error("actuator not on a joint");
     actuatorJoint[static_cast<std::size_t>(a)] = m->actuator_trnid[2 * a] - 1;
   }
-  frameSite[static_cast<int>(control::Frame::LeftSole)] = requireId(m, mjOBJ_SITE, "l_sole_center");
-  frameSite[static_cast<int>(control::Frame::RightSole)] =
-      requireId(m, mjOBJ_SITE, "r_sole_center");
-  frameSite[static_cast<int>(control::Frame::Pelvis)] = requireId(m, mjOBJ_SITE, "pelvis");
-  frameSite[static_cast<int>(control::Frame::Torso)] = requireId(m, mjOBJ_SITE, "torso");
-  frameSite[static_cast<int>(control::Frame::Head)] = requireId(m, mjOBJ_SITE, "head_camera");
-  footGeom[0] = requireId(m, mjOBJ_GEOM, "l_foot");
-  footGeom[1] = requireId(m, mjOBJ_GEOM, "r_foot");
+  const auto site = [&](control::Frame f, const std::string& name) {
+    frameSite[static_cast<std::size_t>(f)] = requireId(m, mjOBJ_SITE, name, profile, "site");
+  };
+  site(control::Frame::LeftSole, profile.feet[0].sole);
+  site(control::Frame::RightSole, profile.feet[1].sole);
+  site(control::Frame::Pelvis, profile.pelvis);
+  site(control::Frame::Torso, profile.torso);
+  site(control::Frame::Head, profile.head);
+  geomFoot.assign(static_cast<std::size_t>(m->ngeom), -1);
+  for (int side = 0; side < 2; ++side) {
+    for (const std::string& name : profile.feet[side].geoms) {
+      const int g = requireId(m, mjOBJ_GEOM, name, profile, "geom");
+      if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0)
+        throw InputError(
+            profile.file.empty() ? "robot model" : profile.file, profile.fieldNaming(name),
+            "this foot geom collides with nothing (contype and conaffinity 0)", "'" + name + "'");
+      if (geomFoot[static_cast<std::size_t>(g)] >= 0)
+        throw InputError(profile.file.empty() ? "robot model" : profile.file,
+                         profile.fieldNaming(name), "the geom is on both feet", "'" + name + "'");
+      geomFoot[static_cast<std::size_t>(g)] = static_cast<signed char>(side);
+      footGeoms[static_cast<std::size_t>(side)].push_back(g);
+    }
+  }
+  // Sole rectangles: given, or from the foot geoms at the reference pose.
+  DataPtr d = makeData(m);
+  mj_kinematics(m, d.get());
+  for (int side = 0; side < 2; ++side) {
+    const FootProfile& fp = profile.feet[static_cast<std::size_t>(side)];
+    FootGeometry& out = sole[static_cast<std::size_t>(side)];
+    if (fp.size) {
+      out.length = (*fp.size)[0];
+      out.width = (*fp.size)[1];
+      continue;
+    }
+    const int sid = frameSite[side == 0 ? static_cast<std::size_t>(control::Frame::LeftSole)
+                                        : static_cast<std::size_t>(control::Frame::RightSole)];
+    Eigen::Matrix3d sr;
+    const mjtNum* x = d->site_xmat + 9 * sid;
+    sr << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+    const Vec3 sp(d->site_xpos[3 * sid], d->site_xpos[3 * sid + 1], d->site_xpos[3 * sid + 2]);
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const int g : footGeoms[static_cast<std::size_t>(side)])
+      accumulateBounds(m, d.get(), g, sr, sp, lo, hi);
+    // Rounded to 0.1 mm: the reference pose's kinematics leave ~1e-16 m of rounding error.
+    out.length = std::round(2e4 * std::min(-lo.x(), hi.x())) / 1e4;
+    out.width = std::round(2e4 * std::min(-lo.y(), hi.y())) / 1e4;
+    if (!(out.length > 0.01) || !(out.width > 0.01))
+      throw InputError(profile.file.empty() ? "robot model" : profile.file,
+                       side == 0 ? "feet.left" : "feet.right",
+                       "the sole site lies outside its foot geoms (or they are under 1 cm): "
+                       "give feet." +
+                           std::string(side == 0 ? "left" : "right") + ".size",
+                       fp.sole);
+  }
 }
 
 ServoGains ServoGains::defaults(const RobotLayout& layout) {
@@ -67,11 +183,10 @@ ServoGains ServoGains::defaults(const RobotLayout& layout) {
   g.kp.resize(layout.jointCount);
   g.kd.resize(layout.jointCount);
   for (int i = 0; i < layout.jointCount; ++i) {
-    const std::string& n = layout.jointNames[static_cast<std::size_t>(i)];
-    if (isLegJoint(n)) {
+    if (layout.legJoint[static_cast<std::size_t>(i)] != 0) {
       g.kp(i) = 3000.0;
       g.kd(i) = 150.0;
-    } else if (n.find("CHEST") != std::string::npos) {
+    } else if (layout.waistJoint[static_cast<std::size_t>(i)] != 0) {
       g.kp(i) = 1500.0;
       g.kd(i) = 60.0;
     } else {
@@ -82,31 +197,90 @@ ServoGains ServoGains::defaults(const RobotLayout& layout) {
   return g;
 }
 
-Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
+Simulation::Simulation(const Scenario& scenario, const Robot& robot,
                        const SimulationOptions& options)
-    : xml_(sceneXml(scenario, robotXml, options.scene)),
+    : xml_(sceneXml(scenario, robot.mjcf, options.scene)),
+      profile_(robot.profile),
       model_(loadModelFromXml(xml_, "scene.xml")),
       data_(makeData(model_.get())),
-      layout_(model_.get()),
+      layout_(model_.get(), profile_),
       options_(options) {
   model_->opt.timestep = options.timestep;
-  // The motors' torque limits (HRP-4's, the actuators' ctrlrange) are enforced by the servo law
-  // itself (servoStep), so MuJoCo must not clamp the actuator input.
+  const std::string source = profile_.file.empty() ? std::string("robot model") : profile_.file;
+  // The motors' torque limits (HRP-4's) are enforced by the servo law itself (servoStep), which
+  // writes the joint torque as the actuator's input: MuJoCo must neither clamp nor scale it.
   torqueLimit_ = Eigen::VectorXd::Zero(layout_.jointCount);
   motorTorque_ = Eigen::VectorXd::Zero(layout_.jointCount);
+  const auto profileValue = [](const std::vector<std::pair<std::string, double>>& table,
+                               const std::string& joint) {
+    for (const auto& [name, value] : table)
+      if (name == joint) return value;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
   for (int a = 0; a < model_->nu; ++a) {
-    const double lo = model_->actuator_ctrlrange[2 * a], hi = model_->actuator_ctrlrange[2 * a + 1];
-    if (!(model_->actuator_ctrllimited[a] != 0 && lo < 0.0 && hi > 0.0)) {
-      throw std::runtime_error("robot model: every actuator needs a symmetric ctrlrange");
+    const int j = layout_.actuatorJoint[static_cast<std::size_t>(a)];
+    const std::string& joint = layout_.jointNames[static_cast<std::size_t>(j)];
+    const char* actuatorName = mj_id2name(model_.get(), mjOBJ_ACTUATOR, a);
+    const std::string actuator =
+        actuatorName != nullptr ? actuatorName : "actuator " + std::to_string(a);
+    const double gear = model_->actuator_gear[6 * a];
+    if (model_->actuator_gaintype[a] != mjGAIN_FIXED ||
+        model_->actuator_biastype[a] != mjBIAS_NONE ||
+        model_->actuator_gainprm[mjNGAIN * a] != 1.0 || !(gear > 0.0)) {
+      throw InputError(source, "actuator '" + actuator + "'",
+                       "only torque motors (<motor>, positive gear) can be driven: wos closes the "
+                       "joint servo loop itself",
+                       "joint '" + joint + "'");
     }
-    torqueLimit_(layout_.actuatorJoint[static_cast<std::size_t>(a)]) = std::min(-lo, hi);
+    double limit = std::numeric_limits<double>::quiet_NaN();
+    const double* ctrl = model_->actuator_ctrlrange + 2 * a;
+    const double* force = model_->actuator_forcerange + 2 * a;
+    switch (profile_.torqueLimits) {
+      case LimitSource::Ctrlrange:
+        if (model_->actuator_ctrllimited[a] != 0 && ctrl[0] < 0.0 && ctrl[1] > 0.0)
+          limit = gear * std::min(-ctrl[0], ctrl[1]);
+        // A forcerange as well (MuJoCo would clamp at both): the smaller.
+        if (model_->actuator_forcelimited[a] != 0 && force[0] < 0.0 && force[1] > 0.0)
+          limit = std::min(limit, std::min(-force[0], force[1]));
+        break;
+      case LimitSource::Forcerange:
+        if (model_->actuator_forcelimited[a] != 0 && force[0] < 0.0 && force[1] > 0.0)
+          limit = std::min(-force[0], force[1]);
+        break;
+      case LimitSource::Profile:
+        limit = profileValue(profile_.torqueValues, joint);
+        break;
+      default:
+        break;
+    }
+    if (!(limit > 0.0) || !std::isfinite(limit)) {
+      const char* what = profile_.torqueLimits == LimitSource::Ctrlrange
+                             ? "needs a symmetric ctrlrange (its torque limit, limits.torque: "
+                               "ctrlrange)"
+                         : profile_.torqueLimits == LimitSource::Forcerange
+                             ? "needs a symmetric forcerange or actuatorfrcrange (limits.torque: "
+                               "forcerange)"
+                             : "needs its torque limit in limits.torque_values";
+      throw InputError(source, "actuator '" + actuator + "'", what, "joint '" + joint + "'");
+    }
+    torqueLimit_(j) = limit;
     model_->actuator_ctrllimited[a] = 0;
+    model_->actuator_forcelimited[a] = 0;
+    model_->actuator_gear[6 * a] = 1.0;
   }
-  // Joint speed limits: the model's custom numerics "wos_speed_limit_<joint>" [rad/s].
+  // Joint speed limits [rad/s]: the model's custom numerics "wos_speed_limit_<joint>", or the
+  // profile's table.
   speedLimit_ =
       Eigen::VectorXd::Constant(layout_.jointCount, std::numeric_limits<double>::infinity());
   for (int j = 0; j < layout_.jointCount; ++j) {
-    const std::string name = "wos_speed_limit_" + layout_.jointNames[static_cast<std::size_t>(j)];
+    const std::string& joint = layout_.jointNames[static_cast<std::size_t>(j)];
+    if (profile_.speedLimits == LimitSource::Profile) {
+      const double v = profileValue(profile_.speedValues, joint);
+      if (std::isfinite(v)) speedLimit_(j) = v;
+      continue;
+    }
+    if (profile_.speedLimits != LimitSource::Numeric) continue;
+    const std::string name = "wos_speed_limit_" + joint;
     const int id = mj_name2id(model_.get(), mjOBJ_NUMERIC, name.c_str());
     if (id < 0) continue;
     if (model_->numeric_size[id] < 1 || !(model_->numeric_data[model_->numeric_adr[id]] > 0.0)) {
@@ -114,6 +288,14 @@ Simulation::Simulation(const Scenario& scenario, const std::string& robotXml,
     }
     speedLimit_(j) = model_->numeric_data[model_->numeric_adr[id]];
   }
+  for (const auto& table : {&profile_.torqueValues, &profile_.speedValues})
+    for (const auto& [joint, value] : *table)
+      if (mj_name2id(model_.get(), mjOBJ_JOINT, joint.c_str()) < 0)
+        throw InputError(source,
+                         std::string(table == &profile_.torqueValues ? "limits.torque_values."
+                                                                     : "limits.speed_values.") +
+                             joint,
+                         "the model has no joint of that name", "'" + joint + "'");
   if (!(options.armatureScale > 0.0) || !std::isfinite(options.armatureScale)) {
     throw std::invalid_argument("simulation: the armature scale must be positive");
   }
@@ -311,7 +493,7 @@ void Simulation::applyContactSettings(const ContactSettings& c) {
   const double other = c.otherFriction > 0.0 ? c.otherFriction : c.friction;
   for (int g = 0; g < m->ngeom; ++g) {
     const bool robot = m->geom_bodyid[g] >= layout_.firstRobotBody;
-    const bool foot = g == layout_.footGeom[0] || g == layout_.footGeom[1];
+    const bool foot = layout_.geomFoot[static_cast<std::size_t>(g)] >= 0;
     mjtNum* f = m->geom_friction + 3 * g;
     if (foot) {
       f[0] = c.friction;
@@ -361,8 +543,8 @@ void Simulation::keepNominalModel() {
 void Simulation::applyHeavySoles() {
   keepNominalModel();
   mjModel* m = model_.get();
-  for (const int g : layout_.footGeom) {
-    const int b = m->geom_bodyid[g];
+  for (const std::vector<int>& geoms : layout_.footGeoms) {
+    const int b = m->geom_bodyid[geoms.front()];
     m->body_mass[b] = 1.0;
     for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] = 1.0;
   }
@@ -404,9 +586,7 @@ ContactReport Simulation::contacts() const {
     const bool robot1 = b1 >= layout_.firstRobotBody, robot2 = b2 >= layout_.firstRobotBody;
     if (robot1 == robot2) continue;  // world-world (none) or robot-robot (filtered)
     const int robotGeom = robot1 ? c.geom1 : c.geom2;
-    int foot = -1;
-    if (robotGeom == layout_.footGeom[0]) foot = 0;
-    if (robotGeom == layout_.footGeom[1]) foot = 1;
+    const int foot = layout_.geomFoot[static_cast<std::size_t>(robotGeom)];
     if (foot < 0) {
       if (!r.nonFootContact) r.nonFootGeom = robotGeom;
       r.nonFootContact = true;
@@ -535,19 +715,26 @@ Vec3 Simulation::com() const {
   return {c[0], c[1], c[2]};
 }
 
-std::string readRobotModel(const std::string& path) {
+Robot readRobot(const std::string& path) {
   const std::string file = path.empty() ? defaultRobotPath() : path;
-  std::string xml = loadRobotModel(file);
-  checkRobotModel(xml, file);
-  return xml;
+  Robot robot = isRobotProfilePath(file) ? [&] {
+    RobotProfile profile = readRobotProfile(file);
+    std::string xml = loadRobotModel(profile.model);
+    return Robot(std::move(xml), std::move(profile));
+  }()
+                                         : Robot(loadRobotModel(file));
+  if (robot.profile.model.empty()) robot.profile.model = file;
+  checkRobotModel(robot, file);
+  return robot;
 }
 
-void checkRobotModel(const std::string& robotXml, const std::string& path) {
-  const std::string name = std::filesystem::path(path).filename().string();
+void checkRobotModel(const Robot& robot, const std::string& path) {
+  const std::string model = robot.profile.model.empty() ? path : robot.profile.model;
+  const std::string name = std::filesystem::path(model).filename().string();
   try {
-    (void)loadModelFromXml(robotXml, name.empty() ? std::string("robot.xml") : name);
+    (void)loadModelFromXml(robot.mjcf, name.empty() ? std::string("robot.xml") : name);
   } catch (const std::exception& e) {
-    throw InputError(path, "robot model", e.what());
+    throw InputError(model, "robot model", e.what());
   }
   // A 4 x 4 m floor, the feet 0.2 m apart at its centre.
   Scenario flat;
@@ -558,7 +745,9 @@ void checkRobotModel(const std::string& robotXml, const std::string& path) {
   flat.startRight = {Vec2(0.0, -0.1), 0.0};
   flat.goal = {Vec2(1.0, 0.0), 0.5};
   try {
-    const Simulation sim(flat, robotXml);
+    const Simulation sim(flat, robot);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw InputError(path, "robot model", e.what());
   }

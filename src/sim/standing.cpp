@@ -9,31 +9,19 @@
 
 namespace wos::sim {
 
-Eigen::VectorXd nominalPosture(const control::KinematicModel& model) {
+Eigen::VectorXd nominalPosture(const control::KinematicModel& model, const RobotProfile& profile) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.jointCount());
-  const auto set = [&](const char* name, double value) {
+  for (const auto& [name, value] : profile.nominalPosture)
     if (const int i = model.jointIndex(name); i >= 0) q(i) = value;
-  };
-  for (const char* side : {"R_", "L_"}) {
-    const std::string s = side;
-    set((s + "HIP_P").c_str(), -0.4);
-    set((s + "KNEE_P").c_str(), 0.8);
-    set((s + "ANKLE_P").c_str(), -0.4);
-    set((s + "ELBOW_P").c_str(), -0.5);
-  }
-  // Arms close to the body (0.08 rad of adduction, forearms forward): the planner's body cylinder
-  // B about the stance midpoint must hold them while the waist sways over the support foot.
-  set("R_SHOULDER_R", 0.08);
-  set("L_SHOULDER_R", -0.08);
   return q;
 }
 
 StandingResult standingConfiguration(control::KinematicModel& model, const Stance& stance,
-                                     const Vec3& comTarget) {
+                                     const Vec3& comTarget, const RobotProfile& profile) {
+  const Eigen::VectorXd posture = nominalPosture(model, profile);
   const Footstep& left = stance.swing.foot == Foot::Left ? stance.swing : stance.support;
   const Footstep& right = stance.swing.foot == Foot::Left ? stance.support : stance.swing;
   const double yaw = meanAngle(left.theta, right.theta);
-  const Eigen::VectorXd posture = nominalPosture(model);
 
   // Initial guess: waist above the target, upright with the stance's yaw, nominal joints.
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
@@ -46,6 +34,8 @@ StandingResult standingConfiguration(control::KinematicModel& model, const Stanc
   q.tail(model.jointCount()) = posture;
 
   control::IkSettings settings;
+  settings.neckYawJoint = profile.neckYaw.empty() ? -2 : model.jointIndex(profile.neckYaw);
+  settings.neckPitchJoint = profile.neckPitch.empty() ? -2 : model.jointIndex(profile.neckPitch);
   settings.contactGain = 1.0;  // feet in contact converge to their footsteps here
   settings.comGain = 1.0;
   settings.torsoGain = 1.0;

@@ -292,6 +292,18 @@ TEST(CliBadInput, RobotModelsAreNamedWithTheirProblem) {
     put(dir() / name, text);
     return name;
   };
+  // Profiles beside a copy of the bundled model.
+  put(dir() / "hrp4like.xml", robot);
+  const std::string profile = slurp(kData + "/robots/hrp4like.yaml");
+  const auto profileWith = [&](const std::string& name, const std::string& from,
+                               const std::string& to) {
+    std::string text = profile;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    put(dir() / name, text);
+    return name;
+  };
   put(dir() / "junk.xml", "<mujoco><worldbody><body name=\"x\"></worldbody></mujoco>\n");
   fs::create_directories(dir() / "plans");
   put(dir() / "plans" / "rod_seed1.json", slurp(kRodPlan));
@@ -312,8 +324,24 @@ TEST(CliBadInput, RobotModelsAreNamedWithTheirProblem) {
            {"robustness campaign",
             "bench robustness --plans plans --out r --sweep sensing --robot junk.xml",
             {"junk.xml"}},
+           {"a profile naming a missing joint",
+            "walk rod -o w --robot " + profileWith("noknee.yaml", "knee: [L_KNEE_P, R_KNEE_P]",
+                                                   "knee: [L_KNEE_P, R_KNEE]"),
+            {"noknee.yaml", "joints.knee[1]", "'R_KNEE'", "no joint"}},
+           {"a profile naming a missing foot geom",
+            "walk rod -o w --online --robot " +
+                profileWith("nofoot.yaml", "geoms: [l_foot]", "geoms: [l_sole_plate]"),
+            {"nofoot.yaml", "feet.left.geoms[0]", "'l_sole_plate'", "no geom"}},
+           {"a profile whose planner keys are wrong",
+            "walk rod -o w --robot " +
+                profileWith("badplanner.yaml", "\nbody:", "\nplanner: {r_bb: 0.3}\nbody:"),
+            {"badplanner.yaml", "r_bb"}},
+           {"a profile of a model that does not compile",
+            "walk rod -o w --robot " +
+                profileWith("junkmodel.yaml", "model: hrp4like.xml", "model: junk.xml"),
+            {"junk.xml", "robot model"}},
        })
-    expectRefused(c, {"nosole.xml", "unlimited.xml", "junk.xml"});
+    expectRefused(c, {"nosole.xml", "unlimited.xml", "junk.xml", "noknee.yaml", "nofoot.yaml"});
   EXPECT_FALSE(fs::exists(dir() / "w" / "summary.json"));
 }
 

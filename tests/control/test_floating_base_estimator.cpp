@@ -119,8 +119,8 @@ void recordErrors(const E& e) {
 class FloatingBaseEstimatorTest : public ::testing::Test {
  protected:
   FloatingBaseEstimatorTest()
-      : model_(sim::loadModelFromXml(sim::readTextFile(sim::defaultRobotPath()))),
-        layout_(model_.get()),
+      : model_(sim::loadModelFromXml(sim::readTextFile(sim::defaultRobotModelPath()))),
+        layout_(model_.get(), RobotProfile{}),
         truthKin_(model_.get(), layout_),
         estKin_(model_.get(), layout_) {
     Stance st;
@@ -128,7 +128,8 @@ class FloatingBaseEstimatorTest : public ::testing::Test {
     st.swing.position = Vec3(0, -0.1, 0);
     st.support.foot = Foot::Left;
     st.support.position = Vec3(0, 0.1, 0);
-    const sim::StandingResult r = sim::standingConfiguration(truthKin_, st, Vec3(0, 0, 0.757));
+    const sim::StandingResult r =
+        sim::standingConfiguration(truthKin_, st, Vec3(0, 0, 0.757), RobotProfile{});
     EXPECT_TRUE(r.converged);
     q0_ = r.q;
     for (const char* name : {"L_HIP_Y", "L_HIP_R", "L_HIP_P", "L_KNEE_P", "L_ANKLE_P", "L_ANKLE_R"})
@@ -552,7 +553,7 @@ TEST_F(FloatingBaseEstimatorTest, StandingInSimulationWithNoisySensorsStaysWithi
   // initial configuration. Stated bounds (docs/sensing.md).
   const Scenario s =
       test::floorWithStep("flat", {Vec2(-2, -2), Vec2(2, 2)}, 0.0, 0.8, 0.0, Vec2(1.5, 0));
-  sim::Simulation sim(s, sim::readTextFile(sim::defaultRobotPath()));
+  sim::Simulation sim(s, sim::readTextFile(sim::defaultRobotModelPath()));
   sim::MujocoKinematicModel kin(sim.model(), sim.layout());
   sim.setState(q0_, Eigen::VectorXd::Zero(sim.nv()));
   sim::RobotSensorsOptions options;

@@ -13,15 +13,16 @@ namespace {
 class WholeBodyIkTest : public ::testing::Test {
  protected:
   WholeBodyIkTest()
-      : model_(sim::loadModelFromXml(sim::readTextFile(sim::defaultRobotPath()))),
-        layout_(model_.get()),
+      : model_(sim::loadModelFromXml(sim::readTextFile(sim::defaultRobotModelPath()))),
+        layout_(model_.get(), RobotProfile{}),
         kin_(model_.get(), layout_) {
     Stance st;
     st.swing.foot = Foot::Right;
     st.swing.position = Vec3(0, -0.1, 0);
     st.support.foot = Foot::Left;
     st.support.position = Vec3(0, 0.1, 0);
-    const sim::StandingResult r = sim::standingConfiguration(kin_, st, Vec3(0, 0, 0.757));
+    const sim::StandingResult r =
+        sim::standingConfiguration(kin_, st, Vec3(0, 0, 0.757), RobotProfile{});
     EXPECT_TRUE(r.converged);
     q0_ = r.q;
     ref_.comPosition = Vec3(0, 0, 0.757);
@@ -77,7 +78,7 @@ TEST_F(WholeBodyIkTest, LevelOneTasksAreTrackedExactlyDespiteLevelTwo) {
 }
 
 TEST_F(WholeBodyIkTest, ClosedLoopConvergesToTheReference) {
-  WholeBodyIk ik(kin_, sim::nominalPosture(kin_));
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_, RobotProfile{}));
   IkReference ref = ref_;
   ref.right.inContact = false;
   ref.right.position = Vec3(0.1, -0.1, 0.08);
@@ -104,7 +105,7 @@ TEST_F(WholeBodyIkTest, SwingTiltInLevelTwoYieldsOnlyWhereTheSoleCannotBeFlat) {
   const auto run = [&](double tiltWeight, const Vec3& target, Pose* foot) {
     IkSettings s;
     s.swingTiltWeight = tiltWeight;
-    WholeBodyIk ik(kin_, sim::nominalPosture(kin_), s);
+    WholeBodyIk ik(kin_, sim::nominalPosture(kin_, RobotProfile{}), s);
     IkReference ref = ref_;
     ref.right.inContact = false;
     ref.right.position = target;
@@ -131,7 +132,7 @@ TEST_F(WholeBodyIkTest, SwingTiltInLevelTwoYieldsOnlyWhereTheSoleCannotBeFlat) {
 
 TEST_F(WholeBodyIkTest, JointLimitsAreRespected) {
   // Ask for a foot far out of reach: the legs stretch, and the knee stops at its limit.
-  WholeBodyIk ik(kin_, sim::nominalPosture(kin_));
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_, RobotProfile{}));
   IkReference ref = ref_;
   ref.comPosition = Vec3(0, 0, 1.2);
   Eigen::VectorXd q = q0_, next(q.size());
@@ -156,7 +157,7 @@ TEST_F(WholeBodyIkTest, JointsSlowDownBeforeTheirLimits) {
   // distance to the limit (minus the margin), so it slows down smoothly instead of stopping.
   IkSettings s;
   s.jointLimitGain = 20.0;
-  WholeBodyIk ik(kin_, sim::nominalPosture(kin_), s);
+  WholeBodyIk ik(kin_, sim::nominalPosture(kin_, RobotProfile{}), s);
   IkReference ref = ref_;
   ref.comPosition = Vec3(0, 0, 1.2);
   Eigen::VectorXd q = q0_, next(q.size());
@@ -189,11 +190,11 @@ TEST_F(WholeBodyIkTest, JointAccelerationLimitBoundsTheRatesSteps) {
   IkReference ref = ref_;
   ref.comVelocity = Vec3(0, 0.3, 0);
   const Eigen::VectorXd joints = q0_.tail(kin_.jointCount());
-  WholeBodyIk free(kin_, sim::nominalPosture(kin_), s);
+  WholeBodyIk free(kin_, sim::nominalPosture(kin_, RobotProfile{}), s);
   const Eigen::VectorXd vFree = free.solve(kin_, q0_, joints, ref, dt);
   const double freeJump = vFree.tail(kin_.jointCount()).cwiseAbs().maxCoeff();
   s.jointAccelerationLimit = 100.0;
-  WholeBodyIk bounded(kin_, sim::nominalPosture(kin_), s);
+  WholeBodyIk bounded(kin_, sim::nominalPosture(kin_, RobotProfile{}), s);
   Eigen::VectorXd previous = Eigen::VectorXd::Zero(kin_.jointCount());
   double largestStep = 0.0;
   Eigen::VectorXd v;
@@ -213,7 +214,8 @@ TEST_F(WholeBodyIkTest, JointAccelerationLimitBoundsTheRatesSteps) {
   EXPECT_LT((again - vFree).tail(kin_.jointCount()).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_THROW(bounded.resetRates(Eigen::VectorXd::Zero(3)), std::invalid_argument);
   s.jointAccelerationLimit = -1.0;
-  EXPECT_THROW(WholeBodyIk(kin_, sim::nominalPosture(kin_), s), std::invalid_argument);
+  EXPECT_THROW(WholeBodyIk(kin_, sim::nominalPosture(kin_, RobotProfile{}), s),
+               std::invalid_argument);
 }
 
 TEST_F(WholeBodyIkTest, PostureOnlyJointsTakeNoPartInTheLevelOneTasks) {

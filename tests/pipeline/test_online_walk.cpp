@@ -167,7 +167,7 @@ TEST(OnlineWalkSlow, ExecutedFootstepsAreValidOnTheTrueMap) {
   const Scenario s = smallWorld();
   OnlineOptions o = testOptions();
   o.maxSimTime = 25.0;  // part of the way is enough
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);
   walk.run();
   ASSERT_GE(walk.loop().outcome().stepsTaken, 6) << walk.report().endReason;
   expectValidOnTrueMap(s, walk.loop());
@@ -192,7 +192,7 @@ TEST(OnlineWalkSlow, ReplansAroundAnObstacleAppearingOnThePlan) {
   s.movingObstacles.push_back(m);
   OnlineOptions o = testOptions();
   o.maxSimTime = 50.0;
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);
   walk.run();
   const OnlineReport& r = walk.report();
   // After it appears, some invocation removes vertices (UpdateTree on a map that shows it).
@@ -240,7 +240,8 @@ ScenarioWalk walkScenarioOnline(const std::string& name) {
   // The wall-time cap of a Fig. 17 stop's unlimited planning: generous, since CI runs two slow
   // tests at a time (with 30 s the on-line Corridor's one stop found no plan under that load).
   o.stopPlanningCap = 120.0;
-  w.walk = std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotPath()), o);
+  w.walk =
+      std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotModelPath()), o);
   w.walk->run();
   const OnlineReport& r = w.report();
   const WalkLoop& loop = w.walk->loop();
@@ -306,7 +307,7 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   o.loop.maxRelocalizationYawStep = 0.0;
   o.maxSimTime = 60.0;
   o.stopPlanningCap = 120.0;
-  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotPath()), o);
+  OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);
   // Until the repair, then 5 s more.
   double until = o.maxSimTime;
   while (walk.step()) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walk_test_util.hpp"
+#include "wos/core/error.hpp"
 #include "wos/pipeline/walk.hpp"
 #include "wos/pipeline/walk_log.hpp"
 #include "wos/pipeline/walk_loop.hpp"
@@ -23,7 +24,7 @@ namespace wos::pipeline {
 namespace {
 
 std::string robot() {
-  return sim::readTextFile(sim::defaultRobotPath());
+  return sim::readTextFile(sim::defaultRobotModelPath());
 }
 
 TEST(WalkLoop, StepsInPlace) {
@@ -344,6 +345,151 @@ TEST(WalkLoop, LogCsvHasOneRowPerMpcStep) {
   const long columns = fields(line);
   EXPECT_EQ(columns, 58);
   while (std::getline(lines, line)) ASSERT_EQ(fields(line), columns) << line;
+}
+
+// hrp4like.xml as another maker would name it: every joint "joint_<name>", other sites, geoms,
+// base body and free joint, no speed-limit numerics (the profile gives the limits), in a subfolder
+// model/ of `dir`, with a profile beside that folder. Returns the profile's path.
+std::string renamedRobot(const std::filesystem::path& dir, const std::string& profileTail = "") {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir / "model");
+  std::string xml = sim::readTextFile(sim::defaultRobotModelPath());
+  const auto replaceAll = [&xml](const std::string& from, const std::string& to) {
+    for (std::size_t at = xml.find(from); at != std::string::npos;
+         at = xml.find(from, at + to.size()))
+      xml.replace(at, from.size(), to);
+  };
+  // Speed limits: moved from the numerics into the profile.
+  std::string speeds;
+  const std::string tag = "<numeric name=\"wos_speed_limit_";
+  for (std::size_t at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1)) {
+    const std::size_t nameEnd = xml.find('"', at + tag.size());
+    const std::size_t dataAt = xml.find("data=\"", nameEnd) + 6;
+    speeds += "    joint_" + xml.substr(at + tag.size(), nameEnd - at - tag.size()) + ": " +
+              xml.substr(dataAt, xml.find('"', dataAt) - dataAt) + "\n";
+  }
+  const std::size_t custom = xml.find("  <custom>");  // (the header comment names <custom> too)
+  xml.erase(custom, xml.find("</custom>") + 9 - custom);
+  const sim::Simulation bundled(testing::floorScenario(), robot());
+  for (const std::string& j : bundled.layout().jointNames)
+    replaceAll("\"" + j + "\"", "\"joint_" + j + "\"");
+  replaceAll("\"l_sole_center\"", "\"left_sole\"");
+  replaceAll("\"r_sole_center\"", "\"right_sole\"");
+  replaceAll("\"l_foot\"", "\"left_foot_box\"");
+  replaceAll("\"r_foot\"", "\"right_foot_box\"");
+  replaceAll("\"pelvis\"", "\"waist_frame\"");
+  replaceAll("\"torso\"", "\"chest_frame\"");
+  replaceAll("\"head_camera\"", "\"eye\"");
+  replaceAll("<body name=\"body\"", "<body name=\"base_link\"");
+  replaceAll("<freejoint name=\"root\"", "<freejoint name=\"floating_base\"");
+  EXPECT_EQ(xml.find("\"L_KNEE_P\""), std::string::npos);
+  std::ofstream(dir / "model" / "robot.xml") << xml;
+  const fs::path profile = dir / "robot.yaml";
+  std::ofstream(profile)
+      << "model: model/robot.xml\n"
+         "base: {body: base_link, joint: floating_base}\n"
+         "feet:\n"
+         "  left: {geoms: [left_foot_box], sole: left_sole}\n"
+         "  right: {geoms: [right_foot_box], sole: right_sole}\n"
+         "frames: {pelvis: waist_frame, torso: chest_frame, head: eye}\n"
+         "camera: eye\n"
+         "joints:\n"
+         "  hip_yaw: [joint_L_HIP_Y, joint_R_HIP_Y]\n"
+         "  hip_roll: [joint_L_HIP_R, joint_R_HIP_R]\n"
+         "  hip_pitch: [joint_L_HIP_P, joint_R_HIP_P]\n"
+         "  knee: [joint_L_KNEE_P, joint_R_KNEE_P]\n"
+         "  ankle_pitch: [joint_L_ANKLE_P, joint_R_ANKLE_P]\n"
+         "  ankle_roll: [joint_L_ANKLE_R, joint_R_ANKLE_R]\n"
+         "  shoulder_roll: [joint_L_SHOULDER_R, joint_R_SHOULDER_R]\n"
+         "  waist: [joint_CHEST_P, joint_CHEST_Y]\n"
+         "  neck_yaw: joint_NECK_Y\n"
+         "  neck_pitch: joint_NECK_P\n"
+         "nominal_posture: {joint_L_HIP_P: -0.4, joint_R_HIP_P: -0.4, joint_L_KNEE_P: 0.8,\n"
+         "  joint_R_KNEE_P: 0.8, joint_L_ANKLE_P: -0.4, joint_R_ANKLE_P: -0.4,\n"
+         "  joint_L_ELBOW_P: -0.5, joint_R_ELBOW_P: -0.5, joint_L_SHOULDER_R: -0.08,\n"
+         "  joint_R_SHOULDER_R: 0.08}\n"
+         "limits:\n"
+         "  torque: ctrlrange\n"
+         "  speed: profile\n"
+         "  speed_values:\n"
+      << speeds << profileTail;
+  return profile.string();
+}
+
+TEST(RobotProfileWalk, AModelNamedAnotherWayWalksThroughItsProfileAsTheBundledOne) {
+  const std::filesystem::path dir = test::tempDir("wos_test_robot_profile_walk") / "renamed";
+  const std::string profile = renamedRobot(dir);
+  // Read from another working directory: the model's path is the profile's folder's.
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(std::filesystem::temp_directory_path());
+  const sim::Robot renamed = sim::readRobot(profile);
+  std::filesystem::current_path(cwd);
+  const Scenario s = testing::floorScenario();
+  const sim::Simulation a(s, renamed), b(s, robot());
+  EXPECT_EQ(a.torqueLimits(), b.torqueLimits());
+  EXPECT_EQ(a.speedLimits(), b.speedLimits());
+  EXPECT_EQ(a.servoGains().kp, b.servoGains().kp);
+  EXPECT_EQ(a.servoGains().kd, b.servoGains().kd);
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_EQ(a.layout().sole[side].length, 0.25);
+    EXPECT_EQ(a.layout().sole[side].width, 0.13);
+  }
+  // The same walk, to the last bit: every name came from the profile.
+  const FootstepPlan plan = testing::straightPlan(4, 0.15, 0.05, [](double) { return 0.0; });
+  WalkLoop walkA(s, renamed, plan), walkB(s, robot(), plan);
+  walkA.run();
+  walkB.run();
+  EXPECT_FALSE(walkA.outcome().fell) << walkA.outcome().fallReason;
+  EXPECT_EQ(walkA.outcome().stepsTaken, 4);
+  Eigen::VectorXd qa, va, qb, vb;
+  walkA.simulation().getState(qa, va);
+  walkB.simulation().getState(qb, vb);
+  ASSERT_EQ(qa.size(), qb.size());
+  for (Eigen::Index i = 0; i < qa.size(); ++i) EXPECT_EQ(qa(i), qb(i)) << i;
+}
+
+TEST(RobotProfileWalk, AProfileNamingWhatTheModelLacksIsNamed) {
+  const std::filesystem::path dir = test::tempDir("wos_test_robot_profile_walk") / "bad";
+  struct Case {
+    std::string from, to, field, value;
+  };
+  const Case cases[] = {
+      {"knee: [joint_L_KNEE_P, joint_R_KNEE_P]", "knee: [joint_L_KNEE_P, R_KNEE]", "joints.knee[1]",
+       "'R_KNEE'"},
+      {"sole: left_sole}", "sole: l_sole_center}", "feet.left.sole", "'l_sole_center'"},
+      {"geoms: [right_foot_box]", "geoms: [right_foot_box, r_toe]", "feet.right.geoms[1]",
+       "'r_toe'"},
+      {"head: eye}", "head: head}", "frames.head", "'head'"},
+      {"joint_L_ELBOW_P: -0.5", "L_ELBOW_P: -0.5", "nominal_posture.L_ELBOW_P", "'L_ELBOW_P'"},
+      {"base: {body: base_link,", "base: {body: body,", "base.body", "'body'"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::filesystem::path caseDir = dir / std::to_string(k++);
+    const std::string profile = renamedRobot(caseDir);
+    std::string text = sim::readTextFile(profile);
+    const std::size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, c.from.size(), c.to);
+    std::ofstream(profile) << text;
+    try {
+      (void)sim::readRobot(profile);
+      ADD_FAILURE() << "no error for " << c.to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), profile) << e.what();
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_EQ(e.value(), c.value) << e.what();
+      EXPECT_NE(std::string(e.what()).find("robot.xml"), std::string::npos) << e.what();
+    }
+  }
+  // A speed limit for a joint the model does not have.
+  const std::string profile = renamedRobot(dir / "speed", "    NOPE: 3.0\n");
+  try {
+    (void)sim::readRobot(profile);
+    ADD_FAILURE() << "no error for a speed limit of a missing joint";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "limits.speed_values.NOPE") << e.what();
+  }
 }
 
 TEST(Walk, TouchdownInGoal) {

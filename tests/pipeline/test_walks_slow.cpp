@@ -22,7 +22,7 @@ namespace wos::pipeline {
 namespace {
 
 std::string robot() {
-  return sim::readTextFile(sim::defaultRobotPath());
+  return sim::readTextFile(sim::defaultRobotModelPath());
 }
 
 // A stored plan.json from data/plans.

@@ -16,7 +16,7 @@ inline Scenario flatScenario(double z0 = 0.0) {
 }
 
 inline std::string robotXml() {
-  return readTextFile(defaultRobotPath());
+  return readTextFile(defaultRobotModelPath());
 }
 
 }  // namespace wos::sim::testing

@@ -30,7 +30,7 @@ class KinematicModelTest : public ::testing::Test {
  protected:
   KinematicModelTest()
       : model_(loadModelFromXml(testing::robotXml())),
-        layout_(model_.get()),
+        layout_(model_.get(), RobotProfile{}),
         kin_(model_.get(), layout_) {}
   ModelPtr model_;
   RobotLayout layout_;

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -44,7 +47,7 @@ fs::path userModel(const fs::path& dir) {
   fs::create_directories(dir / "parts");
   std::ofstream(dir / "meshes" / "head.obj") << "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n"
                                                 "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
-  std::string xml = slurp(defaultRobotPath());
+  std::string xml = slurp(defaultRobotModelPath());
   replace(xml, "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>",
           "<compiler angle=\"radian\" inertiafromgeom=\"false\" meshdir=\"meshes\" "
           "autolimits=\"true\"/>\n  <asset><mesh name=\"head_mesh\" file=\"head.obj\"/></asset>");
@@ -69,7 +72,7 @@ fs::path userModel(const fs::path& dir) {
 
 TEST(RobotModel, TheBundledModelComesThroughVerbatim) {
   RobotModelNotes notes;
-  EXPECT_EQ(loadRobotModel(defaultRobotPath(), &notes), slurp(defaultRobotPath()));
+  EXPECT_EQ(loadRobotModel(defaultRobotModelPath(), &notes), slurp(defaultRobotModelPath()));
   EXPECT_TRUE(notes.conversions.empty());
 }
 
@@ -104,10 +107,12 @@ TEST(RobotModel, AUsersModelWithMeshesIncludesAndNewerLimitsCompilesAsTheBundled
   }
   EXPECT_EQ(user.torqueLimits(), bundled.torqueLimits());
   // NECK_Y's actuatorfrcrange is now its motor's forcerange.
-  const int neck = mj_name2id(u, mjOBJ_ACTUATOR, "NECK_Y");
+  // (Simulation then enforces it itself, with the ctrlrange: the smaller of the two.)
+  const ModelPtr compiled = loadModelFromXml(xml, "user.xml");
+  const int neck = mj_name2id(compiled.get(), mjOBJ_ACTUATOR, "NECK_Y");
   ASSERT_GE(neck, 0);
-  EXPECT_EQ(u->actuator_forcelimited[neck], 1);
-  EXPECT_EQ(u->actuator_forcerange[2 * neck + 1], 12.4);
+  EXPECT_EQ(compiled->actuator_forcelimited[neck], 1);
+  EXPECT_EQ(compiled->actuator_forcerange[2 * neck + 1], 12.4);
   for (int b = 0; b < r->nbody; ++b) EXPECT_EQ(u->body_mass[b], r->body_mass[b]);
   // The replay sees the mesh.
   EXPECT_EQ(replayModel(user).meshes.size(), 1u);
@@ -140,4 +145,98 @@ TEST(RobotModel, MissingFilesAndIncludeLoopsAreNamed) {
   }
   std::ofstream(dir / "notxml.xml") << "<mujoco><worldbody></mujoco>\n";
   EXPECT_THROW(loadRobotModel((dir / "notxml.xml").string()), InputError);
+}
+
+namespace {
+
+// hrp4like.xml with every <motor ... ctrlrange="-L L"/> rewritten by `edit(name, L)`.
+std::string withMotors(const std::function<std::string(const std::string&, double)>& edit) {
+  std::string xml = slurp(defaultRobotModelPath());
+  const std::string tag = "<motor name=\"";
+  for (std::size_t at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1)) {
+    const std::size_t end = xml.find("/>", at) + 2;
+    const std::string motor = xml.substr(at, end - at);
+    const std::string name = motor.substr(tag.size(), motor.find('"', tag.size()) - tag.size());
+    const std::size_t r = motor.find("ctrlrange=\"-") + 12;
+    const double limit = std::stod(motor.substr(r, motor.find(' ', r) - r));
+    xml.replace(at, end - at, edit(name, limit));
+  }
+  return xml;
+}
+
+}  // namespace
+
+TEST(RobotModel, TorqueLimitsComeFromTheSourceTheProfileNames) {
+  const Scenario flat = wos::sim::testing::flatScenario();
+  const Simulation bundled(flat, wos::sim::testing::robotXml());
+  // Geared motors: the limit is gear x ctrlrange.
+  const std::string geared = withMotors([](const std::string& name, double limit) {
+    return fmt::format("<motor name=\"{0}\" joint=\"{0}\" gear=\"100\" ctrlrange=\"{1} {2}\"/>",
+                       name, -limit / 100.0, limit / 100.0);
+  });
+  const Simulation g(flat, geared);
+  ASSERT_EQ(g.torqueLimits().size(), bundled.torqueLimits().size());
+  for (Eigen::Index j = 0; j < g.torqueLimits().size(); ++j)
+    EXPECT_NEAR(g.torqueLimits()(j), bundled.torqueLimits()(j), 1e-9) << j;
+  EXPECT_EQ(g.model()->actuator_gear[0], 1.0);  // the servo writes joint torque
+  // forcerange as the source, and the profile's own table.
+  const std::string forced = withMotors([](const std::string& name, double limit) {
+    return fmt::format(
+        "<motor name=\"{0}\" joint=\"{0}\" ctrllimited=\"false\" forcelimited=\"true\" "
+        "forcerange=\"{1} {2}\"/>",
+        name, -0.5 * limit, 0.5 * limit);
+  });
+  RobotProfile byForce;
+  byForce.torqueLimits = LimitSource::Forcerange;
+  const Simulation f(flat, Robot(forced, byForce));
+  EXPECT_TRUE(f.torqueLimits().isApprox(0.5 * bundled.torqueLimits()));
+  RobotProfile byTable;
+  byTable.torqueLimits = LimitSource::Profile;
+  for (const std::string& j : bundled.layout().jointNames)
+    byTable.torqueValues.emplace_back(j, 7.0);
+  const Simulation t(flat, Robot(wos::sim::testing::robotXml(), byTable));
+  EXPECT_TRUE((t.torqueLimits().array() == 7.0).all());
+  // A table missing a joint, a forcerange source without forceranges, a position servo.
+  byTable.torqueValues.pop_back();
+  EXPECT_THROW(Simulation(flat, Robot(wos::sim::testing::robotXml(), byTable)), InputError);
+  EXPECT_THROW(Simulation(flat, Robot(wos::sim::testing::robotXml(), byForce)), InputError);
+  const std::string servo = withMotors([](const std::string& name, double limit) {
+    return fmt::format("<position name=\"{0}\" joint=\"{0}\" kp=\"100\" ctrlrange=\"{1} {2}\"/>",
+                       name, -limit, limit);
+  });
+  try {
+    const Simulation s(flat, servo);
+    ADD_FAILURE() << "a position servo was taken for a motor";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("only torque motors"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "actuator 'R_HIP_Y'");
+  }
+}
+
+TEST(RobotModel, ASoleIsDerivedFromAllItsFootGeoms) {
+  // The left foot as a heel box and a toe box (0.125 + 0.125 m, 0.13 m wide).
+  std::string xml = slurp(defaultRobotModelPath());
+  const std::string left =
+      "<geom name=\"l_foot\" class=\"foot\" type=\"box\" size=\"0.125 0.065 0.025\" "
+      "pos=\"0 0.01 -0.068\"/>";
+  const std::size_t at = xml.find(left);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, left.size(),
+              "<geom name=\"l_heel\" class=\"foot\" type=\"box\" size=\"0.0625 0.065 0.025\" "
+              "pos=\"-0.0625 0.01 -0.068\"/><geom name=\"l_toe\" class=\"foot\" type=\"box\" "
+              "size=\"0.0625 0.06 0.025\" pos=\"0.0625 0.01 -0.068\"/>");
+  RobotProfile p;
+  p.feet[0].geoms = {"l_heel", "l_toe"};
+  const Simulation sim(wos::sim::testing::flatScenario(), Robot(xml, p));
+  EXPECT_EQ(sim.layout().sole[0].length, 0.25);
+  EXPECT_EQ(sim.layout().sole[0].width, 0.13);
+  EXPECT_EQ(sim.layout().footGeoms[0].size(), 2u);
+  EXPECT_EQ(sim.layout().sole[1].length, 0.25);
+  // Both count as the foot's contacts: standing on them is no fall.
+  EXPECT_EQ(sim.layout().geomFoot[static_cast<std::size_t>(sim.layout().footGeoms[0][1])], 0);
+  // A stated size wins.
+  p.feet[0].size = std::array<double, 2>{0.2, 0.1};
+  const Simulation sized(wos::sim::testing::flatScenario(), Robot(xml, p));
+  EXPECT_EQ(sized.layout().sole[0].length, 0.2);
+  EXPECT_EQ(sized.layout().commonSole().width, 0.1);
 }

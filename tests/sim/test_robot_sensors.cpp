@@ -53,7 +53,7 @@ class RobotSensorsTest : public ::testing::Test {
     st.swing.position = Vec3(0, -0.1, 0);
     st.support.foot = Foot::Left;
     st.support.position = Vec3(0, 0.1, 0);
-    const StandingResult r = standingConfiguration(kin, st, Vec3(0, 0, 0.757));
+    const StandingResult r = standingConfiguration(kin, st, Vec3(0, 0, 0.757), RobotProfile{});
     EXPECT_TRUE(r.converged);
     q0_ = r.q;
     weight_ = kin.totalMass() * 9.81;

@@ -12,7 +12,7 @@ namespace {
 
 TEST(Robot, MassAndHeightAreHrp4s) {
   const ModelPtr m = loadModelFromXml(testing::robotXml(), "hrp4like.xml");
-  const RobotLayout layout(m.get());
+  const RobotLayout layout(m.get(), RobotProfile{});
   double mass = 0.0;
   for (int b = layout.firstRobotBody; b < m->nbody; ++b) mass += m->body_mass[b];
   EXPECT_NEAR(mass, 38.05, 0.01);
@@ -36,7 +36,7 @@ TEST(Robot, HeavySolesChangeTheSimulatedRobotOnly) {
   const mjModel* m = sim.model();
   const mjModel* c = sim.controllerModel();
   ASSERT_NE(m, c);
-  for (const int g : sim.layout().footGeom) {
+  for (const int g : {sim.layout().footGeoms[0].front(), sim.layout().footGeoms[1].front()}) {
     const int b = m->geom_bodyid[g];
     EXPECT_DOUBLE_EQ(m->body_mass[b], 1.0);
     for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(m->body_inertia[3 * b + k], 1.0);

@@ -25,7 +25,7 @@ TEST(Standing, ConfigurationPutsFeetOnFootstepsAndComOverThem) {
   MujocoKinematicModel kin(sim.model(), sim.layout());
   const Stance stance = initialStance(s, buildElevationMap(s));
   const Vec3 target = stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6));
-  const StandingResult r = standingConfiguration(kin, stance, target);
+  const StandingResult r = standingConfiguration(kin, stance, target, RobotProfile{});
   ASSERT_TRUE(r.converged) << r.comError << " " << r.footError;
   kin.setConfiguration(r.q);
   EXPECT_LT((kin.com() - target).norm(), 1e-4);
@@ -45,7 +45,7 @@ TEST(Standing, RobotStandsStillForTwoSecondsUnderJointPd) {
   MujocoKinematicModel kin(sim.model(), sim.layout());
   const Stance stance = initialStance(s, buildElevationMap(s));
   const Vec3 target = stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6));
-  const StandingResult r = standingConfiguration(kin, stance, target);
+  const StandingResult r = standingConfiguration(kin, stance, target, RobotProfile{});
   ASSERT_TRUE(r.converged);
   sim.setState(r.q, Eigen::VectorXd::Zero(sim.model()->nv));
   const Eigen::VectorXd qCmd = r.q.tail(sim.layout().jointCount);
@@ -89,8 +89,8 @@ std::pair<double, double> armStep(double offset, double speedDerating, long* sat
   Simulation sim(s, testing::robotXml(), o);
   MujocoKinematicModel kin(sim.model(), sim.layout());
   const Stance stance = initialStance(s, buildElevationMap(s));
-  const StandingResult r =
-      standingConfiguration(kin, stance, stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6)));
+  const StandingResult r = standingConfiguration(
+      kin, stance, stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6)), RobotProfile{});
   EXPECT_TRUE(r.converged);
   sim.setState(r.q, Eigen::VectorXd::Zero(sim.model()->nv));
   const int nj = sim.layout().jointCount;
@@ -156,7 +156,7 @@ TEST(Standing, FeetUseTheirOwnContactParameters) {
   o.contact.friction = 0.45;
   Simulation sim(s, testing::robotXml(), o);
   const mjModel* m = sim.model();
-  for (int g : sim.layout().footGeom) {
+  for (const int g : {sim.layout().footGeoms[0].front(), sim.layout().footGeoms[1].front()}) {
     EXPECT_EQ(m->geom_priority[g], 1);
     EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], 0.45);
     EXPECT_DOUBLE_EQ(m->geom_solref[mjNREF * g], o.contact.solref[0]);

@@ -86,6 +86,11 @@ struct IkSettings {
   /// follow the level-2 tasks only (the walk puts the shoulder rolls here, so that the arms do not
   /// swing out to move the CoM).
   std::vector<int> postureOnlyJoints;
+  /// The neck's yaw and pitch joints (0-based, after the floating base) that the neck setpoints
+  /// drive; -1: the joint named NECK_Y / NECK_P in the model, if any (the hrp4like naming);
+  /// -2: none.
+  int neckYawJoint = -1;
+  int neckPitchJoint = -1;     ///< see neckYawJoint
   double maxJointRate = 10.0;  ///< bound on every joint rate [rad/s]
   /// Bound on each joint rate's change from one solve() to the next, over its dt [rad/s^2] (0:
   /// none). The first solve() starts from rest (resetRates()).

@@ -55,6 +55,13 @@ class YamlMap {
   void sequence(const std::string& key,
                 const std::function<void(const YAML::Node&, const std::string&)>& fn,
                 bool allowEmpty = false);
+  /// The node under `key` as it is (marks the key as read), for a part another reader parses.
+  YAML::Node node(const std::string& key);
+  /// Every key of the mapping, in file order (for mappings whose keys are names of the user's,
+  /// such as joint names).
+  std::vector<std::string> keys() const;
+  /// A list of strings (each a YAML scalar); non-empty unless `allowEmpty`.
+  std::vector<std::string> stringList(const std::string& key, bool allowEmpty = false);
   /// Throws InputError on the first key that was never read.
   void finish() const;
 

@@ -132,7 +132,7 @@ class OnlineWalk {
   /// Builds the world and the loop with the robot standing in the scenario's initial stance,
   /// seeds the map, captures the first frame and runs the initial invocation (the robot stands
   /// while it plans). Throws std::runtime_error if the stance cannot be reached.
-  OnlineWalk(const Scenario& scenario, const std::string& robotXml, OnlineOptions options = {});
+  OnlineWalk(const Scenario& scenario, const sim::Robot& robot, OnlineOptions options = {});
   /// Waits for a pending planner thread.
   ~OnlineWalk();
   /// Not copyable (owns a thread's work).

@@ -54,12 +54,18 @@ struct WalkRequest {
   /// 0.01 m the on-line Corridor found no way off its staircase (docs/online.md).
   double footprintMargin = 0.01;
   std::string runDirectory;  ///< where the outputs go
-  std::string robotPath;     ///< robot MJCF ("" : data/robots/hrp4like.xml)
-  int snapshots = 6;         ///< offscreen snapshots spread over the run (0: none)
-  bool video = true;         ///< render an MP4 with ffmpeg
-  double videoFps = 25.0;    ///< video frame rate [1/s]
-  WalkLoopOptions loop;      ///< loop settings
-  gait::GaitParams gait;     ///< gait generator (3D IS-MPC) parameters
+  /// The robot: a profile (.yaml) or a bare MJCF following the hrp4like naming ("" :
+  /// data/robots/hrp4like.yaml).
+  std::string robotPath;
+  /// The robot profile's body model (RobotProfile::bodyRadius, supportBodyRadius) replaces
+  /// bodyRadius and supportBodyRadius where it gives one (`wos walk` sets this false when
+  /// --body-radius or --support-body-radius is given).
+  bool robotBodyModel = true;
+  int snapshots = 6;       ///< offscreen snapshots spread over the run (0: none)
+  bool video = true;       ///< render an MP4 with ffmpeg
+  double videoFps = 25.0;  ///< video frame rate [1/s]
+  WalkLoopOptions loop;    ///< loop settings
+  gait::GaitParams gait;   ///< gait generator (3D IS-MPC) parameters
 };
 
 /// What a walk achieved (the content of summary.json).
@@ -110,15 +116,24 @@ bool touchdownInGoal(const std::vector<Footstep>& landings, const GoalRegion& go
 inline constexpr double kGoalLandingTolerance = 0.01;
 
 /// Walks one given plan in one scenario (no planning) and fills the summary; writes nothing.
-WalkSummary walkPlan(const Scenario& scenario, const std::string& robotXml,
-                     const FootstepPlan& plan, const WalkLoopOptions& options,
-                     std::vector<WalkLogRow>* log = nullptr);
+WalkSummary walkPlan(const Scenario& scenario, const sim::Robot& robot, const FootstepPlan& plan,
+                     const WalkLoopOptions& options, std::vector<WalkLogRow>* log = nullptr);
 
 /// The whole pipeline: plan, walk, write RUN_DIR. Throws wos::InputError on bad input.
 /// Sets the planner's body model for the walking robot from `request` (docs/planner.md,
 /// "Feasibility"): r_b = bodyRadius if > 0 (else `params`' own), r_s = supportBodyRadius (<= 0:
 /// off). The off-line and on-line walks, and the campaigns that plan as they do, all use it.
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params);
+
+/// `request` for `robot`: its profile's body model in place of the request's (unless
+/// WalkRequest::robotBodyModel is false).
+WalkRequest forRobot(WalkRequest request, const RobotProfile& robot);
+
+/// The planner parameters `params` with `robot`'s own (RobotProfile::plannerYaml) over them and
+/// its sole as the footprint (`foot`, the planning problem's); throws InputError naming the
+/// profile.
+planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
+                                                const RobotProfile& robot);
 
 WalkSummary runWalk(const WalkRequest& request);
 

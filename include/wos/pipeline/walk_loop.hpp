@@ -338,7 +338,7 @@ class WalkLoop {
   /// Builds the world, the controller and the gait generator, and places the robot in the
   /// initial stance of `plan` (feet on f^1, f^2; CoM at the generator's initial state).
   /// Throws std::runtime_error if the stance cannot be reached.
-  WalkLoop(const Scenario& scenario, const std::string& robotXml, const FootstepPlan& plan,
+  WalkLoop(const Scenario& scenario, const sim::Robot& robot, const FootstepPlan& plan,
            const WalkLoopOptions& options = {}, const gait::GaitParams& gaitParams = {});
 
   /// Advances one MPC step (delta): returns false once the run is over (fell, or finished and
@@ -416,7 +416,7 @@ class WalkLoop {
 
  private:
   // The constructor, with the scenario's elevation map built once.
-  WalkLoop(const Scenario& scenario, const ElevationMap& map, const std::string& robotXml,
+  WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim::Robot& robot,
            const FootstepPlan& plan, const WalkLoopOptions& options,
            const gait::GaitParams& gaitParams);
   void controlStep(const gait::GaitSample& g, double tau);

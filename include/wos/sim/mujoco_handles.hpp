@@ -45,7 +45,9 @@ std::string readTextFile(const std::string& path);
 
 /// The data directory: $WOS_DATA_DIR if set, else the source tree's data/ at build time.
 std::string dataDirectory();
-/// Path of the HRP-4-like robot model, data/robots/hrp4like.xml.
+/// Path of the HRP-4-like robot's profile, data/robots/hrp4like.yaml (its model: hrp4like.xml).
 std::string defaultRobotPath();
+/// Path of the HRP-4-like robot's MJCF model, data/robots/hrp4like.xml.
+std::string defaultRobotModelPath();
 
 }  // namespace wos::sim

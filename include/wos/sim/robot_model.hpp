@@ -6,9 +6,27 @@
 /// from memory (sceneXml, Simulation) wherever the working directory is.
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "wos/core/robot_profile.hpp"
+
 namespace wos::sim {
+
+/// A robot as wos walks it: its self-contained MJCF text (loadRobotModel) and its profile (which
+/// joint, site and geom is which). Implicitly made from a bare MJCF text, which then must follow
+/// the bundled hrp4like model's naming (a default RobotProfile).
+struct Robot {
+  /// A model that follows the hrp4like naming.
+  Robot(std::string xml) : mjcf(std::move(xml)) {}  // NOLINT(google-explicit-constructor)
+  /// A model and its profile.
+  Robot(std::string xml, RobotProfile p) : mjcf(std::move(xml)), profile(std::move(p)) {}
+  /// A model that follows the hrp4like naming (MJCF text).
+  Robot(const char* xml) : mjcf(xml) {}  // NOLINT(google-explicit-constructor)
+
+  std::string mjcf;      ///< the self-contained MJCF text
+  RobotProfile profile;  ///< its parts and limits
+};
 
 /// What loadRobotModel changed in a model, for the user (one line each).
 struct RobotModelNotes {

@@ -6,29 +6,44 @@
 /// the friction ratio of assumption A4.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
 
 #include "wos/control/kinematic_model.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos/sim/scene.hpp"
 #include "wos/terrain/scenario.hpp"
 
 namespace wos::sim {
 
-/// Indices of the robot's parts in a compiled model.
+/// Indices of the robot's parts in a compiled model, found by the names its profile gives.
 struct RobotLayout {
-  /// Finds every part by name in `m`; throws std::runtime_error if one is missing.
-  explicit RobotLayout(const mjModel* m);
+  /// Finds every part `profile` names in `m`. A missing part: an InputError naming the profile's
+  /// file and field (std::runtime_error for a bare model, which follows the hrp4like naming).
+  RobotLayout(const mjModel* m, const RobotProfile& profile);
 
-  int rootBody = -1;               ///< the floating base "body"
+  int rootBody = -1;               ///< the floating base's body (RobotProfile::baseBody)
   int jointCount = 0;              ///< hinge joints after the free joint (24)
   std::vector<int> actuatorJoint;  ///< for each actuator, the joint index 0..jointCount-1 it drives
-  std::vector<std::string> jointNames;                ///< joint i's name
+  std::vector<std::string> jointNames;  ///< joint i's name
+  std::vector<signed char> legJoint;    ///< joint i is one of the legs' roles (hip, knee, ankle)
+  std::vector<signed char> waistJoint;  ///< joint i is a waist joint
   std::array<int, control::kFrameCount> frameSite{};  ///< site of each control::Frame
-  std::array<int, 2> footGeom{};  ///< geoms of the left (0) and right (1) foot boxes
-  int firstRobotBody = 1;         ///< bodies >= this belong to the robot
+  std::array<std::vector<int>, 2>
+      footGeoms;                      ///< collision geoms of the left (0) and right (1) foot
+  std::vector<signed char> geomFoot;  ///< per geom of the model: 0 left foot, 1 right, -1 neither
+  /// Each sole's rectangle (length along its site's x, width along y) [m]: the profile's size, or
+  /// the largest rectangle centred on the sole site inside the foot geoms' bounding box (at the
+  /// model's reference pose, rounded to 0.1 mm).
+  std::array<FootGeometry, 2> sole;
+  /// The sole both feet are planned and controlled with: the smaller length and width of the two.
+  FootGeometry commonSole() const {
+    return {std::min(sole[0].length, sole[1].length), std::min(sole[0].width, sole[1].width)};
+  }
+  int firstRobotBody = 1;  ///< bodies >= this belong to the robot
 };
 
 /// Per-joint PD gains of the servos. The damping is realised as the joints' viscous damping,
@@ -37,7 +52,8 @@ struct RobotLayout {
 struct ServoGains {
   Eigen::VectorXd kp;  ///< stiffness [N m/rad] (jointCount)
   Eigen::VectorXd kd;  ///< damping [N m s/rad] (jointCount)
-  /// Gains suited to the HRP-4-like robot: stiff legs and waist, softer arms and neck.
+  /// Gains suited to the HRP-4-like robot: stiff legs and waist (RobotLayout::legJoint,
+  /// waistJoint), softer arms and neck.
   static ServoGains defaults(const RobotLayout& layout);
 };
 
@@ -119,9 +135,8 @@ struct SimulationOptions {
 /// A scenario's world with the robot, stepped by MuJoCo.
 class Simulation {
  public:
-  /// Builds the scene of `scenario` around `robotXml` (MJCF text) and compiles it.
-  Simulation(const Scenario& scenario, const std::string& robotXml,
-             const SimulationOptions& options = {});
+  /// Builds the scene of `scenario` around `robot` (its MJCF text) and compiles it.
+  Simulation(const Scenario& scenario, const Robot& robot, const SimulationOptions& options = {});
 
   /// The compiled model of the simulated world.
   const mjModel* model() const { return model_.get(); }
@@ -134,6 +149,8 @@ class Simulation {
   const mjData* data() const { return data_.get(); }
   /// Parts of the robot.
   const RobotLayout& layout() const { return layout_; }
+  /// The robot's profile (names of its parts and roles).
+  const RobotProfile& profile() const { return profile_; }
   /// Simulated time [s].
   double time() const;
   /// The scene's MJCF text (for debugging and the run directory).
@@ -222,6 +239,7 @@ class Simulation {
   void keepNominalModel();
 
   std::string xml_;
+  RobotProfile profile_;
   ModelPtr model_;
   ModelPtr nominal_;  // the unperturbed model, if a model error was applied
   DataPtr data_;
@@ -251,15 +269,16 @@ class Simulation {
   double hiddenZ_ = 0.0;                    // z of an absent obstacle's centre [m]
 };
 
-/// Checks a robot MJCF before any walk, as wos will use it: MuJoCo compiles it alone (its errors
-/// then give the line numbers of the user's own file), then in a flat scene, where its layout is
-/// read (the root joint, sites, foot geoms, actuators' ctrlrange, speed limits). Throws
-/// InputError naming `path` (the file the text came from) and the problem.
-void checkRobotModel(const std::string& robotXml, const std::string& path);
+/// Checks a robot before any walk, as wos will use it: MuJoCo compiles its model alone (its
+/// errors then give the line numbers of the user's own file), then in a flat scene, where its
+/// layout is read (the parts its profile names, the actuators' limits, speed limits). Throws
+/// InputError naming `path` (the model or profile file) and the problem.
+void checkRobotModel(const Robot& robot, const std::string& path);
 
-/// The robot every command walks: the MJCF of `path` (empty: defaultRobotPath()) made
-/// self-contained by loadRobotModel (robot_model.hpp), then checked by checkRobotModel, before
-/// any planning or walking. Throws InputError naming the file.
-std::string readRobotModel(const std::string& path);
+/// The robot every command walks, from `path` (empty: defaultRobotPath()): a robot profile
+/// (.yaml, readRobotProfile) and the model it names, or a bare MJCF, which must follow the
+/// hrp4like naming. The model is made self-contained by loadRobotModel (robot_model.hpp) and
+/// checked by checkRobotModel before any planning or walking. Throws InputError naming the file.
+Robot readRobot(const std::string& path);
 
 }  // namespace wos::sim

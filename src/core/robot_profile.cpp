@@ -1,0 +1,242 @@
+#include "wos/core/robot_profile.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "wos/core/error.hpp"
+#include "wos/core/yaml_reader.hpp"
+
+namespace wos {
+
+namespace fs = std::filesystem;
+
+std::string toString(LimitSource s) {
+  switch (s) {
+    case LimitSource::Ctrlrange:
+      return "ctrlrange";
+    case LimitSource::Forcerange:
+      return "forcerange";
+    case LimitSource::Numeric:
+      return "numeric";
+    case LimitSource::Profile:
+      return "profile";
+    case LimitSource::None:
+      return "none";
+  }
+  return "?";
+}
+
+namespace {
+
+struct RoleField {
+  const char* key;                // the key under joints:
+  JointPair RobotProfile::*pair;  // the member it fills
+};
+
+constexpr RoleField kPairRoles[] = {
+    {"hip_yaw", &RobotProfile::hipYaw},
+    {"hip_roll", &RobotProfile::hipRoll},
+    {"hip_pitch", &RobotProfile::hipPitch},
+    {"knee", &RobotProfile::knee},
+    {"ankle_pitch", &RobotProfile::anklePitch},
+    {"ankle_roll", &RobotProfile::ankleRoll},
+    {"shoulder_roll", &RobotProfile::shoulderRoll},
+};
+
+std::string name(YamlMap& m, const std::string& key) {
+  std::string s = m.string(key);
+  if (s.empty()) m.fail(key, "expected a name", "''");
+  return s;
+}
+
+JointPair pairOf(YamlMap& m, const std::string& key) {
+  const std::vector<std::string> v = m.stringList(key);
+  if (v.size() != 2) m.fail(key, "expected [left, right]", std::to_string(v.size()) + " names");
+  return {v[0], v[1]};
+}
+
+FootProfile footOf(YamlMap m) {
+  FootProfile f;
+  f.geoms = m.stringList("geoms");
+  f.sole = name(m, "sole");
+  if (m.has("size")) {
+    const std::vector<double> s = m.numbers("size", 2);
+    if (!(s[0] > 0.0) || !(s[1] > 0.0))
+      m.fail("size", "expected [length, width], both > 0 [m]",
+             std::to_string(s[0]) + ", " + std::to_string(s[1]));
+    f.size = std::array<double, 2>{s[0], s[1]};
+  }
+  m.finish();
+  return f;
+}
+
+std::vector<std::pair<std::string, double>> namedNumbers(YamlMap m, bool positive) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& k : m.keys()) {
+    const double v = m.number(k);
+    if (positive && !(v > 0.0)) m.fail(k, "expected a value > 0", std::to_string(v));
+    out.emplace_back(k, v);
+  }
+  m.finish();
+  return out;
+}
+
+LimitSource sourceOf(YamlMap& m, const std::string& key, LimitSource fallback,
+                     const std::vector<LimitSource>& allowed) {
+  if (!m.has(key)) return fallback;
+  const std::string s = m.string(key);
+  std::string options;
+  for (const LimitSource a : allowed) {
+    if (toString(a) == s) return a;
+    options += (options.empty() ? "" : ", ") + toString(a);
+  }
+  m.fail(key, "expected one of " + options, "'" + s + "'");
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> RobotProfile::namedJoints() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const RoleField& r : kPairRoles)
+    for (int side = 0; side < 2; ++side)
+      if (!(this->*r.pair)[side].empty())
+        out.emplace_back(std::string("joints.") + r.key + "[" + std::to_string(side) + "]",
+                         (this->*r.pair)[side]);
+  for (std::size_t i = 0; i < waist.size(); ++i)
+    out.emplace_back("joints.waist[" + std::to_string(i) + "]", waist[i]);
+  if (!neckYaw.empty()) out.emplace_back("joints.neck_yaw", neckYaw);
+  if (!neckPitch.empty()) out.emplace_back("joints.neck_pitch", neckPitch);
+  return out;
+}
+
+std::string RobotProfile::fieldNaming(const std::string& n) const {
+  if (n == baseBody) return "base.body";
+  if (n == baseJoint) return "base.joint";
+  for (int side = 0; side < 2; ++side) {
+    const std::string foot = side == 0 ? "feet.left" : "feet.right";
+    if (feet[side].sole == n) return foot + ".sole";
+    for (std::size_t g = 0; g < feet[side].geoms.size(); ++g)
+      if (feet[side].geoms[g] == n) return foot + ".geoms[" + std::to_string(g) + "]";
+  }
+  if (n == pelvis) return "frames.pelvis";
+  if (n == torso) return "frames.torso";
+  if (n == head) return "frames.head";
+  if (n == camera) return "camera";
+  for (const auto& [field, joint] : namedJoints())
+    if (joint == n) return field;
+  for (const auto& [joint, value] : nominalPosture)
+    if (joint == n) return "nominal_posture." + joint;
+  return "";
+}
+
+bool isRobotProfilePath(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+RobotProfile readRobotProfile(const std::string& path) {
+  return parseRobotProfile(readTextFile(path), path);
+}
+
+RobotProfile parseRobotProfile(const std::string& text, const std::string& path) {
+  const YAML::Node root = parseYaml(text, path);
+  YamlMap m(root, path, "");
+  RobotProfile p;
+  p.file = path;
+
+  const std::string model = name(m, "model");
+  fs::path modelPath(model);
+  if (modelPath.is_relative()) modelPath = fs::absolute(fs::path(path)).parent_path() / modelPath;
+  std::error_code ec;
+  if (!fs::is_regular_file(modelPath, ec))
+    m.fail("model", "no such model file (" + modelPath.lexically_normal().string() + ")",
+           "'" + model + "'");
+  p.model = modelPath.lexically_normal().string();
+  const std::string ext = modelPath.extension().string();
+  if (ext != ".xml" && ext != ".mjcf")
+    m.fail("model", "expected an MJCF model (.xml); URDF is not read yet", "'" + model + "'");
+
+  if (m.has("base")) {
+    YamlMap b = m.map("base");
+    p.baseBody = name(b, "body");
+    p.baseJoint = name(b, "joint");
+    b.finish();
+  }
+  {
+    YamlMap f = m.map("feet");
+    p.feet[0] = footOf(f.map("left"));
+    p.feet[1] = footOf(f.map("right"));
+    f.finish();
+  }
+  {
+    YamlMap f = m.map("frames");
+    p.pelvis = name(f, "pelvis");
+    p.torso = name(f, "torso");
+    p.head = name(f, "head");
+    f.finish();
+  }
+  p.camera = m.has("camera") ? name(m, "camera") : p.head;
+  {
+    YamlMap j = m.map("joints");
+    for (const RoleField& r : kPairRoles) {
+      if (std::string(r.key) == "shoulder_roll") {
+        p.shoulderRoll = j.has(r.key) ? pairOf(j, r.key) : JointPair{};
+      } else {
+        p.*r.pair = pairOf(j, r.key);
+      }
+    }
+    p.waist = j.has("waist") ? j.stringList("waist", true) : std::vector<std::string>{};
+    p.neckYaw = j.string("neck_yaw", "");
+    p.neckPitch = j.string("neck_pitch", "");
+    j.finish();
+  }
+  // A joint in two roles is a mistake of the profile, not a robot.
+  {
+    std::set<std::string> seen;
+    for (const auto& [field, joint] : p.namedJoints())
+      if (!seen.insert(joint).second)
+        throw InputError(path, field, "joint already has another role", "'" + joint + "'");
+  }
+  p.nominalPosture = m.has("nominal_posture") ? namedNumbers(m.map("nominal_posture"), false)
+                                              : std::vector<std::pair<std::string, double>>{};
+  if (m.has("limits")) {
+    YamlMap l = m.map("limits");
+    p.torqueLimits =
+        sourceOf(l, "torque", LimitSource::Ctrlrange,
+                 {LimitSource::Ctrlrange, LimitSource::Forcerange, LimitSource::Profile});
+    p.speedLimits = sourceOf(l, "speed", LimitSource::Numeric,
+                             {LimitSource::Numeric, LimitSource::Profile, LimitSource::None});
+    if (l.has("torque_values")) p.torqueValues = namedNumbers(l.map("torque_values"), true);
+    if (l.has("speed_values")) p.speedValues = namedNumbers(l.map("speed_values"), true);
+    if (p.torqueLimits == LimitSource::Profile && p.torqueValues.empty())
+      l.fail("torque_values", "needed with torque: profile (joint: limit [N m])");
+    if (p.speedLimits == LimitSource::Profile && p.speedValues.empty())
+      l.fail("speed_values", "needed with speed: profile (joint: limit [rad/s])");
+    l.finish();
+  }
+  if (m.has("planner")) {
+    const YAML::Node planner = m.node("planner");
+    if (!planner.IsMap())
+      m.fail("planner", "expected a mapping of planner keys", describe(planner));
+    p.plannerYaml = YAML::Dump(planner);
+  }
+  if (m.has("body")) {
+    YamlMap b = m.map("body");
+    if (b.has("radius")) {
+      const double r = b.number("radius");
+      if (!(r > 0.0)) b.fail("radius", "expected r_b > 0 [m]", std::to_string(r));
+      p.bodyRadius = r;
+    }
+    if (b.has("support_radius")) {
+      const double r = b.number("support_radius");
+      if (!(r >= 0.0)) b.fail("support_radius", "expected r_s >= 0 [m]", std::to_string(r));
+      p.supportBodyRadius = r;
+    }
+    b.finish();
+  }
+  m.finish();
+  return p;
+}
+
+}  // namespace wos
