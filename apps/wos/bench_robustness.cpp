@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -311,7 +312,8 @@ int runRobustness(const Options& o) {
     if (!planned.failure.empty()) throw std::runtime_error("planning failed: " + planned.failure);
   }
   const sim::Robot robot = sim::readRobot(o.robot);  // named once, before any walk
-  std::vector<std::string> inputs{o.robot};
+  for (const std::string& w : robot.warnings) spdlog::warn("{}: {}", robot.profile.model, w);
+  std::vector<std::string> inputs{o.robot, robot.profile.model};
   for (const StoredPlan& p : stored) inputs.push_back(p.path);
   checkOutputs(dir, inputs);  // refused before the first walk, not after the campaign
   JsonLinesWriter out((dir / "robustness.jsonl").string(), "--out", inputs);

@@ -7,6 +7,8 @@
 #include "loop_options.hpp"
 #include "parallel_runs.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -148,7 +150,8 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
     std::vector<WalkablePlan> walks;
     for (const StoredPlan& p : plans) walks.push_back(loadStoredPlan(p));
     const sim::Robot robot = sim::readRobot(o->robot);  // named once, before any walk
-    std::vector<std::string> inputs{o->robot};
+    for (const std::string& w : robot.warnings) spdlog::warn("{}: {}", robot.profile.model, w);
+    std::vector<std::string> inputs{o->robot, robot.profile.model};
     for (const StoredPlan& p : plans) inputs.push_back(p.path);
     checkOutputPaths({{"--output", o->output}, {"--table", o->table}}, inputs);
     JsonLinesWriter out(o->output, "--output");

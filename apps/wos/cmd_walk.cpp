@@ -321,6 +321,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       spdlog::error("{}", e.what());
       return static_cast<int>(kBadInput);
     }
+    req->warn = [](const std::string& w) { spdlog::warn("{}", w); };
     if (*onlineFlag) {
       if (stepAdjustment.stepAdjustment->count() > 0 || stepAdjustment.supportTilt->count() > 0)
         spdlog::warn(

@@ -1,6 +1,7 @@
 #include "wos/core/robot_profile.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -127,6 +128,8 @@ std::string RobotProfile::fieldNaming(const std::string& n) const {
     if (joint == n) return field;
   for (const auto& [joint, value] : nominalPosture)
     if (joint == n) return "nominal_posture." + joint;
+  for (const ProfileSite& s : sites)
+    if (s.body == n) return "sites." + s.name + ".body";
   return "";
 }
 
@@ -157,6 +160,28 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
   if (ext != ".xml" && ext != ".mjcf")
     m.fail("model", "expected an MJCF model (.xml); URDF is not read yet", "'" + model + "'");
 
+  if (m.has("sites")) {
+    YamlMap sites = m.map("sites");
+    for (const std::string& key : sites.keys()) {
+      YamlMap one = sites.map(key);
+      ProfileSite site;
+      site.name = key;
+      site.body = name(one, "body");
+      if (one.has("pos")) {
+        const std::vector<double> v = one.numbers("pos", 3);
+        site.pos = {v[0], v[1], v[2]};
+      }
+      if (one.has("quat")) {
+        const std::vector<double> v = one.numbers("quat", 4);
+        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+        if (!(n > 1e-9)) one.fail("quat", "expected a non-zero quaternion (w, x, y, z)", "0");
+        site.quat = {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
+      }
+      one.finish();
+      p.sites.push_back(site);
+    }
+    sites.finish();
+  }
   if (m.has("base")) {
     YamlMap b = m.map("base");
     p.baseBody = name(b, "body");

@@ -633,6 +633,8 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
       request.walk.robotPath.empty() ? sim::defaultRobotPath() : request.walk.robotPath;
   const sim::Robot robot = sim::readRobot(robotPath);
   const WalkRequest wr = forRobot(request.walk, robot.profile);
+  if (wr.warn)
+    for (const std::string& w : robot.warnings) wr.warn(robot.profile.model + ": " + w);
   {
     const sim::Simulation probe(scenario, robot);
     scenario.foot = probe.layout().commonSole();
@@ -667,6 +669,7 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
 
   const WalkLoop& loop = walk->loop();
   WalkSummary summary;
+  summary.robotWarnings = robot.warnings;
   summary.planned = !walk->report().invocations.empty() && loop.plan().stepCount() > 0;
   summary.wallTime = std::chrono::duration<double>(loopTime).count();
   fillSummary(loop, loop.plan(), scenario.goal, summary);

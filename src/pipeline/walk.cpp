@@ -133,6 +133,7 @@ WalkSummary walkPlan(const Scenario& scenario, const sim::Robot& robot, const Fo
 
 std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   nlohmann::json j;
+  j["robot_warnings"] = s.robotWarnings;
   j["scenario"] = r.scenarioPath;
   // Absolute paths of the world and the robot, for `wos view` run from anywhere.
   std::error_code ec;
@@ -261,6 +262,8 @@ WalkSummary runWalk(const WalkRequest& given) {
   // Checked before the planner's budget is spent.
   const sim::Robot robot = sim::readRobot(given.robotPath);
   const WalkRequest request = forRobot(given, robot.profile);
+  if (request.warn)
+    for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);
   (void)withRobotParameters({}, robot.profile);  // its planner keys, checked even for a --plan
   // The robot's sole is the footprint the planner checks (R1, R3).
   {
@@ -271,6 +274,7 @@ WalkSummary runWalk(const WalkRequest& given) {
 
   // 1. Footstep planning (Sec. 3.2).
   WalkSummary summary;
+  summary.robotWarnings = robot.warnings;
   std::optional<FootstepPlan> plan;
   if (!request.planPath.empty()) {
     plan = planning::loadPlanFile(request.planPath);

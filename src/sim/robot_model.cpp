@@ -3,6 +3,7 @@
 #include <tinyxml2.h>
 
 #include <cstring>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -235,6 +236,60 @@ std::string loadRobotModel(const std::string& path, RobotModelNotes* notes) {
   loader.absoluteAssets(root);
   loader.convertLimits(root);
   if (!loader.changed) return text;  // verbatim: MuJoCo's line numbers are the user's
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return std::string(printer.CStr());
+}
+
+std::string addProfileSites(const std::string& xml, const RobotProfile& profile) {
+  if (profile.sites.empty()) return xml;
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw InputError(profile.model, "robot model", std::string("not XML: ") + doc.ErrorStr());
+  tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
+  if (root == nullptr) throw InputError(profile.model, "robot model", "no <mujoco> element");
+  for (const ProfileSite& site : profile.sites) {
+    const std::string field = "sites." + site.name;
+    tinyxml2::XMLElement* body = nullptr;
+    bool taken = false;
+    int bodies = 0;
+    forEachElement(root, [&](tinyxml2::XMLElement* e) {
+      const char* n = e->Attribute("name");
+      if (n == nullptr || insideDefault(e)) return;
+      if (std::string(e->Name()) == "body" && site.body == n) {
+        body = e;
+        ++bodies;
+      }
+      if (std::string(e->Name()) == "site" && site.name == n) taken = true;
+    });
+    if (taken)
+      throw InputError(profile.file, field, "the model has a site of that name already",
+                       "'" + site.name + "'");
+    if (body == nullptr)
+      throw InputError(profile.file, field + ".body",
+                       "the model (" + profile.model + ") has no body of that name",
+                       "'" + site.body + "'");
+    if (bodies > 1)
+      throw InputError(profile.file, field + ".body", "the model has two bodies of that name",
+                       "'" + site.body + "'");
+    tinyxml2::XMLElement* e = doc.NewElement("site");
+    e->SetAttribute("name", site.name.c_str());
+    const auto numbers = [](const auto& v) {
+      std::string out;
+      char buf[64];
+      for (const double x : v) {
+        std::snprintf(buf, sizeof buf, "%.17g", x);
+        if (!out.empty()) out += ' ';
+        out += buf;
+      }
+      return out;
+    };
+    e->SetAttribute("pos", numbers(site.pos).c_str());
+    e->SetAttribute("quat", numbers(site.quat).c_str());
+    // Sites of a body come after its inertial, joints and geoms in MJCF's order; first child
+    // bodies would also do, but at the end is always valid.
+    body->InsertEndChild(e);
+  }
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   return std::string(printer.CStr());

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -715,20 +716,124 @@ Vec3 Simulation::com() const {
   return {c[0], c[1], c[2]};
 }
 
+namespace {
+
+// Simulation::jointLoadInertia at the state of `d`.
+double loadInertia(const mjModel* m, const mjData* d, const RobotLayout& layout, int j,
+                   bool distal) {
+  const int jid = j + 1;
+  const int child = m->jnt_bodyid[jid];
+  const Vec3 axis(d->xaxis[3 * jid], d->xaxis[3 * jid + 1], d->xaxis[3 * jid + 2]);
+  const Vec3 anchor(d->xanchor[3 * jid], d->xanchor[3 * jid + 1], d->xanchor[3 * jid + 2]);
+  double inertia = 0.0;
+  for (int b = layout.firstRobotBody; b < m->nbody; ++b) {
+    bool inSubtree = false;
+    for (int a = b; a > 0; a = m->body_parentid[a])
+      if (a == child) inSubtree = true;
+    if (inSubtree != distal) continue;
+    Eigen::Matrix3d r;
+    const mjtNum* x = d->ximat + 9 * b;
+    r << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+    const Vec3 principal(m->body_inertia[3 * b], m->body_inertia[3 * b + 1],
+                         m->body_inertia[3 * b + 2]);
+    const Vec3 local = r.transpose() * axis;
+    const Vec3 c(d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]);
+    inertia +=
+        local.cwiseAbs2().dot(principal) + m->body_mass[b] * (c - anchor).cross(axis).squaredNorm();
+  }
+  return inertia;
+}
+
+}  // namespace
+
+double Simulation::jointLoadInertia(int j, bool distal) const {
+  return loadInertia(model_.get(), data_.get(), layout_, j, distal);
+}
+
+std::vector<std::string> Simulation::sanityWarnings() const {
+  const mjModel* m = model_.get();
+  // At the model's reference pose.
+  const DataPtr reference = makeData(m);
+  mjData* d = reference.get();
+  mj_kinematics(m, d);
+  std::vector<std::string> out;
+  char buf[512];
+  const auto bodyName = [m](int b) {
+    const char* n = mj_id2name(m, mjOBJ_BODY, b);
+    return n != nullptr ? std::string(n) : "body " + std::to_string(b);
+  };
+  // 1. Inertia beyond what the mass allows within the reach of the link's geoms: a solid inside a
+  // ball of radius R about its frame has principal moments at most m (R + |c|)^2 about its CoM c.
+  for (int b = layout_.firstRobotBody; b < m->nbody; ++b) {
+    const double mass = m->body_mass[b];
+    double reach = 0.0;
+    int geoms = 0;
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != b) continue;
+      ++geoms;
+      const Vec3 p(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
+      reach = std::max(reach, p.norm() + m->geom_rbound[g]);
+    }
+    if (geoms == 0 || !(mass > 0.0)) continue;
+    const Vec3 c(m->body_ipos[3 * b], m->body_ipos[3 * b + 1], m->body_ipos[3 * b + 2]);
+    const double bound = mass * (reach + c.norm()) * (reach + c.norm());
+    const double largest =
+        std::max({m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]});
+    if (largest > 2.0 * bound) {
+      std::snprintf(buf, sizeof buf,
+                    "link '%s': principal inertia %.3g kg m^2, %.0f times what its %.3g kg allow "
+                    "within its geoms' reach of %.3f m (%.3g kg m^2); check its <inertial>",
+                    bodyName(b).c_str(), largest, largest / bound, mass, reach, bound);
+      out.emplace_back(buf);
+    }
+  }
+  // 2. Nothing but the feet collides: a fall is then seen only by the waist height.
+  int colliding = 0;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] >= layout_.firstRobotBody &&
+        layout_.geomFoot[static_cast<std::size_t>(g)] < 0 &&
+        (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0))
+      ++colliding;
+  if (colliding == 0)
+    out.emplace_back(
+        "no collision geometry but the feet: a knee, hand or head touching the ground is not seen "
+        "as a fall, only a waist below WalkLoopOptions::minBaseHeight");
+  // 3. No armature, light distal links: the servo's natural frequency on them beyond what the
+  // physics step integrates (omega h > 1).
+  for (int j = 0; j < layout_.jointCount; ++j) {
+    if (m->dof_armature[6 + j] > 0.0) continue;
+    const double load = loadInertia(m, d, layout_, j, true);
+    const double omega = std::sqrt(gains_.kp(j) / std::max(load, 1e-12));
+    if (omega * m->opt.timestep > 1.0) {
+      std::snprintf(
+          buf, sizeof buf,
+          "joint '%s': no armature and %.3g kg m^2 of links beyond it: its servo's stiffness "
+          "(kp %.0f N m/rad) alone would ring at %.0f rad/s, beyond what the %.1f ms "
+          "physics step resolves, so the joint is held by the servo's implicitly "
+          "integrated damping; a real motor adds its rotor inertia x gear ratio^2: give "
+          "it as the joint's armature",
+          layout_.jointNames[static_cast<std::size_t>(j)].c_str(), load, gains_.kp(j), omega,
+          1e3 * m->opt.timestep);
+      out.emplace_back(buf);
+    }
+  }
+  return out;
+}
+
 Robot readRobot(const std::string& path) {
   const std::string file = path.empty() ? defaultRobotPath() : path;
   Robot robot = isRobotProfilePath(file) ? [&] {
     RobotProfile profile = readRobotProfile(file);
-    std::string xml = loadRobotModel(profile.model);
+    std::string xml = addProfileSites(loadRobotModel(profile.model), profile);
     return Robot(std::move(xml), std::move(profile));
   }()
                                          : Robot(loadRobotModel(file));
   if (robot.profile.model.empty()) robot.profile.model = file;
-  checkRobotModel(robot, file);
+  robot.warnings = checkRobotModel(robot, file);
   return robot;
 }
 
-void checkRobotModel(const Robot& robot, const std::string& path) {
+std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path) {
   const std::string model = robot.profile.model.empty() ? path : robot.profile.model;
   const std::string name = std::filesystem::path(model).filename().string();
   try {
@@ -746,6 +851,7 @@ void checkRobotModel(const Robot& robot, const std::string& path) {
   flat.goal = {Vec2(1.0, 0.0), 0.5};
   try {
     const Simulation sim(flat, robot);
+    return sim.sanityWarnings();
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

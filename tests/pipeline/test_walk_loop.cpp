@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -349,8 +350,10 @@ TEST(WalkLoop, LogCsvHasOneRowPerMpcStep) {
 
 // hrp4like.xml as another maker would name it: every joint "joint_<name>", other sites, geoms,
 // base body and free joint, no speed-limit numerics (the profile gives the limits), in a subfolder
-// model/ of `dir`, with a profile beside that folder. Returns the profile's path.
-std::string renamedRobot(const std::filesystem::path& dir, const std::string& profileTail = "") {
+// model/ of `dir`, with a profile beside that folder. With `solesInProfile`, the model has no
+// sole sites: the profile adds them (`sites:`). Returns the profile's path.
+std::string renamedRobot(const std::filesystem::path& dir, const std::string& profileTail = "",
+                         bool solesInProfile = false) {
   namespace fs = std::filesystem;
   fs::create_directories(dir / "model");
   std::string xml = sim::readTextFile(sim::defaultRobotModelPath());
@@ -383,11 +386,25 @@ std::string renamedRobot(const std::filesystem::path& dir, const std::string& pr
   replaceAll("<body name=\"body\"", "<body name=\"base_link\"");
   replaceAll("<freejoint name=\"root\"", "<freejoint name=\"floating_base\"");
   EXPECT_EQ(xml.find("\"L_KNEE_P\""), std::string::npos);
+  std::string sites;
+  if (solesInProfile) {
+    for (const char* site : {"<site name=\"left_sole\" pos=\"0 0.01 -0.093\"/>",
+                             "<site name=\"right_sole\" pos=\"0 -0.01 -0.093\"/>"}) {
+      const std::size_t at = xml.find(site);
+      EXPECT_NE(at, std::string::npos) << site;
+      if (at != std::string::npos) xml.erase(at, std::strlen(site));
+    }
+    sites =
+        "sites:\n"
+        "  left_sole: {body: L_ANKLE_R_LINK, pos: [0, 0.01, -0.093]}\n"
+        "  right_sole: {body: R_ANKLE_R_LINK, pos: [0, -0.01, -0.093], quat: [2, 0, 0, 0]}\n";
+  }
   std::ofstream(dir / "model" / "robot.xml") << xml;
   const fs::path profile = dir / "robot.yaml";
   std::ofstream(profile)
       << "model: model/robot.xml\n"
-         "base: {body: base_link, joint: floating_base}\n"
+      << sites
+      << "base: {body: base_link, joint: floating_base}\n"
          "feet:\n"
          "  left: {geoms: [left_foot_box], sole: left_sole}\n"
          "  right: {geoms: [right_foot_box], sole: right_sole}\n"
@@ -446,6 +463,36 @@ TEST(RobotProfileWalk, AModelNamedAnotherWayWalksThroughItsProfileAsTheBundledOn
   walkB.simulation().getState(qb, vb);
   ASSERT_EQ(qa.size(), qb.size());
   for (Eigen::Index i = 0; i < qa.size(); ++i) EXPECT_EQ(qa(i), qb(i)) << i;
+}
+
+TEST(RobotProfileWalk, TheProfileAddsTheSitesAModelLacks) {
+  const std::filesystem::path dir = test::tempDir("wos_test_robot_profile_walk") / "sites";
+  const sim::Robot r = sim::readRobot(renamedRobot(dir, "", true));
+  const Scenario s = testing::floorScenario();
+  const sim::Simulation a(s, r), b(s, robot());
+  for (const control::Frame f : {control::Frame::LeftSole, control::Frame::RightSole}) {
+    EXPECT_EQ(a.framePosition(f), b.framePosition(f));
+    EXPECT_EQ(a.frameRotation(f), b.frameRotation(f));
+  }
+  EXPECT_EQ(a.layout().sole[0].length, 0.25);
+  // A site on a body the model lacks, a site the model has already.
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& field) {
+    const std::string profile = renamedRobot(dir / field, "", true);
+    std::string text = sim::readTextFile(profile);
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(profile) << text;
+    try {
+      (void)sim::readRobot(profile);
+      ADD_FAILURE() << "no error for " << to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), profile) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  refused("body: L_ANKLE_R_LINK", "body: L_ANKLE_LINK", "sites.left_sole.body");
+  refused("  left_sole: {", "  eye: {", "sites.eye");
 }
 
 TEST(RobotProfileWalk, AProfileNamingWhatTheModelLacksIsNamed) {

@@ -240,3 +240,46 @@ TEST(RobotModel, ASoleIsDerivedFromAllItsFootGeoms) {
   EXPECT_EQ(sized.layout().sole[0].length, 0.2);
   EXPECT_EQ(sized.layout().commonSole().width, 0.1);
 }
+
+TEST(RobotModel, ImplausibleNumbersAreWarnedAboutNamingTheLink) {
+  const std::string bundled = wos::sim::testing::robotXml();
+  EXPECT_TRUE(checkRobotModel(Robot(bundled), "hrp4like.xml").empty());
+  const auto edited = [&](const std::string& from, const std::string& to, bool all) {
+    std::string xml = bundled;
+    std::size_t at = xml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    while (at != std::string::npos) {
+      xml.replace(at, from.size(), to);
+      at = all ? xml.find(from, at + to.size()) : std::string::npos;
+    }
+    return xml;
+  };
+  const auto joined = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& w : v) s += w + "\n";
+    return s;
+  };
+  // A 1 kg sole link with 1 kg m^2 (the published HRP-4 MJCF's sole frames).
+  const std::string heavy = edited(
+      "mass=\"1.30119\" fullinertia=\"0.00252412 0.00398445 0.00463106 6.23729e-05 0.000302371 "
+      "-0.00012208\"",
+      "mass=\"1\" diaginertia=\"1 1 1\"", false);
+  const std::vector<std::string> h = checkRobotModel(Robot(heavy), "heavy.xml");
+  ASSERT_EQ(h.size(), 1u) << joined(h);
+  EXPECT_NE(h[0].find("link 'R_ANKLE_R_LINK'"), std::string::npos) << h[0];
+  // No armature anywhere: the light distal joints are named (the ankle rolls among them).
+  std::string bare = bundled;
+  for (std::size_t at = bare.find(" armature=\""); at != std::string::npos;
+       at = bare.find(" armature=\"", at + 1))
+    bare.replace(at, bare.find('"', at + 11) + 1 - at, " armature=\"0\"");
+  const std::string a = joined(checkRobotModel(Robot(bare), "bare.xml"));
+  EXPECT_NE(a.find("joint 'R_ANKLE_R': no armature"), std::string::npos) << a;
+  EXPECT_NE(a.find("joint 'L_ANKLE_R': no armature"), std::string::npos) << a;
+  EXPECT_EQ(a.find("joint 'R_KNEE_P'"), std::string::npos) << a;  // heavy enough beyond it
+  // Only the feet collide.
+  const std::string ghost =
+      edited("<geom group=\"1\" contype=\"2\" conaffinity=\"1\"",
+             "<geom group=\"1\" contype=\"0\" conaffinity=\"0\"", false);
+  const std::string g = joined(checkRobotModel(Robot(ghost), "ghost.xml"));
+  EXPECT_NE(g.find("no collision geometry but the feet"), std::string::npos) << g;
+}

@@ -24,6 +24,15 @@ struct FootProfile {
   std::optional<std::array<double, 2>> size;
 };
 
+/// A site the profile adds to the model (so that a frame wos needs can be named without editing
+/// the model file).
+struct ProfileSite {
+  std::string name;                            ///< the new site's name
+  std::string body;                            ///< the model's body it is fixed to
+  std::array<double, 3> pos{0.0, 0.0, 0.0};    ///< position in the body's frame [m]
+  std::array<double, 4> quat{1.0, 0.0, 0.0, 0.0};  ///< orientation in the body's frame (w, x, y, z)
+};
+
 /// A joint role on both sides: {left, right} joint names.
 using JointPair = std::array<std::string, 2>;
 
@@ -43,6 +52,9 @@ std::string toString(LimitSource s);
 struct RobotProfile {
   std::string file;   ///< the profile's own file ("" : the built-in hrp4like naming)
   std::string model;  ///< the model file (MJCF), absolute or as given ("" : the bundled one)
+
+  /// Sites added to the model's bodies before it is compiled (`sites:`), in file order.
+  std::vector<ProfileSite> sites;
 
   std::string baseBody = "body";   ///< the floating base's body
   std::string baseJoint = "root";  ///< its free joint (the model's first joint)

@@ -6,6 +6,7 @@
 /// MP4 video (ffmpeg).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +62,9 @@ struct WalkRequest {
   /// bodyRadius and supportBodyRadius where it gives one (`wos walk` sets this false when
   /// --body-radius or --support-body-radius is given).
   bool robotBodyModel = true;
+  /// Where the robot's sanity warnings go (sim::Robot::warnings), once, before the walk (empty:
+  /// only to summary.json's robot_warnings).
+  std::function<void(const std::string&)> warn;
   int snapshots = 6;       ///< offscreen snapshots spread over the run (0: none)
   bool video = true;       ///< render an MP4 with ffmpeg
   double videoFps = 25.0;  ///< video frame rate [1/s]
@@ -70,6 +74,8 @@ struct WalkRequest {
 
 /// What a walk achieved (the content of summary.json).
 struct WalkSummary {
+  /// The robot's sanity warnings (sim::Robot::warnings), for summary.json.
+  std::vector<std::string> robotWarnings;
   bool planned = false;  ///< the planner returned a plan reaching G
   /// reached_goal, not fell, and the walk good under the strict definition (quality.passed).
   bool success = false;

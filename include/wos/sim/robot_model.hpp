@@ -26,6 +26,8 @@ struct Robot {
 
   std::string mjcf;      ///< the self-contained MJCF text
   RobotProfile profile;  ///< its parts and limits
+  /// Plausibility warnings found when it was read (readRobot; Simulation::sanityWarnings).
+  std::vector<std::string> warnings;
 };
 
 /// What loadRobotModel changed in a model, for the user (one line each).
@@ -47,5 +49,11 @@ struct RobotModelNotes {
 /// Throws InputError naming the file (and the element or attribute) if it cannot be read, is not
 /// XML, includes a missing file or itself, or refers to an asset file that does not exist.
 std::string loadRobotModel(const std::string& path, RobotModelNotes* notes = nullptr);
+
+/// The self-contained MJCF `xml` with the profile's sites (RobotProfile::sites) added to their
+/// bodies, by editing the parsed XML tree (`xml` unchanged if there are none). Throws InputError
+/// naming the profile and the field if a body is missing (or named twice) or a site of that name
+/// exists already.
+std::string addProfileSites(const std::string& xml, const RobotProfile& profile);
 
 }  // namespace wos::sim

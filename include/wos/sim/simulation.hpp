@@ -198,6 +198,16 @@ class Simulation {
   const ContactSettings& contactSettings() const { return options_.contact; }
   /// The robot's weight m g [N].
   double weight() const { return weight_; }
+  /// Plausibility checks of the robot model, one sentence per finding, naming the link or joint
+  /// (docs/robot.md, "Sanity checks"): a link whose principal inertia exceeds twice what its
+  /// mass allows within the reach of its geoms, no collision geometry but the feet, a joint with
+  /// no armature whose servo on the lightest load (its distal links) is faster than the physics
+  /// step can integrate. Empty for the bundled robot.
+  std::vector<std::string> sanityWarnings() const;
+  /// The inertia about joint j's axis (0-based, after the floating base) of the links it moves
+  /// when the links on its other side are held: `distal` its subtree (a swinging limb), else the
+  /// rest of the robot (a leg joint in stance) [kg m^2], at the present state, without armature.
+  double jointLoadInertia(int j, bool distal) const;
   /// Position of a control frame's site [m].
   Vec3 framePosition(control::Frame f) const;
   /// Rotation of a control frame's site (columns: its axes in world).
@@ -273,12 +283,14 @@ class Simulation {
 /// errors then give the line numbers of the user's own file), then in a flat scene, where its
 /// layout is read (the parts its profile names, the actuators' limits, speed limits). Throws
 /// InputError naming `path` (the model or profile file) and the problem.
-void checkRobotModel(const Robot& robot, const std::string& path);
+/// Returns Simulation::sanityWarnings() of the robot in the flat scene.
+std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path);
 
 /// The robot every command walks, from `path` (empty: defaultRobotPath()): a robot profile
 /// (.yaml, readRobotProfile) and the model it names, or a bare MJCF, which must follow the
 /// hrp4like naming. The model is made self-contained by loadRobotModel (robot_model.hpp) and
-/// checked by checkRobotModel before any planning or walking. Throws InputError naming the file.
+/// checked by checkRobotModel before any planning or walking (its warnings in Robot::warnings).
+/// Throws InputError naming the file.
 Robot readRobot(const std::string& path);
 
 }  // namespace wos::sim
