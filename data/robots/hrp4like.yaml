@@ -37,3 +37,7 @@ limits:
 body:                        # the planner's body model for this robot (docs/planner.md)
   radius: 0.32               # r_b: holds the arms while the waist sways over the support foot
   support_radius: 0.25       # r_s: the torso over the support sole
+servo_gains:                 # [kp N m/rad, kd N m s/rad]; absent: derived (docs/robot.md)
+  legs: [3000, 150]
+  waist: [1500, 60]
+  other: [1000, 30]

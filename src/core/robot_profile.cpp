@@ -225,6 +225,22 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
   }
   p.nominalPosture = m.has("nominal_posture") ? namedNumbers(m.map("nominal_posture"), false)
                                               : std::vector<std::pair<std::string, double>>{};
+  p.servoGains.reset();  // derived unless stated
+  if (m.has("servo_gains")) {
+    YamlMap g = m.map("servo_gains");
+    ServoGainSet set;
+    for (auto [key, out] : {std::pair<const char*, std::array<double, 2>*>{"legs", &set.legs},
+                            {"waist", &set.waist},
+                            {"other", &set.other}}) {
+      const std::vector<double> v = g.numbers(key, 2);
+      if (!(v[0] > 0.0) || !(v[1] >= 0.0))
+        g.fail(key, "expected [kp > 0 N m/rad, kd >= 0 N m s/rad]",
+               std::to_string(v[0]) + ", " + std::to_string(v[1]));
+      *out = {v[0], v[1]};
+    }
+    g.finish();
+    p.servoGains = set;
+  }
   if (m.has("limits")) {
     YamlMap l = m.map("limits");
     p.torqueLimits =

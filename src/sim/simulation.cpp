@@ -179,23 +179,49 @@ RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
   }
 }
 
-ServoGains ServoGains::defaults(const RobotLayout& layout) {
+ServoGains ServoGains::of(const RobotLayout& layout, const ServoGainSet& set) {
   ServoGains g;
   g.kp.resize(layout.jointCount);
   g.kd.resize(layout.jointCount);
   for (int i = 0; i < layout.jointCount; ++i) {
-    if (layout.legJoint[static_cast<std::size_t>(i)] != 0) {
-      g.kp(i) = 3000.0;
-      g.kd(i) = 150.0;
-    } else if (layout.waistJoint[static_cast<std::size_t>(i)] != 0) {
-      g.kp(i) = 1500.0;
-      g.kd(i) = 60.0;
-    } else {
-      g.kp(i) = 1000.0;
-      g.kd(i) = 30.0;
-    }
+    const std::array<double, 2>& k = layout.legJoint[static_cast<std::size_t>(i)] != 0 ? set.legs
+                                     : layout.waistJoint[static_cast<std::size_t>(i)] != 0
+                                         ? set.waist
+                                         : set.other;
+    g.kp(i) = k[0];
+    g.kd(i) = k[1];
   }
   return g;
+}
+
+ServoGains ServoGains::defaults(const RobotLayout& layout) {
+  return of(layout, ServoGainSet{});
+}
+
+ServoGains ServoGains::derived(const RobotLayout& layout, double mass, double comHeight) {
+  if (!(mass > 0.0) || !(comHeight > 0.0))
+    throw std::invalid_argument("servo gains: the robot's mass and CoM height must be positive");
+  const double stiffness = (mass * comHeight) / (kHrp4likeMass * kHrp4likeComHeight);
+  const double time = std::sqrt(comHeight / kHrp4likeComHeight);
+  ServoGains g = defaults(layout);
+  g.kp *= stiffness;
+  g.kd *= stiffness * time;
+  return g;
+}
+
+double Simulation::nominalComHeight() const {
+  const mjModel* m = controllerModel();
+  const DataPtr d = makeData(m);
+  for (const auto& [name, value] : profile_.nominalPosture) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (j >= 0) d->qpos[m->jnt_qposadr[j]] = value;
+  }
+  mj_kinematics(m, d.get());
+  mj_comPos(m, d.get());
+  const double com = d->subtree_com[3 * layout_.rootBody + 2];
+  const int l = layout_.frameSite[static_cast<std::size_t>(control::Frame::LeftSole)];
+  const int r = layout_.frameSite[static_cast<std::size_t>(control::Frame::RightSole)];
+  return com - 0.5 * (d->site_xpos[3 * l + 2] + d->site_xpos[3 * r + 2]);
 }
 
 Simulation::Simulation(const Scenario& scenario, const Robot& robot,
@@ -310,7 +336,14 @@ Simulation::Simulation(const Scenario& scenario, const Robot& robot,
   savedQpos_.resize(model_->nq);
   savedQvel_.resize(model_->nv);
   savedWarmstart_.resize(model_->nv);
-  setServoGains(ServoGains::defaults(layout_));
+  gravityZ_ = model_->opt.gravity[2];
+  if (profile_.servoGains) {
+    setServoGains(ServoGains::of(layout_, *profile_.servoGains));
+  } else {
+    double mass = 0.0;  // the model as compiled (the controller's), before any model error
+    for (int b = layout_.firstRobotBody; b < model_->nbody; ++b) mass += model_->body_mass[b];
+    setServoGains(ServoGains::derived(layout_, mass, nominalComHeight()));
+  }
   if (options.modelErrorSeed != 0) applyModelError(options);
   if (options.heavySoles) applyHeavySoles();
   for (int b = layout_.firstRobotBody; b < model_->nbody; ++b) weight_ += model_->body_mass[b];

@@ -77,6 +77,10 @@ TEST(RobotProfile, TheBundledProfileDescribesTheBuiltInNaming) {
   EXPECT_DOUBLE_EQ(*p.bodyRadius, 0.32);
   EXPECT_DOUBLE_EQ(*p.supportBodyRadius, 0.25);
   EXPECT_TRUE(p.plannerYaml.empty());
+  ASSERT_TRUE(p.servoGains.has_value());  // stated in the file: hrp4like's own
+  EXPECT_EQ(p.servoGains->legs, builtIn.servoGains->legs);
+  EXPECT_EQ(p.servoGains->waist, builtIn.servoGains->waist);
+  EXPECT_EQ(p.servoGains->other, builtIn.servoGains->other);
   EXPECT_EQ(p.fieldNaming("L_KNEE_P"), "joints.knee[0]");
   EXPECT_EQ(p.fieldNaming("r_foot"), "feet.right.geoms[0]");
 }
@@ -89,6 +93,13 @@ TEST(RobotProfile, OptionalPartsAreRead) {
                {"\nbody:", "\nplanner: {r_b: 0.3, dx_plus: 0.25}\nbody:"}});
   const RobotProfile p = readRobotProfile(variant("plain.yaml", {}));
   EXPECT_EQ(p.torqueLimits, LimitSource::Ctrlrange);
+  // Without servo_gains: derived (no value).
+  const RobotProfile d =
+      readRobotProfile(variant("nogains.yaml", {{"servo_gains:", "#servo_gains:"},
+                                                {"  legs: [3000, 150]", ""},
+                                                {"  waist: [1500, 60]", ""},
+                                                {"  other: [1000, 30]", ""}}));
+  EXPECT_FALSE(d.servoGains.has_value());
   const RobotProfile q = readRobotProfile(path);
   EXPECT_EQ(q.torqueLimits, LimitSource::Profile);
   EXPECT_EQ(q.speedLimits, LimitSource::None);
@@ -132,6 +143,8 @@ TEST(RobotProfile, MistakesNameTheFileTheFieldAndTheValue) {
        "left: {geoms: [l_foot], sole: l_sole_center, size: [0.25, 0]}", "feet.left.size", "",
        "both > 0"},
       {"camera: head_camera", "camera: head_camera\nwheels: 4", "wheels", "", "unknown field"},
+      {"legs: [3000, 150]", "legs: [0, 150]", "servo_gains.legs", "", "kp > 0"},
+      {"legs: [3000, 150]", "legs: [3000]", "servo_gains.legs", "", "list of 2 numbers"},
   };
   int k = 0;
   for (const Case& c : cases) {

@@ -277,9 +277,55 @@ TEST(RobotModel, ImplausibleNumbersAreWarnedAboutNamingTheLink) {
   EXPECT_NE(a.find("joint 'L_ANKLE_R': no armature"), std::string::npos) << a;
   EXPECT_EQ(a.find("joint 'R_KNEE_P'"), std::string::npos) << a;  // heavy enough beyond it
   // Only the feet collide.
-  const std::string ghost =
-      edited("<geom group=\"1\" contype=\"2\" conaffinity=\"1\"",
-             "<geom group=\"1\" contype=\"0\" conaffinity=\"0\"", false);
+  const std::string ghost = edited("<geom group=\"1\" contype=\"2\" conaffinity=\"1\"",
+                                   "<geom group=\"1\" contype=\"0\" conaffinity=\"0\"", false);
   const std::string g = joined(checkRobotModel(Robot(ghost), "ghost.xml"));
   EXPECT_NE(g.find("no collision geometry but the feet"), std::string::npos) << g;
+}
+
+TEST(RobotModel, ServoGainsAreDerivedByDynamicSimilarityUnlessStated) {
+  const Scenario flat = wos::sim::testing::flatScenario();
+  const Simulation bundled(flat, wos::sim::testing::robotXml());
+  RobotProfile derived;
+  derived.servoGains.reset();
+  // hrp4like itself: its own gains (m h = m0 h0).
+  const Simulation same(flat, Robot(wos::sim::testing::robotXml(), derived));
+  EXPECT_NEAR(same.nominalComHeight(), ServoGains::kHrp4likeComHeight, 1e-12);
+  for (Eigen::Index j = 0; j < same.servoGains().kp.size(); ++j) {
+    EXPECT_NEAR(same.servoGains().kp(j), bundled.servoGains().kp(j), 1e-9) << j;
+    EXPECT_NEAR(same.servoGains().kd(j), bundled.servoGains().kd(j), 1e-9) << j;
+  }
+  // Every link twice as heavy (mass and inertia): stiffness and damping x2.
+  std::string heavy = wos::sim::testing::robotXml();
+  for (const std::string attr : {" mass=\"", " fullinertia=\""}) {
+    for (std::size_t at = heavy.find(attr); at != std::string::npos;
+         at = heavy.find(attr, at + 1)) {
+      const std::size_t from = at + attr.size(), to = heavy.find('"', from);
+      std::istringstream in(heavy.substr(from, to - from));
+      std::string doubled;
+      for (double x; in >> x;) {
+        if (!doubled.empty()) doubled += ' ';
+        doubled += fmt::format("{:.17g}", 2 * x);
+      }
+      heavy.replace(from, to - from, doubled);
+    }
+  }
+  const Simulation twice(flat, Robot(heavy, derived));
+  EXPECT_NEAR(twice.mass(), 2 * ServoGains::kHrp4likeMass, 1e-9);
+  EXPECT_NEAR(twice.nominalComHeight(), ServoGains::kHrp4likeComHeight, 1e-12);
+  for (Eigen::Index j = 0; j < twice.servoGains().kp.size(); ++j) {
+    EXPECT_NEAR(twice.servoGains().kp(j), 2 * bundled.servoGains().kp(j), 1e-6) << j;
+    EXPECT_NEAR(twice.servoGains().kd(j), 2 * bundled.servoGains().kd(j), 1e-6) << j;
+  }
+  // Stated gains are used as they are.
+  RobotProfile stated;
+  stated.servoGains = ServoGainSet{{100.0, 5.0}, {200.0, 6.0}, {300.0, 7.0}};
+  const Simulation given(flat, Robot(heavy, stated));
+  const int knee = 3, chest = 12, neck = 14;
+  ASSERT_EQ(given.layout().jointNames[knee], "R_KNEE_P");
+  ASSERT_EQ(given.layout().jointNames[chest], "CHEST_P");
+  ASSERT_EQ(given.layout().jointNames[neck], "NECK_Y");
+  EXPECT_EQ(given.servoGains().kp(knee), 100.0);
+  EXPECT_EQ(given.servoGains().kd(chest), 6.0);
+  EXPECT_EQ(given.servoGains().kp(neck), 300.0);
 }

@@ -27,10 +27,17 @@ struct FootProfile {
 /// A site the profile adds to the model (so that a frame wos needs can be named without editing
 /// the model file).
 struct ProfileSite {
-  std::string name;                            ///< the new site's name
-  std::string body;                            ///< the model's body it is fixed to
-  std::array<double, 3> pos{0.0, 0.0, 0.0};    ///< position in the body's frame [m]
+  std::string name;                                ///< the new site's name
+  std::string body;                                ///< the model's body it is fixed to
+  std::array<double, 3> pos{0.0, 0.0, 0.0};        ///< position in the body's frame [m]
   std::array<double, 4> quat{1.0, 0.0, 0.0, 0.0};  ///< orientation in the body's frame (w, x, y, z)
+};
+
+/// Joint servo gains per class of joint: {kp [N m/rad], kd [N m s/rad]}.
+struct ServoGainSet {
+  std::array<double, 2> legs{3000.0, 150.0};  ///< the leg roles' joints (hip, knee, ankle)
+  std::array<double, 2> waist{1500.0, 60.0};  ///< the waist joints
+  std::array<double, 2> other{1000.0, 30.0};  ///< every other joint (arms, neck)
 };
 
 /// A joint role on both sides: {left, right} joint names.
@@ -86,6 +93,10 @@ struct RobotProfile {
       {"L_HIP_P", -0.4},       {"R_HIP_P", -0.4},     {"L_KNEE_P", 0.8},   {"R_KNEE_P", 0.8},
       {"L_ANKLE_P", -0.4},     {"R_ANKLE_P", -0.4},   {"L_ELBOW_P", -0.5}, {"R_ELBOW_P", -0.5},
       {"L_SHOULDER_R", -0.08}, {"R_SHOULDER_R", 0.08}};
+
+  /// The servo gains; absent (a profile without `servo_gains`): derived from the model by
+  /// dynamic similarity with hrp4like's (sim::ServoGains::derived). Default: hrp4like's own.
+  std::optional<ServoGainSet> servoGains = ServoGainSet{};
 
   LimitSource torqueLimits = LimitSource::Ctrlrange;  ///< ctrlrange, forcerange or profile
   LimitSource speedLimits = LimitSource::Numeric;     ///< numeric, profile or none

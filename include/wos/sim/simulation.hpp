@@ -55,6 +55,19 @@ struct ServoGains {
   /// Gains suited to the HRP-4-like robot: stiff legs and waist (RobotLayout::legJoint,
   /// waistJoint), softer arms and neck.
   static ServoGains defaults(const RobotLayout& layout);
+  /// The gains `set` gives each joint by its class (RobotLayout::legJoint, waistJoint).
+  static ServoGains of(const RobotLayout& layout, const ServoGainSet& set);
+  /// Gains derived from the robot by dynamic similarity with hrp4like (docs/robot.md, "Servo
+  /// gains"): hrp4like's gains (ServoGainSet{}) with stiffness scaled by m h / (m0 h0) (the
+  /// inverted pendulum's gravity stiffness m g h) and damping by that times sqrt(h / h0) (time
+  /// scales as sqrt(h / g)), for a robot of mass `mass` [kg] whose CoM stands `comHeight` [m]
+  /// above its soles at its nominal posture; m0, h0: hrp4like's (kHrp4likeMass,
+  /// kHrp4likeComHeight). Keeps each joint's natural frequency x sqrt(h / g) and damping ratio.
+  static ServoGains derived(const RobotLayout& layout, double mass, double comHeight);
+  /// hrp4like's total mass [kg] (data/robots/hrp4like.xml, as compiled).
+  static constexpr double kHrp4likeMass = 38.054878999999993;
+  /// hrp4like's CoM height above its soles at its nominal posture (hrp4like.yaml) [m].
+  static constexpr double kHrp4likeComHeight = 0.77070990677374451;
 };
 
 /// Contact forces seen at one instant.
@@ -198,6 +211,11 @@ class Simulation {
   const ContactSettings& contactSettings() const { return options_.contact; }
   /// The robot's weight m g [N].
   double weight() const { return weight_; }
+  /// The robot's CoM height above the mean of its sole sites at its nominal posture (the
+  /// model's reference pose with the profile's nominal_posture) [m].
+  double nominalComHeight() const;
+  /// The robot's total mass [kg].
+  double mass() const { return weight_ / -gravityZ_; }
   /// Plausibility checks of the robot model, one sentence per finding, naming the link or joint
   /// (docs/robot.md, "Sanity checks"): a link whose principal inertia exceeds twice what its
   /// mass allows within the reach of its geoms, no collision geometry but the feet, a joint with
@@ -257,6 +275,7 @@ class Simulation {
   SimulationOptions options_;
   ServoGains gains_;
   double weight_ = 0.0;          // m g [N]
+  double gravityZ_ = -9.81;      // the model's gravity along z [m/s^2]
   Eigen::VectorXd torqueLimit_;  // per joint [N m]
   Eigen::VectorXd speedLimit_;   // per joint [rad/s]
   Eigen::VectorXd motorTorque_;  // per joint, last step [N m]
