@@ -157,8 +157,8 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
            "'" + model + "'");
   p.model = modelPath.lexically_normal().string();
   const std::string ext = modelPath.extension().string();
-  if (ext != ".xml" && ext != ".mjcf")
-    m.fail("model", "expected an MJCF model (.xml); URDF is not read yet", "'" + model + "'");
+  if (ext != ".xml" && ext != ".mjcf" && ext != ".urdf")
+    m.fail("model", "expected an MJCF (.xml) or URDF (.urdf) model", "'" + model + "'");
 
   if (m.has("sites")) {
     YamlMap sites = m.map("sites");

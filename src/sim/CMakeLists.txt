@@ -4,7 +4,7 @@ if(TARGET mujoco::mujoco)
     SOURCES mujoco_handles.cpp scene.cpp simulation.cpp mujoco_kinematic_model.cpp
             simulator_state_estimator.cpp standing.cpp gravity_compensation.cpp
             offscreen_renderer.cpp depth_sensor.cpp centroidal_momentum.cpp robot_sensors.cpp
-            replay_model.cpp robot_model.cpp
+            replay_model.cpp robot_model.cpp urdf_model.cpp
     DEPS wos::terrain wos::control
     # Private: no file outside src/sim and tests/sim can include mujoco.h (MuJoCo's types are
     # opaque in the sim headers).

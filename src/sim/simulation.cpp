@@ -855,12 +855,16 @@ std::vector<std::string> Simulation::sanityWarnings() const {
 
 Robot readRobot(const std::string& path) {
   const std::string file = path.empty() ? defaultRobotPath() : path;
+  const auto model = [](const std::string& f, const std::string& freeJoint) {
+    return std::filesystem::path(f).extension() == ".urdf" ? mjcfFromUrdf(f, freeJoint)
+                                                           : loadRobotModel(f);
+  };
   Robot robot = isRobotProfilePath(file) ? [&] {
     RobotProfile profile = readRobotProfile(file);
-    std::string xml = addProfileSites(loadRobotModel(profile.model), profile);
+    std::string xml = addProfileSites(model(profile.model, profile.baseJoint), profile);
     return Robot(std::move(xml), std::move(profile));
   }()
-                                         : Robot(loadRobotModel(file));
+                                         : Robot(model(file, RobotProfile{}.baseJoint));
   if (robot.profile.model.empty()) robot.profile.model = file;
   robot.warnings = checkRobotModel(robot, file);
   return robot;

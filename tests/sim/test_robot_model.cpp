@@ -5,6 +5,12 @@
 #include <mujoco/mujoco.h>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +19,7 @@
 #include <string>
 
 #include "sim_test_util.hpp"
+#include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
 #include "wos/sim/replay_model.hpp"
 #include "wos/sim/robot_model.hpp"
@@ -328,4 +335,179 @@ TEST(RobotModel, ServoGainsAreDerivedByDynamicSimilarityUnlessStated) {
   EXPECT_EQ(given.servoGains().kp(knee), 100.0);
   EXPECT_EQ(given.servoGains().kd(chest), 6.0);
   EXPECT_EQ(given.servoGains().kp(neck), 300.0);
+}
+
+namespace {
+
+// Roll, pitch, yaw (URDF's fixed-axis x-y-z) of the MuJoCo quaternion q (w, x, y, z).
+std::string rpyOf(const double* q) {
+  const Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
+  const Eigen::Matrix3d m = r.toRotationMatrix();
+  const double pitch = std::asin(std::clamp(-m(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(m(2, 1), m(2, 2));
+  const double yaw = std::atan2(m(1, 0), m(0, 0));
+  return fmt::format("{:.17g} {:.17g} {:.17g}", roll, pitch, yaw);
+}
+
+// hrp4like written as a URDF (as a ROS description package would hold it: urdf/ and meshes/ in
+// `dir`) from its compiled model: links with their inertials, collision boxes, capsules as
+// cylinders, the head as an STL mesh referred to by package://; joints with HRP-4's effort and
+// velocity limits. No sites, no armature: the profile beside it adds the frames.
+fs::path hrp4likeAsUrdf(const fs::path& dir) {
+  const Simulation sim(wos::sim::testing::flatScenario(), wos::sim::testing::robotXml());
+  const mjModel* m = sim.model();
+  fs::create_directories(dir / "urdf");
+  fs::create_directories(dir / "meshes");
+  {
+    // A 0.18 m cube as 12 triangles (binary STL, which MuJoCo 2.2.2 reads).
+    std::ofstream stl(dir / "meshes" / "head.stl", std::ios::binary);
+    const char header[80] = "wos test head";
+    stl.write(header, 80);
+    const std::uint32_t count = 12;
+    stl.write(reinterpret_cast<const char*>(&count), 4);
+    const float h = 0.09f;
+    const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                             {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    for (const auto& f : faces)
+      for (const auto& tri : {std::array<int, 3>{f[0], f[1], f[2]}, {f[0], f[2], f[3]}}) {
+        float facet[12] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k) {
+          const int v = tri[static_cast<std::size_t>(k)];
+          facet[3 + 3 * k] = (v & 4) ? h : -h;
+          facet[4 + 3 * k] = (v & 2) ? h : -h;
+          facet[5 + 3 * k] = (v & 1) ? h : -h;
+        }
+        stl.write(reinterpret_cast<const char*>(facet), sizeof facet);
+        const std::uint16_t attributes = 0;
+        stl.write(reinterpret_cast<const char*>(&attributes), 2);
+      }
+  }
+  const int root = sim.layout().rootBody;
+  std::ostringstream u;
+  u << "<?xml version=\"1.0\"?>\n<robot name=\"hrp4like\">\n";
+  for (int b = root; b < m->nbody; ++b) {
+    const std::string name = mj_id2name(m, mjOBJ_BODY, b);
+    u << "  <link name=\"" << name << "\">\n";
+    u << fmt::format(
+        "    <inertial><origin xyz=\"{:.17g} {:.17g} {:.17g}\" rpy=\"{}\"/><mass "
+        "value=\"{:.17g}\"/><inertia ixx=\"{:.17g}\" iyy=\"{:.17g}\" izz=\"{:.17g}\" ixy=\"0\" "
+        "ixz=\"0\" iyz=\"0\"/></inertial>\n",
+        m->body_ipos[3 * b], m->body_ipos[3 * b + 1], m->body_ipos[3 * b + 2],
+        rpyOf(m->body_iquat + 4 * b), m->body_mass[b], m->body_inertia[3 * b],
+        m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]);
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != b) continue;
+      const char* geomName = mj_id2name(m, mjOBJ_GEOM, g);
+      const double* s = m->geom_size + 3 * g;
+      std::string shape;
+      switch (m->geom_type[g]) {
+        case mjGEOM_BOX:
+          shape =
+              fmt::format("<box size=\"{:.17g} {:.17g} {:.17g}\"/>", 2 * s[0], 2 * s[1], 2 * s[2]);
+          break;
+        case mjGEOM_CAPSULE:
+          shape = fmt::format("<cylinder radius=\"{:.17g}\" length=\"{:.17g}\"/>", s[0], 2 * s[1]);
+          break;
+        case mjGEOM_SPHERE:
+          shape = "<mesh filename=\"package://hrp4like_description/meshes/head.stl\"/>";
+          break;
+        default:
+          ADD_FAILURE() << "geom type " << m->geom_type[g];
+          break;
+      }
+      u << fmt::format(
+          "    <collision{}><origin xyz=\"{:.17g} {:.17g} {:.17g}\" rpy=\"{}\"/><geometry>{}"
+          "</geometry></collision>\n",
+          geomName != nullptr ? fmt::format(" name=\"{}\"", geomName) : std::string(),
+          m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2],
+          rpyOf(m->geom_quat + 4 * g), shape);
+    }
+    u << "  </link>\n";
+  }
+  for (int j = 0; j < sim.layout().jointCount; ++j) {
+    const int jid = j + 1, b = m->jnt_bodyid[jid];
+    u << fmt::format(
+        "  <joint name=\"{}\" type=\"revolute\"><parent link=\"{}\"/><child link=\"{}\"/>"
+        "<origin xyz=\"{:.17g} {:.17g} {:.17g}\" rpy=\"{}\"/><axis xyz=\"{:.17g} {:.17g} "
+        "{:.17g}\"/><limit lower=\"{:.17g}\" upper=\"{:.17g}\" effort=\"{:.17g}\" "
+        "velocity=\"{:.17g}\"/></joint>\n",
+        sim.layout().jointNames[static_cast<std::size_t>(j)],
+        mj_id2name(m, mjOBJ_BODY, m->body_parentid[b]), mj_id2name(m, mjOBJ_BODY, b),
+        m->body_pos[3 * b], m->body_pos[3 * b + 1], m->body_pos[3 * b + 2],
+        rpyOf(m->body_quat + 4 * b), m->jnt_axis[3 * jid], m->jnt_axis[3 * jid + 1],
+        m->jnt_axis[3 * jid + 2], m->jnt_range[2 * jid], m->jnt_range[2 * jid + 1],
+        sim.torqueLimits()(j), sim.speedLimits()(j));
+  }
+  u << "</robot>\n";
+  std::ofstream(dir / "urdf" / "hrp4like.urdf") << u.str();
+  // The profile: the bundled one's names, the frames as sites on the links.
+  std::string sites = "sites:\n";
+  for (const char* site : {"l_sole_center", "r_sole_center", "pelvis", "torso", "head_camera"}) {
+    const int s = mj_name2id(m, mjOBJ_SITE, site);
+    sites += fmt::format("  {}: {{body: {}, pos: [{:.17g}, {:.17g}, {:.17g}]}}\n", site,
+                         mj_id2name(m, mjOBJ_BODY, m->site_bodyid[s]), m->site_pos[3 * s],
+                         m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]);
+  }
+  std::string profile = slurp(wos::dataDirectory() + "/robots/hrp4like.yaml");
+  profile.replace(profile.find("model: hrp4like.xml"), 19, "model: urdf/hrp4like.urdf\n" + sites);
+  std::ofstream(dir / "hrp4like-urdf.yaml") << profile;
+  return dir / "hrp4like-urdf.yaml";
+}
+
+}  // namespace
+
+TEST(RobotModel, AUrdfWithMeshesInItsPackageIsReadThroughAProfile) {
+  const fs::path dir = test::tempDir("wos_test_robot_model") / "hrp4like_description";
+  fs::remove_all(dir);
+  const fs::path profile = hrp4likeAsUrdf(dir);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::temp_directory_path());  // from another working directory
+  const Robot robot = readRobot(profile.string());
+  fs::current_path(cwd);
+  const Scenario flat = wos::sim::testing::flatScenario();
+  const Simulation urdf(flat, robot), bundled(flat, wos::sim::testing::robotXml());
+  EXPECT_EQ(urdf.layout().jointNames, bundled.layout().jointNames);
+  EXPECT_NEAR(urdf.mass(), bundled.mass(), 1e-9);
+  for (Eigen::Index j = 0; j < urdf.torqueLimits().size(); ++j) {
+    EXPECT_EQ(urdf.torqueLimits()(j), bundled.torqueLimits()(j)) << j;
+    EXPECT_EQ(urdf.speedLimits()(j), bundled.speedLimits()(j)) << j;
+  }
+  EXPECT_EQ(urdf.layout().sole[0].length, 0.25);
+  EXPECT_EQ(urdf.layout().sole[1].width, 0.13);
+  EXPECT_EQ(urdf.model()->nmesh, 1);
+  for (const control::Frame f :
+       {control::Frame::LeftSole, control::Frame::Pelvis, control::Frame::Head})
+    EXPECT_LT((urdf.framePosition(f) - urdf.basePosition() -
+               (bundled.framePosition(f) - bundled.basePosition()))
+                  .norm(),
+              1e-9);  // (the URDF's root link stands at the origin, hrp4like's at 0.8 m)
+  // No armature in a URDF: the sanity check says so.
+  bool armatureWarned = false;
+  for (const std::string& w : robot.warnings)
+    armatureWarned |= w.find("no armature") != std::string::npos;
+  EXPECT_TRUE(armatureWarned);
+  // A mesh the package does not hold, a mesh MuJoCo 2.2.2 cannot read, a prismatic joint.
+  const fs::path urdfFile = dir / "urdf" / "hrp4like.urdf";
+  const std::string good = slurp(urdfFile);
+  const auto refusedWith = [&](const std::string& from, const std::string& to,
+                               const std::string& expected) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(urdfFile) << text;
+    try {
+      (void)readRobot(profile.string());
+      ADD_FAILURE() << "no error for " << to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), urdfFile.string()) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  refusedWith("meshes/head.stl", "meshes/face.stl", "no such mesh file");
+  fs::copy_file(dir / "meshes" / "head.stl", dir / "meshes" / "head.dae");
+  refusedWith("meshes/head.stl", "meshes/head.dae", "STL and OBJ meshes only");
+  refusedWith("name=\"NECK_Y\" type=\"revolute\"", "name=\"NECK_Y\" type=\"prismatic\"",
+              "only revolute and continuous");
+  std::ofstream(urdfFile) << good;
 }

@@ -50,6 +50,16 @@ struct RobotModelNotes {
 /// XML, includes a missing file or itself, or refers to an asset file that does not exist.
 std::string loadRobotModel(const std::string& path, RobotModelNotes* notes = nullptr);
 
+/// A URDF robot as MJCF text (docs/robot.md, "URDF"): compiled by MuJoCo's own URDF import
+/// (collision geometry only; STL and OBJ meshes, found from package://, relative or absolute
+/// file names and handed to MuJoCo in a virtual file system), saved as MJCF, then given a free
+/// joint `freeJointName` on its root link, one torque motor per revolute or continuous joint with
+/// a <limit effort> (ctrlrange +-effort), a speed limit per <limit velocity> (the
+/// wos_speed_limit_* numerics), and wos's geom group and collision classes; mesh files absolute.
+/// Throws InputError naming the URDF and the link or joint.
+std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointName,
+                         RobotModelNotes* notes = nullptr);
+
 /// The self-contained MJCF `xml` with the profile's sites (RobotProfile::sites) added to their
 /// bodies, by editing the parsed XML tree (`xml` unchanged if there are none). Throws InputError
 /// naming the profile and the field if a body is missing (or named twice) or a site of that name
