@@ -632,18 +632,20 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   const std::string robotPath =
       request.walk.robotPath.empty() ? sim::defaultRobotPath() : request.walk.robotPath;
   const sim::Robot robot = sim::readRobot(robotPath);
-  const WalkRequest wr = forRobot(request.walk, robot.profile);
-  if (wr.warn)
-    for (const std::string& w : robot.warnings) wr.warn(robot.profile.model + ": " + w);
+  double lengthScale = 1.0;
   {
     const sim::Simulation probe(scenario, robot);
     scenario.foot = probe.layout().commonSole();
+    lengthScale = probe.lengthScale();
   }
+  const WalkRequest wr = forRobot(request.walk, robot.profile, lengthScale);
+  if (wr.warn)
+    for (const std::string& w : robot.warnings) wr.warn(robot.profile.model + ": " + w);
   const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;
   options.seed = wr.seed;
-  options.planner = withRobotParameters(options.planner, robot.profile);
+  options.planner = withRobotParameters(options.planner, robot.profile, lengthScale);
   options.planner.setCriterion(planning::parseCriterion(wr.criterion));
   applyBodyModel(wr, options.planner);
 

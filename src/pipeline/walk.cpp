@@ -213,15 +213,17 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   return j.dump(2) + "\n";
 }
 
-WalkRequest forRobot(WalkRequest request, const RobotProfile& robot) {
+WalkRequest forRobot(WalkRequest request, const RobotProfile& robot, double lengthScale) {
   if (!request.robotBodyModel) return request;
-  if (robot.bodyRadius) request.bodyRadius = *robot.bodyRadius;
-  if (robot.supportBodyRadius) request.supportBodyRadius = *robot.supportBodyRadius;
+  request.bodyRadius = robot.bodyRadius ? *robot.bodyRadius : lengthScale * request.bodyRadius;
+  request.supportBodyRadius =
+      robot.supportBodyRadius ? *robot.supportBodyRadius : lengthScale * request.supportBodyRadius;
   return request;
 }
 
 planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
-                                                const RobotProfile& robot) {
+                                                const RobotProfile& robot, double lengthScale) {
+  params = planning::scaledForRobot(params, lengthScale);
   if (robot.plannerYaml.empty()) return params;
   return planning::parsePlannerParameters(robot.plannerYaml, robot.file + " (planner)", params);
 }
@@ -261,15 +263,18 @@ WalkSummary runWalk(const WalkRequest& given) {
   Scenario scenario = loadScenario(given.scenarioPath);
   // Checked before the planner's budget is spent.
   const sim::Robot robot = sim::readRobot(given.robotPath);
-  const WalkRequest request = forRobot(given, robot.profile);
-  if (request.warn)
-    for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);
-  (void)withRobotParameters({}, robot.profile);  // its planner keys, checked even for a --plan
-  // The robot's sole is the footprint the planner checks (R1, R3).
+  // The robot's sole is the footprint the planner checks (R1, R3); its size scales the
+  // planner's and the gait's defaults.
+  double lengthScale = 1.0;
   {
     const sim::Simulation probe(scenario, robot);
     scenario.foot = probe.layout().commonSole();
+    lengthScale = probe.lengthScale();
   }
+  const WalkRequest request = forRobot(given, robot.profile, lengthScale);
+  if (request.warn)
+    for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);
+  (void)withRobotParameters({}, robot.profile, 1.0);  // its planner keys, even for a --plan
   const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).
@@ -284,7 +289,7 @@ WalkSummary runWalk(const WalkRequest& given) {
     planning::PlannerParameters params =
         withRobotParameters(planning::makeParameters(planning::parseCriterion(request.criterion),
                                                      request.plannerParams, {}),
-                            robot.profile);
+                            robot.profile, lengthScale);
     applyBodyModel(request, params);
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
     params.validate("--body-radius/--support-body-radius/--footprint-margin");

@@ -39,6 +39,13 @@ control::IkSettings ikSettingsFor(control::IkSettings s, const sim::Simulation& 
   return s;
 }
 
+// IS-MPC's parameters for a robot `lengthScale` times hrp4like's size (Simulation::lengthScale):
+// eta = sqrt(g / h) with h the CoM height, so eta / sqrt(lengthScale).
+gait::GaitParams gaitForRobot(gait::GaitParams p, double lengthScale) {
+  if (lengthScale != 1.0) p.eta /= std::sqrt(lengthScale);
+  return p;
+}
+
 sim::SimulationOptions simulationOptions(const WalkLoopOptions& o, const Scenario& scenario) {
   sim::SimulationOptions s;
   s.timestep = o.physicsStep;
@@ -111,14 +118,15 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim:
       gravity_(sim_.controllerModel(), sim_.layout()),
       ik_(kinematics_, sim::nominalPosture(kinematics_, sim_.profile()),
           ikSettingsFor(options.ik, sim_, options.armsHoldPosture)),
-      gait_(plan_, gaitParams),
+      gait_(plan_, gaitForRobot(gaitParams, sim_.lengthScale())),
       footDamping_(options.footDampingSettings),
       stabilizer_(options.stabilizerSettings),
       foot_(sim_.layout().commonSole()),
       momentum_(sim_.controllerModel(), sim_.layout()),
       quality_(sim_.weight(), sim_.layout().jointNames, options.quality) {
   controlDt_ = options.physicsStep * options.physicsStepsPerControl;
-  eta_ = gaitParams.eta;
+  eta_ = gait_.params().eta;
+  options_.minBaseHeight *= sim_.lengthScale();
   if (std::abs(controlDt_ * options.controlStepsPerMpc - gaitParams.delta) > 1e-9) {
     throw std::invalid_argument("walk loop: control step x steps per MPC must equal delta");
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "wos/core/error.hpp"
 #include "wos/core/yaml_reader.hpp"
@@ -239,6 +240,25 @@ std::string nonDefaultParameters(const PlannerParameters& p) {
       p.catalogue.yawValues() != ref.catalogue.yawValues())
     out += std::string(out.empty() ? "" : ", ") + "catalogue=custom";
   return out;
+}
+
+PlannerParameters scaledForRobot(const PlannerParameters& p, double lengthScale) {
+  if (!(lengthScale > 0.0) || !std::isfinite(lengthScale))
+    throw std::invalid_argument("planner parameters: the length scale must be positive");
+  if (lengthScale == 1.0) return p;
+  PlannerParameters q = p;
+  const double l = lengthScale, t = std::sqrt(lengthScale);
+  for (double* x : {&q.dxMinus, &q.dxPlus, &q.dyMinus, &q.dyPlus, &q.dzMinus, &q.dzPlus, &q.ell,
+                    &q.hMin, &q.hMax, &q.dh, &q.zB, &q.hB, &q.rB, &q.rS, &q.zS, &q.rNeigh,
+                    &q.pathBiasSigma, &q.astarPositionBin})
+    *x *= l;
+  q.singleSupportDuration *= t;
+  q.doubleSupportDuration *= t;
+  std::vector<double> forward = p.catalogue.forwardValues(), lateral = p.catalogue.lateralValues();
+  for (double& x : forward) x *= l;
+  for (double& x : lateral) x *= l;
+  q.catalogue = PrimitiveCatalogue(forward, lateral, p.catalogue.yawValues());
+  return q;
 }
 
 }  // namespace wos::planning

@@ -337,6 +337,10 @@ Simulation::Simulation(const Scenario& scenario, const Robot& robot,
   savedQvel_.resize(model_->nv);
   savedWarmstart_.resize(model_->nv);
   gravityZ_ = model_->opt.gravity[2];
+  lengthScale_ = nominalComHeight() / ServoGains::kHrp4likeComHeight;
+  if (std::abs(lengthScale_ - 1.0) < 1e-9) lengthScale_ = 1.0;
+  if (!(lengthScale_ > 0.0))
+    throw std::runtime_error("robot model: its CoM is not above its soles at its nominal posture");
   if (profile_.servoGains) {
     setServoGains(ServoGains::of(layout_, *profile_.servoGains));
   } else {

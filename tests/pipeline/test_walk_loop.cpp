@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+#include <regex>
 #include <sstream>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "walk_test_util.hpp"
+#include "wos/core/data_directory.hpp"
 #include "wos/core/error.hpp"
 #include "wos/pipeline/walk.hpp"
 #include "wos/pipeline/walk_log.hpp"
@@ -476,7 +479,8 @@ TEST(RobotProfileWalk, TheProfileAddsTheSitesAModelLacks) {
   }
   EXPECT_EQ(a.layout().sole[0].length, 0.25);
   // A site on a body the model lacks, a site the model has already.
-  const auto refused = [&](const std::string& from, const std::string& to, const std::string& field) {
+  const auto refused = [&](const std::string& from, const std::string& to,
+                           const std::string& field) {
     const std::string profile = renamedRobot(dir / field, "", true);
     std::string text = sim::readTextFile(profile);
     const std::size_t at = text.find(from);
@@ -493,6 +497,81 @@ TEST(RobotProfileWalk, TheProfileAddsTheSitesAModelLacks) {
   };
   refused("body: L_ANKLE_R_LINK", "body: L_ANKLE_LINK", "sites.left_sole.body");
   refused("  left_sole: {", "  eye: {", "sites.eye");
+}
+
+// hrp4like scaled geometrically by `l` (Froude similarity: lengths x l, masses x l^3, inertias
+// and armatures x l^5, torque limits x l^4, speed limits x l^-1/2), with a profile that states no
+// gains and no body radii (both derived), written into `dir`. Returns the profile's path.
+std::string scaledRobot(const std::filesystem::path& dir, double l) {
+  std::filesystem::create_directories(dir);
+  std::string xml = sim::readTextFile(sim::defaultRobotModelPath());
+  xml.erase(0, xml.find("<mujoco"));  // (the header comment)
+  const auto scaleAttribute = [&xml](const std::string& attribute, double factor) {
+    const std::regex re("(\\s" + attribute + "=\")([^\"]*)(\")");
+    std::string out;
+    auto begin = std::sregex_iterator(xml.begin(), xml.end(), re);
+    std::size_t last = 0;
+    for (auto it = begin; it != std::sregex_iterator(); ++it) {
+      const std::smatch& m = *it;
+      out += xml.substr(last, static_cast<std::size_t>(m.position(0)) - last) + m[1].str();
+      std::istringstream in(m[2].str());
+      bool first = true;
+      for (double x; in >> x; first = false) {
+        if (!first) out += ' ';
+        out += fmt::format("{:.17g}", x * factor);
+      }
+      out += m[3].str();
+      last = static_cast<std::size_t>(m.position(0) + m.length(0));
+    }
+    xml = out + xml.substr(last);
+  };
+  for (const char* a : {"pos", "fromto"}) scaleAttribute(a, l);
+  scaleAttribute("size", l);
+  scaleAttribute("mass", l * l * l);
+  scaleAttribute("fullinertia", std::pow(l, 5));
+  scaleAttribute("armature", std::pow(l, 5));
+  scaleAttribute("ctrlrange", std::pow(l, 4));
+  scaleAttribute("data", 1.0 / std::sqrt(l));  // the speed-limit numerics
+  // <size njmax nconmax> are counts, not lengths.
+  xml =
+      std::regex_replace(xml, std::regex("<size [^>]*/>"), "<size njmax=\"500\" nconmax=\"200\"/>");
+  std::ofstream(dir / "scaled.xml") << xml;
+  std::string profile = sim::readTextFile(dataDirectory() + "/robots/hrp4like.yaml");
+  profile.replace(profile.find("model: hrp4like.xml"), 19, "model: scaled.xml");
+  profile.erase(profile.find("\nbody:") + 1);  // no body radii, no servo gains: derived
+  std::ofstream(dir / "scaled.yaml") << profile;
+  return (dir / "scaled.yaml").string();
+}
+
+TEST(RobotProfileWalk, ARobotScaledFromHrp4likeWalksWithGainsAndGaitDerivedFromItsSize) {
+  const double l = 0.85;
+  const std::string profile =
+      scaledRobot(test::tempDir("wos_test_robot_profile_walk") / "scaled", l);
+  const sim::Robot robot = sim::readRobot(profile);
+  const Scenario s = testing::floorScenario();
+  const sim::Simulation bundled(s, sim::Robot(sim::readTextFile(sim::defaultRobotModelPath())));
+  {
+    const sim::Simulation scaled(s, robot);
+    EXPECT_NEAR(scaled.lengthScale(), l, 1e-9);
+    EXPECT_NEAR(scaled.mass(), l * l * l * bundled.mass(), 1e-9);
+    // Gains x l^4 (stiffness), x l^4.5 (damping).
+    EXPECT_NEAR(scaled.servoGains().kp(3), std::pow(l, 4) * bundled.servoGains().kp(3), 1e-6);
+    EXPECT_NEAR(scaled.servoGains().kd(3), std::pow(l, 4.5) * bundled.servoGains().kd(3), 1e-6);
+    EXPECT_NEAR(scaled.layout().sole[0].length, l * 0.25, 1e-4);
+  }
+  // A walk of the smaller robot: eta is sqrt(g / h) of its own CoM height.
+  const FootstepPlan plan =
+      testing::straightPlan(6, l * 0.15, l * 0.05, [](double) { return 0.0; });
+  WalkLoop walk(s, robot, plan);
+  EXPECT_NEAR(walk.gaitGenerator().params().eta, 3.6 / std::sqrt(l), 1e-12);
+  walk.run();
+  const WalkOutcome& o = walk.outcome();
+  EXPECT_FALSE(o.fell) << o.fallReason << " at " << o.fallTime;
+  EXPECT_EQ(o.stepsTaken, 6);
+  EXPECT_EQ(o.qpFailures, 0);
+  ASSERT_EQ(o.landings.size(), 6u);
+  for (std::size_t i = 0; i < o.landings.size(); ++i)
+    EXPECT_LT((o.landings[i].position - plan.footsteps[i + 2].position).norm(), 0.03) << i;
 }
 
 TEST(RobotProfileWalk, AProfileNamingWhatTheModelLacksIsNamed) {

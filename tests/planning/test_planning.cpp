@@ -78,6 +78,29 @@ TEST(PrimitiveCatalogue, PaperDefaultIsMirroredAndSatisfiesR2) {
   EXPECT_NEAR(u.longestPrimitive(), std::hypot(0.2, 0.3), 1e-12);
 }
 
+TEST(PlannerParameters, ScaledForARobotOfAnotherSize) {
+  const PlannerParameters p;
+  const PlannerParameters same = scaledForRobot(p, 1.0);
+  EXPECT_EQ(same.scalars(), p.scalars());
+  const PlannerParameters half = scaledForRobot(p, 0.5);
+  EXPECT_DOUBLE_EQ(half.dxPlus, 0.5 * p.dxPlus);
+  EXPECT_DOUBLE_EQ(half.dzMinus, 0.5 * p.dzMinus);
+  EXPECT_DOUBLE_EQ(half.ell, 0.5 * p.ell);
+  EXPECT_DOUBLE_EQ(half.rB, 0.5 * p.rB);
+  EXPECT_DOUBLE_EQ(half.hMax, 0.5 * p.hMax);
+  EXPECT_DOUBLE_EQ(half.singleSupportDuration, std::sqrt(0.5) * p.singleSupportDuration);
+  EXPECT_DOUBLE_EQ(half.dthetaPlus, p.dthetaPlus);
+  EXPECT_DOUBLE_EQ(half.footprintMargin, p.footprintMargin);
+  EXPECT_DOUBLE_EQ(half.heightTolerance, p.heightTolerance);
+  ASSERT_EQ(half.catalogue.forwardValues().size(), p.catalogue.forwardValues().size());
+  for (std::size_t i = 0; i < p.catalogue.forwardValues().size(); ++i)
+    EXPECT_DOUBLE_EQ(half.catalogue.forwardValues()[i], 0.5 * p.catalogue.forwardValues()[i]);
+  EXPECT_EQ(half.catalogue.yawValues(), p.catalogue.yawValues());
+  EXPECT_NO_THROW(half.validate("test"));
+  EXPECT_THROW(scaledForRobot(p, 0.0), std::invalid_argument);
+  EXPECT_THROW(scaledForRobot(p, std::nan("")), std::invalid_argument);
+}
+
 TEST(PlannerParameters, YamlSetAndErrors) {
   const PlannerParameters p = parsePlannerParameters(
       "k_mu: 0.5\nr_neigh: 0.3\ncatalogue: {forward: [0, 0.1], lateral: [0.25], yaw: [0]}\n",

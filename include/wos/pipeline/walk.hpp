@@ -131,15 +131,15 @@ WalkSummary walkPlan(const Scenario& scenario, const sim::Robot& robot, const Fo
 /// off). The off-line and on-line walks, and the campaigns that plan as they do, all use it.
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params);
 
-/// `request` for `robot`: its profile's body model in place of the request's (unless
-/// WalkRequest::robotBodyModel is false).
-WalkRequest forRobot(WalkRequest request, const RobotProfile& robot);
+/// `request` for `robot`, `lengthScale` times hrp4like's size (sim::Simulation::lengthScale): its
+/// profile's body model in place of the request's, else the request's radii times lengthScale
+/// (unless WalkRequest::robotBodyModel is false: then the request's as they are).
+WalkRequest forRobot(WalkRequest request, const RobotProfile& robot, double lengthScale);
 
-/// The planner parameters `params` with `robot`'s own (RobotProfile::plannerYaml) over them and
-/// its sole as the footprint (`foot`, the planning problem's); throws InputError naming the
-/// profile.
+/// The planner parameters `params` for `robot`: scaled to its size (planning::scaledForRobot),
+/// then its own keys (RobotProfile::plannerYaml) over them; throws InputError naming the profile.
 planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
-                                                const RobotProfile& robot);
+                                                const RobotProfile& robot, double lengthScale);
 
 WalkSummary runWalk(const WalkRequest& request);
 

@@ -133,6 +133,15 @@ struct PlannerParameters {
 /// catalogue other than the paper's is "catalogue=custom". "" for the paper's parameters.
 std::string nonDefaultParameters(const PlannerParameters& p);
 
+/// `p` for a robot geometrically similar to HRP-4 at `lengthScale` times its size (docs/robot.md,
+/// "Planner and gait for another robot"): every length of the robot's reach, swing and body
+/// (the R2 limits dx, dy, dz, ell; h_min, h_max, dh; B's z_b, h_b, r_b and the disc's r_s, z_s;
+/// the catalogue's forward and lateral primitives; r_neigh, path_bias_sigma,
+/// astar_position_bin) times lengthScale, the step durations t_ss, t_ds times its square root
+/// (Froude similarity); angles, the map's tolerances, the footprint margin (positioning error)
+/// and every weight unchanged. Throws std::invalid_argument unless lengthScale > 0.
+PlannerParameters scaledForRobot(const PlannerParameters& p, double lengthScale);
+
 /// Reads parameters from YAML text: a mapping of the keys of PlannerParameters::scalars() plus
 /// `catalogue: {forward: [...], lateral: [...], yaw: [...]}`; an unknown key is an error. Keys
 /// absent keep the values of `base`.

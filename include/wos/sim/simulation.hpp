@@ -214,6 +214,10 @@ class Simulation {
   /// The robot's CoM height above the mean of its sole sites at its nominal posture (the
   /// model's reference pose with the profile's nominal_posture) [m].
   double nominalComHeight() const;
+  /// The robot's size as a multiple of hrp4like's: nominalComHeight() / kHrp4likeComHeight
+  /// (exactly 1 within 1e-9), by which the walk scales its planner and gait defaults
+  /// (docs/robot.md, "Planner and gait for another robot").
+  double lengthScale() const { return lengthScale_; }
   /// The robot's total mass [kg].
   double mass() const { return weight_ / -gravityZ_; }
   /// Plausibility checks of the robot model, one sentence per finding, naming the link or joint
@@ -276,6 +280,7 @@ class Simulation {
   ServoGains gains_;
   double weight_ = 0.0;          // m g [N]
   double gravityZ_ = -9.81;      // the model's gravity along z [m/s^2]
+  double lengthScale_ = 1.0;     // see lengthScale()
   Eigen::VectorXd torqueLimit_;  // per joint [N m]
   Eigen::VectorXd speedLimit_;   // per joint [rad/s]
   Eigen::VectorXd motorTorque_;  // per joint, last step [N m]
