@@ -632,12 +632,8 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   const std::string robotPath =
       request.walk.robotPath.empty() ? sim::defaultRobotPath() : request.walk.robotPath;
   const sim::Robot robot = sim::readRobot(robotPath);
-  double lengthScale = 1.0;
-  {
-    const sim::Simulation probe(scenario, robot);
-    scenario.foot = probe.layout().commonSole();
-    lengthScale = probe.lengthScale();
-  }
+  const double lengthScale = robot.lengthScale;
+  if (robot.sole) scenario.foot = *robot.sole;
   const WalkRequest wr = forRobot(request.walk, robot.profile, lengthScale);
   if (wr.warn)
     for (const std::string& w : robot.warnings) wr.warn(robot.profile.model + ": " + w);

@@ -265,12 +265,8 @@ WalkSummary runWalk(const WalkRequest& given) {
   const sim::Robot robot = sim::readRobot(given.robotPath);
   // The robot's sole is the footprint the planner checks (R1, R3); its size scales the
   // planner's and the gait's defaults.
-  double lengthScale = 1.0;
-  {
-    const sim::Simulation probe(scenario, robot);
-    scenario.foot = probe.layout().commonSole();
-    lengthScale = probe.lengthScale();
-  }
+  const double lengthScale = robot.lengthScale;
+  if (robot.sole) scenario.foot = *robot.sole;
   const WalkRequest request = forRobot(given, robot.profile, lengthScale);
   if (request.warn)
     for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);

@@ -105,7 +105,7 @@ WalkLoop::WalkLoop(const Scenario& scenario, const sim::Robot& robot, const Foot
 WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim::Robot& robot,
                    const FootstepPlan& plan, const WalkLoopOptions& options,
                    const gait::GaitParams& gaitParams)
-    : plan_(prepareSteps(plan, map, scenario.foot, options, profiles_)),
+    : plan_(prepareSteps(plan, map, robot.sole ? *robot.sole : scenario.foot, options, profiles_)),
       options_(options),
       sim_(scenario, robot, simulationOptions(options, scenario)),
       kinematics_(sim_.controllerModel(), sim_.layout()),

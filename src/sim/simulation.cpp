@@ -870,11 +870,12 @@ Robot readRobot(const std::string& path) {
   }()
                                          : Robot(model(file, RobotProfile{}.baseJoint));
   if (robot.profile.model.empty()) robot.profile.model = file;
-  robot.warnings = checkRobotModel(robot, file);
+  robot.warnings = checkRobotModel(robot, file, &robot);
   return robot;
 }
 
-std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path) {
+std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path,
+                                         Robot* found) {
   const std::string model = robot.profile.model.empty() ? path : robot.profile.model;
   const std::string name = std::filesystem::path(model).filename().string();
   try {
@@ -892,6 +893,10 @@ std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& 
   flat.goal = {Vec2(1.0, 0.0), 0.5};
   try {
     const Simulation sim(flat, robot);
+    if (found != nullptr) {
+      found->sole = sim.layout().commonSole();
+      found->lengthScale = sim.lengthScale();
+    }
     return sim.sanityWarnings();
   } catch (const InputError&) {
     throw;

@@ -229,15 +229,20 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
   tinyxml2::XMLElement* custom = doc.NewElement("custom");
   int motors = 0, speeds = 0;
   for (const UrdfJoint& u : joints) {
+    // Every joint gets its motor; without an effort limit it has no ctrlrange, and the torque
+    // limit must come from the profile (limits.torque: profile), else the robot is refused
+    // naming the actuator.
+    tinyxml2::XMLElement* motor = doc.NewElement("motor");
+    motor->SetAttribute("name", u.name.c_str());
+    motor->SetAttribute("joint", u.name.c_str());
     if (u.effort > 0.0) {
-      tinyxml2::XMLElement* motor = doc.NewElement("motor");
-      motor->SetAttribute("name", u.name.c_str());
-      motor->SetAttribute("joint", u.name.c_str());
       motor->SetAttribute("ctrllimited", "true");
       motor->SetAttribute("ctrlrange", (number(-u.effort) + " " + number(u.effort)).c_str());
-      actuator->InsertEndChild(motor);
       ++motors;
+    } else {
+      motor->SetAttribute("ctrllimited", "false");
     }
+    actuator->InsertEndChild(motor);
     if (u.velocity > 0.0) {
       tinyxml2::XMLElement* numeric = doc.NewElement("numeric");
       numeric->SetAttribute("name", ("wos_speed_limit_" + u.name).c_str());
@@ -246,14 +251,14 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
       ++speeds;
     }
   }
-  if (motors > 0) root->InsertEndChild(actuator);
+  if (!joints.empty()) root->InsertEndChild(actuator);
   if (speeds > 0) root->InsertEndChild(custom);
   if (notes != nullptr) {
-    notes->conversions.push_back("URDF imported by MuJoCo: free joint '" + freeJointName +
-                                 "' on link '" + base->Attribute("name") + "', " +
-                                 std::to_string(motors) + " motors from <limit effort>, " +
-                                 std::to_string(speeds) + " speed limits from <limit velocity>, " +
-                                 std::to_string(meshes.size()) + " meshes");
+    notes->conversions.push_back(
+        "URDF imported by MuJoCo: free joint '" + freeJointName + "' on link '" +
+        base->Attribute("name") + "', " + std::to_string(joints.size()) + " motors (" +
+        std::to_string(motors) + " with <limit effort>), " + std::to_string(speeds) +
+        " speed limits from <limit velocity>, " + std::to_string(meshes.size()) + " meshes");
   }
   tinyxml2::XMLPrinter out;
   doc.Print(&out);

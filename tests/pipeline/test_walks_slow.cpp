@@ -334,3 +334,29 @@ TEST(WalkScenario, MotorsStayWithinTheirLimitsAtHalfTheArmature) {
 
 }  // namespace
 }  // namespace wos::pipeline
+
+namespace wos::pipeline {
+namespace {
+
+TEST(SecondRobot, G1likeWalksItsStoredRodPlanUnderTheStrictDefinition) {
+  // data/robots/g1like.yaml (a Unitree-G1-like robot, 33.3 kg: docs/robot.md) on its own stored
+  // Rod plan (made with its footprint and reach), friction 0.5, estimated state: every criterion
+  // of a good walk, with gains, eta and planner lengths derived from its size.
+  const sim::Robot g1 = sim::readRobot(std::string(WOS_SOURCE_DIR) + "/data/robots/g1like.yaml");
+  ASSERT_TRUE(g1.sole.has_value());
+  EXPECT_NEAR(g1.sole->length, 0.18, 1e-4);
+  EXPECT_NEAR(g1.sole->width, 0.072, 1e-4);
+  Scenario s = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/rod.yaml");
+  s.foot = *g1.sole;
+  WalkLoopOptions o;
+  o.frictionOverride = 0.5;
+  const WalkSummary w = walkPlan(s, g1, loadPlan("g1like/rod_seed1.json"), o);
+  EXPECT_TRUE(w.reachedGoal);
+  EXPECT_FALSE(w.fell) << w.fallReason;
+  EXPECT_TRUE(w.quality.passed) << w.quality.failures.size() << " failures, first: "
+                                << (w.quality.failures.empty() ? "" : w.quality.failures[0]);
+  EXPECT_TRUE(w.success);
+}
+
+}  // namespace
+}  // namespace wos::pipeline

@@ -509,5 +509,19 @@ TEST(RobotModel, AUrdfWithMeshesInItsPackageIsReadThroughAProfile) {
   refusedWith("meshes/head.stl", "meshes/head.dae", "STL and OBJ meshes only");
   refusedWith("name=\"NECK_Y\" type=\"revolute\"", "name=\"NECK_Y\" type=\"prismatic\"",
               "only revolute and continuous");
+  // A joint without an effort limit: its motor has no ctrlrange, named by its actuator.
+  {
+    std::string text = good;
+    const std::size_t at = text.find("effort=", text.find("name=\"NECK_P\""));
+    text.replace(at, text.find(' ', at) - at, "effort=\"0\"");
+    std::ofstream(urdfFile) << text;
+    try {
+      (void)readRobot(profile.string());
+      ADD_FAILURE() << "no error for a joint without an effort limit";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "actuator 'NECK_P'") << e.what();
+      EXPECT_NE(std::string(e.what()).find("ctrlrange"), std::string::npos) << e.what();
+    }
+  }
   std::ofstream(urdfFile) << good;
 }

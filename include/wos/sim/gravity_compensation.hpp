@@ -31,7 +31,7 @@ class GravityCompensation {
   RobotLayout layout_;
   DataPtr data_;
   RowMajor3 jacp_, jacr_;
-  Eigen::MatrixXd jc_;  // 12 x nv: left then right foot (linear, angular)
+  Eigen::MatrixXd jc_;       // 12 x nv: left then right foot (linear, angular)
   Eigen::VectorXd gravity_;  // G(q) (nv)
   Eigen::Matrix<double, 6, 6> schur_;
   Eigen::Matrix<double, 12, 1> wrench_;

@@ -17,9 +17,9 @@ namespace wos::sim {
 /// Where the free camera looks from.
 struct CameraView {
   Vec3 lookAt = Vec3::Zero();  ///< point looked at [m]
-  double distance = 3.5;  ///< from the look-at point [m]
-  double azimuth = 135.0;  ///< [deg], MuJoCo's convention
-  double elevation = -25.0;  ///< [deg]
+  double distance = 3.5;       ///< from the look-at point [m]
+  double azimuth = 135.0;      ///< [deg], MuJoCo's convention
+  double elevation = -25.0;    ///< [deg]
 };
 
 /// An EGL context with MuJoCo's rendering state for one model.
@@ -47,7 +47,6 @@ class OffscreenRenderer {
 };
 
 /// Writes an RGB image (top row first) as PNG; throws std::runtime_error on failure.
-void writePng(const std::string& path, const std::vector<std::uint8_t>& rgb, int width,
-              int height);
+void writePng(const std::string& path, const std::vector<std::uint8_t>& rgb, int width, int height);
 
 }  // namespace wos::sim

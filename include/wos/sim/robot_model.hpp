@@ -5,11 +5,13 @@
 /// 2.2.2. loadRobotModel makes of it one self-contained MJCF text that the rest of wos compiles
 /// from memory (sceneXml, Simulation) wherever the working directory is.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "wos/core/robot_profile.hpp"
+#include "wos/core/types.hpp"
 
 namespace wos::sim {
 
@@ -28,6 +30,11 @@ struct Robot {
   RobotProfile profile;  ///< its parts and limits
   /// Plausibility warnings found when it was read (readRobot; Simulation::sanityWarnings).
   std::vector<std::string> warnings;
+  /// Its sole (RobotLayout::commonSole), as found when it was read (readRobot); absent for a
+  /// Robot made from text alone (the walk then plans its swings with the scenario's foot).
+  std::optional<FootGeometry> sole;
+  /// Its size as a multiple of hrp4like's (Simulation::lengthScale), as found by readRobot.
+  double lengthScale = 1.0;
 };
 
 /// What loadRobotModel changed in a model, for the user (one line each).

@@ -307,8 +307,10 @@ class Simulation {
 /// errors then give the line numbers of the user's own file), then in a flat scene, where its
 /// layout is read (the parts its profile names, the actuators' limits, speed limits). Throws
 /// InputError naming `path` (the model or profile file) and the problem.
-/// Returns Simulation::sanityWarnings() of the robot in the flat scene.
-std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path);
+/// Returns Simulation::sanityWarnings() of the robot in the flat scene; with `found`, writes its
+/// sole and length scale there (Robot::sole, Robot::lengthScale).
+std::vector<std::string> checkRobotModel(const Robot& robot, const std::string& path,
+                                         Robot* found = nullptr);
 
 /// The robot every command walks, from `path` (empty: defaultRobotPath()): a robot profile
 /// (.yaml, readRobotProfile) and the model it names, or a bare MJCF, which must follow the
