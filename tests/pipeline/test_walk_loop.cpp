@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
-#include <regex>
 #include <sstream>
 
 #include <algorithm>
@@ -506,24 +505,19 @@ std::string scaledRobot(const std::filesystem::path& dir, double l) {
   std::filesystem::create_directories(dir);
   std::string xml = sim::readTextFile(sim::defaultRobotModelPath());
   xml.erase(0, xml.find("<mujoco"));  // (the header comment)
+  // (No std::regex: GCC 12 warns about its std::function at -O1 with the sanitizers.)
   const auto scaleAttribute = [&xml](const std::string& attribute, double factor) {
-    const std::regex re("(\\s" + attribute + "=\")([^\"]*)(\")");
-    std::string out;
-    auto begin = std::sregex_iterator(xml.begin(), xml.end(), re);
-    std::size_t last = 0;
-    for (auto it = begin; it != std::sregex_iterator(); ++it) {
-      const std::smatch& m = *it;
-      out += xml.substr(last, static_cast<std::size_t>(m.position(0)) - last) + m[1].str();
-      std::istringstream in(m[2].str());
-      bool first = true;
-      for (double x; in >> x; first = false) {
-        if (!first) out += ' ';
-        out += fmt::format("{:.17g}", x * factor);
+    const std::string key = " " + attribute + "=\"";
+    for (std::size_t at = xml.find(key); at != std::string::npos; at = xml.find(key, at + 1)) {
+      const std::size_t from = at + key.size(), to = xml.find('"', from);
+      std::istringstream in(xml.substr(from, to - from));
+      std::string scaled;
+      for (double x; in >> x;) {
+        if (!scaled.empty()) scaled += ' ';
+        scaled += fmt::format("{:.17g}", x * factor);
       }
-      out += m[3].str();
-      last = static_cast<std::size_t>(m.position(0) + m.length(0));
+      xml.replace(from, to - from, scaled);
     }
-    xml = out + xml.substr(last);
   };
   for (const char* a : {"pos", "fromto"}) scaleAttribute(a, l);
   scaleAttribute("size", l);
@@ -533,8 +527,8 @@ std::string scaledRobot(const std::filesystem::path& dir, double l) {
   scaleAttribute("ctrlrange", std::pow(l, 4));
   scaleAttribute("data", 1.0 / std::sqrt(l));  // the speed-limit numerics
   // <size njmax nconmax> are counts, not lengths.
-  xml =
-      std::regex_replace(xml, std::regex("<size [^>]*/>"), "<size njmax=\"500\" nconmax=\"200\"/>");
+  const std::size_t size = xml.find("<size "), sizeEnd = xml.find("/>", size) + 2;
+  xml.replace(size, sizeEnd - size, "<size njmax=\"500\" nconmax=\"200\"/>");
   std::ofstream(dir / "scaled.xml") << xml;
   std::string profile = sim::readTextFile(dataDirectory() + "/robots/hrp4like.yaml");
   profile.replace(profile.find("model: hrp4like.xml"), 19, "model: scaled.xml");
