@@ -632,16 +632,12 @@ WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   const std::string robotPath =
       request.walk.robotPath.empty() ? sim::defaultRobotPath() : request.walk.robotPath;
   const sim::Robot robot = sim::readRobot(robotPath);
-  const double lengthScale = robot.lengthScale;
-  if (robot.sole) scenario.foot = *robot.sole;
-  const WalkRequest wr = forRobot(request.walk, robot.profile, lengthScale);
-  if (wr.warn)
-    for (const std::string& w : robot.warnings) wr.warn(robot.profile.model + ": " + w);
+  const WalkRequest wr = forRobot(request.walk, robot, scenario);
   const RunOutputs outputs(wr.runDirectory);
   OnlineOptions options = request.online;
   options.loop = wr.loop;
   options.seed = wr.seed;
-  options.planner = withRobotParameters(options.planner, robot.profile, lengthScale);
+  options.planner = withRobotParameters(options.planner, robot);
   options.planner.setCriterion(planning::parseCriterion(wr.criterion));
   applyBodyModel(wr, options.planner);
 

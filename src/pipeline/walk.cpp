@@ -213,19 +213,25 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
   return j.dump(2) + "\n";
 }
 
-WalkRequest forRobot(WalkRequest request, const RobotProfile& robot, double lengthScale) {
+WalkRequest forRobot(WalkRequest request, const sim::Robot& robot, Scenario& scenario) {
+  if (robot.sole) scenario.foot = *robot.sole;
+  if (request.warn)
+    for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);
   if (!request.robotBodyModel) return request;
-  request.bodyRadius = robot.bodyRadius ? *robot.bodyRadius : lengthScale * request.bodyRadius;
+  const RobotProfile& p = robot.profile;
+  const double l = robot.lengthScale;
+  request.bodyRadius = p.bodyRadius ? *p.bodyRadius : l * request.bodyRadius;
   request.supportBodyRadius =
-      robot.supportBodyRadius ? *robot.supportBodyRadius : lengthScale * request.supportBodyRadius;
+      p.supportBodyRadius ? *p.supportBodyRadius : l * request.supportBodyRadius;
   return request;
 }
 
 planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
-                                                const RobotProfile& robot, double lengthScale) {
-  params = planning::scaledForRobot(params, lengthScale);
-  if (robot.plannerYaml.empty()) return params;
-  return planning::parsePlannerParameters(robot.plannerYaml, robot.file + " (planner)", params);
+                                                const sim::Robot& robot) {
+  params = planning::scaledForRobot(params, robot.lengthScale);
+  const RobotProfile& p = robot.profile;
+  if (p.plannerYaml.empty()) return params;
+  return planning::parsePlannerParameters(p.plannerYaml, p.file + " (planner)", params);
 }
 
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params) {
@@ -263,14 +269,8 @@ WalkSummary runWalk(const WalkRequest& given) {
   Scenario scenario = loadScenario(given.scenarioPath);
   // Checked before the planner's budget is spent.
   const sim::Robot robot = sim::readRobot(given.robotPath);
-  // The robot's sole is the footprint the planner checks (R1, R3); its size scales the
-  // planner's and the gait's defaults.
-  const double lengthScale = robot.lengthScale;
-  if (robot.sole) scenario.foot = *robot.sole;
-  const WalkRequest request = forRobot(given, robot.profile, lengthScale);
-  if (request.warn)
-    for (const std::string& w : robot.warnings) request.warn(robot.profile.model + ": " + w);
-  (void)withRobotParameters({}, robot.profile, 1.0);  // its planner keys, even for a --plan
+  const WalkRequest request = forRobot(given, robot, scenario);
+  (void)withRobotParameters({}, robot);  // its planner keys are checked, even for a --plan
   const RunOutputs outputs(request.runDirectory);
 
   // 1. Footstep planning (Sec. 3.2).
@@ -285,7 +285,7 @@ WalkSummary runWalk(const WalkRequest& given) {
     planning::PlannerParameters params =
         withRobotParameters(planning::makeParameters(planning::parseCriterion(request.criterion),
                                                      request.plannerParams, {}),
-                            robot.profile, lengthScale);
+                            robot);
     applyBodyModel(request, params);
     if (request.footprintMargin >= 0.0) params.footprintMargin = request.footprintMargin;
     params.validate("--body-radius/--support-body-radius/--footprint-margin");

@@ -19,24 +19,16 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 
-// The joint index (0-based, after the floating base) of `name` in `layout` (-1: none).
-int jointIndexOf(const sim::RobotLayout& layout, const std::string& name) {
-  if (name.empty()) return -1;
-  const auto it = std::find(layout.jointNames.begin(), layout.jointNames.end(), name);
-  return it == layout.jointNames.end() ? -1 : static_cast<int>(it - layout.jointNames.begin());
-}
-
 // The controller's settings for the robot: its neck joints (the profile's), and its shoulder
 // rolls left out of the level-1 tasks if the walk keeps the arms close to the body.
-control::IkSettings ikSettingsFor(control::IkSettings s, const sim::Simulation& sim,
+control::IkSettings ikSettingsFor(const control::IkSettings& s,
+                                  const control::KinematicModel& model, const RobotProfile& profile,
                                   bool armsHoldPosture) {
-  const RobotProfile& p = sim.profile();
-  s.neckYawJoint = p.neckYaw.empty() ? -2 : jointIndexOf(sim.layout(), p.neckYaw);
-  s.neckPitchJoint = p.neckPitch.empty() ? -2 : jointIndexOf(sim.layout(), p.neckPitch);
-  if (!armsHoldPosture) return s;
-  for (const std::string& name : p.shoulderRoll)
-    if (const int j = jointIndexOf(sim.layout(), name); j >= 0) s.postureOnlyJoints.push_back(j);
-  return s;
+  control::IkSettings out = sim::withNeckJoints(s, model, profile);
+  if (!armsHoldPosture) return out;
+  for (const std::string& name : profile.shoulderRoll)
+    if (const int j = model.jointIndex(name); j >= 0) out.postureOnlyJoints.push_back(j);
+  return out;
 }
 
 // IS-MPC's parameters for a robot `lengthScale` times hrp4like's size (Simulation::lengthScale):
@@ -117,7 +109,7 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim:
       baseEstimator_(estimatorKinematics_, options.baseEstimator),
       gravity_(sim_.controllerModel(), sim_.layout()),
       ik_(kinematics_, sim::nominalPosture(kinematics_, sim_.profile()),
-          ikSettingsFor(options.ik, sim_, options.armsHoldPosture)),
+          ikSettingsFor(options.ik, kinematics_, sim_.profile(), options.armsHoldPosture)),
       gait_(plan_, gaitForRobot(gaitParams, sim_.lengthScale())),
       footDamping_(options.footDampingSettings),
       stabilizer_(options.stabilizerSettings),
@@ -162,8 +154,8 @@ WalkLoop::WalkLoop(const Scenario& scenario, const ElevationMap& map, const sim:
   qServo_ = qCommand_;
   qdServo_ = qdCommand_;
   for (std::size_t i = 0; i < 2; ++i) {
-    ankleRoll_[i] = jointIndexOf(sim_.layout(), sim_.profile().ankleRoll[i]);
-    anklePitch_[i] = jointIndexOf(sim_.layout(), sim_.profile().anklePitch[i]);
+    ankleRoll_[i] = kinematics_.jointIndex(sim_.profile().ankleRoll[i]);
+    anklePitch_[i] = kinematics_.jointIndex(sim_.profile().anklePitch[i]);
     if (ankleRoll_[i] < 0 || anklePitch_[i] < 0)
       throw std::runtime_error("walk loop: robot model lacks the ankle joints");
   }

@@ -36,6 +36,7 @@ MujocoKinematicModel::MujocoKinematicModel(const mjModel* model, const RobotLayo
 }
 
 int MujocoKinematicModel::jointIndex(std::string_view name) const {
+  if (name.empty()) return -1;  // (an unnamed joint is "" in the layout: never looked up)
   const auto it = std::find(layout_.jointNames.begin(), layout_.jointNames.end(), name);
   return it == layout_.jointNames.end() ? -1 : static_cast<int>(it - layout_.jointNames.begin());
 }

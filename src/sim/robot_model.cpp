@@ -1,9 +1,11 @@
 #include "wos/sim/robot_model.hpp"
 
+#include "xml_document.hpp"
+
 #include <tinyxml2.h>
 
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -66,8 +68,7 @@ struct Loader {
                          "includes itself (or nests deeper than 16)");
       tinyxml2::XMLDocument part;
       const std::string text = readTextFile(key);  // names a missing file or a folder
-      if (part.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
-        throw InputError(key, "", std::string("not XML: ") + part.ErrorStr());
+      parseXml(part, text, key, "");
       tinyxml2::XMLElement* partRoot = part.FirstChildElement("mujoco");
       if (partRoot == nullptr) throw InputError(key, "", "no <mujoco> element to include");
       chain.insert(key);
@@ -221,8 +222,7 @@ struct Loader {
 std::string loadRobotModel(const std::string& path, RobotModelNotes* notes) {
   const std::string text = readTextFile(path);
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(path, "robot model", std::string("not XML: ") + doc.ErrorStr());
+  parseXml(doc, text, path, "robot model");
   tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
   if (root == nullptr) throw InputError(path, "robot model", "no <mujoco> element (not MJCF)");
   Loader loader;
@@ -236,16 +236,13 @@ std::string loadRobotModel(const std::string& path, RobotModelNotes* notes) {
   loader.absoluteAssets(root);
   loader.convertLimits(root);
   if (!loader.changed) return text;  // verbatim: MuJoCo's line numbers are the user's
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  return std::string(printer.CStr());
+  return printXml(doc);
 }
 
 std::string addProfileSites(const std::string& xml, const RobotProfile& profile) {
   if (profile.sites.empty()) return xml;
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(profile.model, "robot model", std::string("not XML: ") + doc.ErrorStr());
+  parseXml(doc, xml, profile.model, "robot model");
   tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
   if (root == nullptr) throw InputError(profile.model, "robot model", "no <mujoco> element");
   for (const ProfileSite& site : profile.sites) {
@@ -290,9 +287,7 @@ std::string addProfileSites(const std::string& xml, const RobotProfile& profile)
     // bodies would also do, but at the end is always valid.
     body->InsertEndChild(e);
   }
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  return std::string(printer.CStr());
+  return printXml(doc);
 }
 
 }  // namespace wos::sim

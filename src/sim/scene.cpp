@@ -1,5 +1,7 @@
 #include "wos/sim/scene.hpp"
 
+#include "xml_document.hpp"
+
 #include <mujoco/mujoco.h>
 #include <tinyxml2.h>
 
@@ -191,9 +193,7 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
   else
     root->InsertFirstChild(assets);
 
-  tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
-  return printer.CStr();
+  return printXml(doc);
 }
 
 }  // namespace wos::sim

@@ -38,13 +38,21 @@ int requireId(const mjModel* m, mjtObj type, const std::string& name, const Robo
                            "names the parts of any model: docs/robot.md)");
 }
 
+// A rotation stored row-major by MuJoCo (xmat, ximat, site_xmat).
+Eigen::Matrix3d rotationOf(const mjtNum* rowMajor) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rowMajor);
+}
+
+// A 3-vector stored by MuJoCo (xpos, xipos, site_xpos).
+Vec3 vectorOf(const mjtNum* v) {
+  return {v[0], v[1], v[2]};
+}
+
 // The bounding box, in the sole site's frame, of the geom g at the model's reference pose.
 void accumulateBounds(const mjModel* m, const mjData* d, int g, const Eigen::Matrix3d& siteR,
                       const Vec3& siteP, Vec2& lo, Vec2& hi) {
-  Eigen::Matrix3d r;
-  const mjtNum* x = d->geom_xmat + 9 * g;
-  r << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
-  const Vec3 p(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+  const Eigen::Matrix3d r = rotationOf(d->geom_xmat + 9 * g);
+  const Vec3 p = vectorOf(d->geom_xpos + 3 * g);
   const auto add = [&](const Vec3& local) {
     const Vec3 q = siteR.transpose() * (p + r * local - siteP);
     lo = lo.cwiseMin(q.head<2>());
@@ -101,14 +109,15 @@ RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
       throw std::runtime_error("robot model: every joint after '" + profile.baseJoint +
                                "' must be a hinge, in order");
     }
-    jointNames.emplace_back(mj_id2name(m, mjOBJ_JOINT, j));
+    const char* name = mj_id2name(m, mjOBJ_JOINT, j);
+    jointNames.emplace_back(name != nullptr ? name : "");
   }
   legJoint.assign(static_cast<std::size_t>(jointCount), 0);
   waistJoint.assign(static_cast<std::size_t>(jointCount), 0);
   for (const auto& [field, name] : profile.namedJoints()) {
     const int j = requireId(m, mjOBJ_JOINT, name, profile, "joint") - 1;
     if (j < 0)
-      throw InputError(profile.file, field, "is the floating base's joint", "'" + name + "'");
+      throw InputError(profile.source(), field, "is the floating base's joint", "'" + name + "'");
     if (field.rfind("joints.hip", 0) == 0 || field.rfind("joints.knee", 0) == 0 ||
         field.rfind("joints.ankle", 0) == 0)
       legJoint[static_cast<std::size_t>(j)] = 1;
@@ -136,12 +145,12 @@ RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
     for (const std::string& name : profile.feet[side].geoms) {
       const int g = requireId(m, mjOBJ_GEOM, name, profile, "geom");
       if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0)
-        throw InputError(
-            profile.file.empty() ? "robot model" : profile.file, profile.fieldNaming(name),
-            "this foot geom collides with nothing (contype and conaffinity 0)", "'" + name + "'");
+        throw InputError(profile.source(), profile.fieldNaming(name),
+                         "this foot geom collides with nothing (contype and conaffinity 0)",
+                         "'" + name + "'");
       if (geomFoot[static_cast<std::size_t>(g)] >= 0)
-        throw InputError(profile.file.empty() ? "robot model" : profile.file,
-                         profile.fieldNaming(name), "the geom is on both feet", "'" + name + "'");
+        throw InputError(profile.source(), profile.fieldNaming(name), "the geom is on both feet",
+                         "'" + name + "'");
       geomFoot[static_cast<std::size_t>(g)] = static_cast<signed char>(side);
       footGeoms[static_cast<std::size_t>(side)].push_back(g);
     }
@@ -159,10 +168,8 @@ RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
     }
     const int sid = frameSite[side == 0 ? static_cast<std::size_t>(control::Frame::LeftSole)
                                         : static_cast<std::size_t>(control::Frame::RightSole)];
-    Eigen::Matrix3d sr;
-    const mjtNum* x = d->site_xmat + 9 * sid;
-    sr << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
-    const Vec3 sp(d->site_xpos[3 * sid], d->site_xpos[3 * sid + 1], d->site_xpos[3 * sid + 2]);
+    const Eigen::Matrix3d sr = rotationOf(d->site_xmat + 9 * sid);
+    const Vec3 sp = vectorOf(d->site_xpos + 3 * sid);
     Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const int g : footGeoms[static_cast<std::size_t>(side)])
       accumulateBounds(m, d.get(), g, sr, sp, lo, hi);
@@ -170,8 +177,7 @@ RobotLayout::RobotLayout(const mjModel* m, const RobotProfile& profile) {
     out.length = std::round(2e4 * std::min(-lo.x(), hi.x())) / 1e4;
     out.width = std::round(2e4 * std::min(-lo.y(), hi.y())) / 1e4;
     if (!(out.length > 0.01) || !(out.width > 0.01))
-      throw InputError(profile.file.empty() ? "robot model" : profile.file,
-                       side == 0 ? "feet.left" : "feet.right",
+      throw InputError(profile.source(), side == 0 ? "feet.left" : "feet.right",
                        "the sole site lies outside its foot geoms (or they are under 1 cm): "
                        "give feet." +
                            std::string(side == 0 ? "left" : "right") + ".size",
@@ -209,6 +215,10 @@ ServoGains ServoGains::derived(const RobotLayout& layout, double mass, double co
   return g;
 }
 
+double Simulation::mass() const {
+  return weight_ / -model_->opt.gravity[2];
+}
+
 double Simulation::nominalComHeight() const {
   const mjModel* m = controllerModel();
   const DataPtr d = makeData(m);
@@ -233,7 +243,7 @@ Simulation::Simulation(const Scenario& scenario, const Robot& robot,
       layout_(model_.get(), profile_),
       options_(options) {
   model_->opt.timestep = options.timestep;
-  const std::string source = profile_.file.empty() ? std::string("robot model") : profile_.file;
+  const std::string source = profile_.source();
   // The motors' torque limits (HRP-4's) are enforced by the servo law itself (servoStep), which
   // writes the joint torque as the actuator's input: MuJoCo must neither clamp nor scale it.
   torqueLimit_ = Eigen::VectorXd::Zero(layout_.jointCount);
@@ -336,8 +346,8 @@ Simulation::Simulation(const Scenario& scenario, const Robot& robot,
   savedQpos_.resize(model_->nq);
   savedQvel_.resize(model_->nv);
   savedWarmstart_.resize(model_->nv);
-  gravityZ_ = model_->opt.gravity[2];
-  lengthScale_ = nominalComHeight() / ServoGains::kHrp4likeComHeight;
+  const double comHeight = nominalComHeight();
+  lengthScale_ = comHeight / ServoGains::kHrp4likeComHeight;
   if (std::abs(lengthScale_ - 1.0) < 1e-9) lengthScale_ = 1.0;
   if (!(lengthScale_ > 0.0))
     throw std::runtime_error("robot model: its CoM is not above its soles at its nominal posture");
@@ -346,7 +356,7 @@ Simulation::Simulation(const Scenario& scenario, const Robot& robot,
   } else {
     double mass = 0.0;  // the model as compiled (the controller's), before any model error
     for (int b = layout_.firstRobotBody; b < model_->nbody; ++b) mass += model_->body_mass[b];
-    setServoGains(ServoGains::derived(layout_, mass, nominalComHeight()));
+    setServoGains(ServoGains::derived(layout_, mass, comHeight));
   }
   if (options.modelErrorSeed != 0) applyModelError(options);
   if (options.heavySoles) applyHeavySoles();
@@ -596,10 +606,7 @@ Vec3 Simulation::framePosition(control::Frame f) const {
 }
 
 Eigen::Matrix3d Simulation::frameRotation(control::Frame f) const {
-  const mjtNum* r = data_->site_xmat + 9 * layout_.frameSite[static_cast<std::size_t>(f)];
-  Eigen::Matrix3d out;
-  out << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];  // row-major
-  return out;
+  return rotationOf(data_->site_xmat + 9 * layout_.frameSite[static_cast<std::size_t>(f)]);
 }
 
 void Simulation::setBaseWrench(const Vec3& force, const Vec3& torque) {
@@ -760,21 +767,18 @@ double loadInertia(const mjModel* m, const mjData* d, const RobotLayout& layout,
                    bool distal) {
   const int jid = j + 1;
   const int child = m->jnt_bodyid[jid];
-  const Vec3 axis(d->xaxis[3 * jid], d->xaxis[3 * jid + 1], d->xaxis[3 * jid + 2]);
-  const Vec3 anchor(d->xanchor[3 * jid], d->xanchor[3 * jid + 1], d->xanchor[3 * jid + 2]);
+  const Vec3 axis = vectorOf(d->xaxis + 3 * jid), anchor = vectorOf(d->xanchor + 3 * jid);
   double inertia = 0.0;
   for (int b = layout.firstRobotBody; b < m->nbody; ++b) {
     bool inSubtree = false;
     for (int a = b; a > 0; a = m->body_parentid[a])
       if (a == child) inSubtree = true;
     if (inSubtree != distal) continue;
-    Eigen::Matrix3d r;
-    const mjtNum* x = d->ximat + 9 * b;
-    r << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+    const Eigen::Matrix3d r = rotationOf(d->ximat + 9 * b);
     const Vec3 principal(m->body_inertia[3 * b], m->body_inertia[3 * b + 1],
                          m->body_inertia[3 * b + 2]);
     const Vec3 local = r.transpose() * axis;
-    const Vec3 c(d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]);
+    const Vec3 c = vectorOf(d->xipos + 3 * b);
     inertia +=
         local.cwiseAbs2().dot(principal) + m->body_mass[b] * (c - anchor).cross(axis).squaredNorm();
   }

@@ -16,6 +16,13 @@ Eigen::VectorXd nominalPosture(const control::KinematicModel& model, const Robot
   return q;
 }
 
+control::IkSettings withNeckJoints(control::IkSettings s, const control::KinematicModel& model,
+                                   const RobotProfile& profile) {
+  s.neckYawJoint = profile.neckYaw.empty() ? -2 : model.jointIndex(profile.neckYaw);
+  s.neckPitchJoint = profile.neckPitch.empty() ? -2 : model.jointIndex(profile.neckPitch);
+  return s;
+}
+
 StandingResult standingConfiguration(control::KinematicModel& model, const Stance& stance,
                                      const Vec3& comTarget, const RobotProfile& profile) {
   const Eigen::VectorXd posture = nominalPosture(model, profile);
@@ -33,9 +40,7 @@ StandingResult standingConfiguration(control::KinematicModel& model, const Stanc
   q(6) = orientation.z();
   q.tail(model.jointCount()) = posture;
 
-  control::IkSettings settings;
-  settings.neckYawJoint = profile.neckYaw.empty() ? -2 : model.jointIndex(profile.neckYaw);
-  settings.neckPitchJoint = profile.neckPitch.empty() ? -2 : model.jointIndex(profile.neckPitch);
+  control::IkSettings settings = withNeckJoints({}, model, profile);
   settings.contactGain = 1.0;  // feet in contact converge to their footsteps here
   settings.comGain = 1.0;
   settings.torsoGain = 1.0;

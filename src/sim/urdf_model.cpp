@@ -13,6 +13,7 @@
 #include "wos/core/error.hpp"
 #include "wos/core/yaml_reader.hpp"
 #include "wos/sim/robot_model.hpp"
+#include "xml_document.hpp"
 
 namespace wos::sim {
 
@@ -60,8 +61,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
                          RobotModelNotes* notes) {
   const std::string text = readTextFile(path);
   tinyxml2::XMLDocument urdf;
-  if (urdf.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(path, "robot model", std::string("not XML: ") + urdf.ErrorStr());
+  parseXml(urdf, text, path, "robot model");
   tinyxml2::XMLElement* robot = urdf.FirstChildElement("robot");
   if (robot == nullptr) throw InputError(path, "robot model", "no <robot> element (not URDF)");
   std::error_code ec;
@@ -156,9 +156,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
   compiler->SetAttribute("discardvisual", "true");
   compiler->SetAttribute("fusestatic", "false");  // one body per link: the geoms keep their link
   compiler->DeleteAttribute("meshdir");
-  tinyxml2::XMLPrinter printer;
-  urdf.Print(&printer);
-  const std::string rewritten = printer.CStr();
+  const std::string rewritten = printXml(urdf);
 
   // MuJoCo's own URDF import, from a virtual file system, then saved as MJCF.
   auto vfs = std::make_unique<mjVFS>();
@@ -188,8 +186,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
   // The MJCF, edited: meshes from their files, the floating base, the motors, the speed limits,
   // and the robot's geoms in wos's group and collision classes (docs/robot.md).
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(path, "robot model", "MuJoCo's MJCF of it is not XML");
+  parseXml(doc, xml, path, "robot model (MuJoCo's MJCF of it)");
   tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
   tinyxml2::XMLElement* world = root ? root->FirstChildElement("worldbody") : nullptr;
   tinyxml2::XMLElement* base = world ? world->FirstChildElement("body") : nullptr;
@@ -260,9 +257,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
         std::to_string(motors) + " with <limit effort>), " + std::to_string(speeds) +
         " speed limits from <limit velocity>, " + std::to_string(meshes.size()) + " meshes");
   }
-  tinyxml2::XMLPrinter out;
-  doc.Print(&out);
-  return std::string(out.CStr());
+  return printXml(doc);
 }
 
 }  // namespace wos::sim

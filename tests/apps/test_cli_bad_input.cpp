@@ -282,27 +282,25 @@ TEST(CliBadInput, MapLayersStayInTheirFolderAndAreWhatTheySay) {
 // A robot model wos cannot use is the user's file, named with the problem (exit 1, never the
 // internal scene.xml), and refused before any planning or walking.
 TEST(CliBadInput, RobotModelsAreNamedWithTheirProblem) {
-  const std::string robot = slurp(kData + "/robots/hrp4like.xml");
-  const auto robotWith = [&](const std::string& name, const std::string& from,
-                             const std::string& to) {
-    std::string text = robot;
+  // `original` with `from` replaced by `to`, written as NAME in dir(); returns NAME.
+  const auto variantOf = [](const std::string& original, const std::string& name,
+                            const std::string& from, const std::string& to) {
+    std::string text = original;
     const std::size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) text.replace(at, from.size(), to);
     put(dir() / name, text);
     return name;
   };
+  const std::string robot = slurp(kData + "/robots/hrp4like.xml");
+  const auto robotWith = [&](const std::string& name, const std::string& from,
+                             const std::string& to) { return variantOf(robot, name, from, to); };
   // Profiles beside a copy of the bundled model.
   put(dir() / "hrp4like.xml", robot);
   const std::string profile = slurp(kData + "/robots/hrp4like.yaml");
   const auto profileWith = [&](const std::string& name, const std::string& from,
                                const std::string& to) {
-    std::string text = profile;
-    const std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    if (at != std::string::npos) text.replace(at, from.size(), to);
-    put(dir() / name, text);
-    return name;
+    return variantOf(profile, name, from, to);
   };
   put(dir() / "junk.xml", "<mujoco><worldbody><body name=\"x\"></worldbody></mujoco>\n");
   fs::create_directories(dir() / "plans");

@@ -113,6 +113,8 @@ struct RobotProfile {
   /// r_s of the planner's support body disc for this robot [m].
   std::optional<double> supportBodyRadius;
 
+  /// Where errors about the robot point: the profile's file, or "robot model" for the built-in.
+  std::string source() const { return file.empty() ? std::string("robot model") : file; }
   /// The field of the profile that names `name` as a role or frame ("" if none), for errors.
   std::string fieldNaming(const std::string& name) const;
   /// Every joint named by a role, with its field ("joints.knee[0]", ...).

@@ -131,15 +131,17 @@ WalkSummary walkPlan(const Scenario& scenario, const sim::Robot& robot, const Fo
 /// off). The off-line and on-line walks, and the campaigns that plan as they do, all use it.
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params);
 
-/// `request` for `robot`, `lengthScale` times hrp4like's size (sim::Simulation::lengthScale): its
-/// profile's body model in place of the request's, else the request's radii times lengthScale
-/// (unless WalkRequest::robotBodyModel is false: then the request's as they are).
-WalkRequest forRobot(WalkRequest request, const RobotProfile& robot, double lengthScale);
+/// `request` and `scenario` for `robot` (as sim::readRobot read it): the scenario's foot becomes
+/// the robot's sole (the footprint the planner checks, R1 and R3); the robot's warnings go to
+/// WalkRequest::warn; its profile's body model replaces the request's, else the request's radii
+/// are scaled by its size (Robot::lengthScale), unless WalkRequest::robotBodyModel is false.
+WalkRequest forRobot(WalkRequest request, const sim::Robot& robot, Scenario& scenario);
 
-/// The planner parameters `params` for `robot`: scaled to its size (planning::scaledForRobot),
-/// then its own keys (RobotProfile::plannerYaml) over them; throws InputError naming the profile.
+/// The planner parameters `params` for `robot`: scaled to its size (planning::scaledForRobot
+/// with Robot::lengthScale), then its own keys (RobotProfile::plannerYaml) over them; throws
+/// InputError naming the profile.
 planning::PlannerParameters withRobotParameters(planning::PlannerParameters params,
-                                                const RobotProfile& robot, double lengthScale);
+                                                const sim::Robot& robot);
 
 WalkSummary runWalk(const WalkRequest& request);
 

@@ -219,7 +219,7 @@ class Simulation {
   /// (docs/robot.md, "Planner and gait for another robot").
   double lengthScale() const { return lengthScale_; }
   /// The robot's total mass [kg].
-  double mass() const { return weight_ / -gravityZ_; }
+  double mass() const;
   /// Plausibility checks of the robot model, one sentence per finding, naming the link or joint
   /// (docs/robot.md, "Sanity checks"): a link whose principal inertia exceeds twice what its
   /// mass allows within the reach of its geoms, no collision geometry but the feet, a joint with
@@ -279,7 +279,6 @@ class Simulation {
   SimulationOptions options_;
   ServoGains gains_;
   double weight_ = 0.0;          // m g [N]
-  double gravityZ_ = -9.81;      // the model's gravity along z [m/s^2]
   double lengthScale_ = 1.0;     // see lengthScale()
   Eigen::VectorXd torqueLimit_;  // per joint [N m]
   Eigen::VectorXd speedLimit_;   // per joint [rad/s]

@@ -24,6 +24,11 @@ struct StandingResult {
 /// arms slightly out), by name; joints it does not name are zero.
 Eigen::VectorXd nominalPosture(const control::KinematicModel& model, const RobotProfile& profile);
 
+/// `s` with the neck joints the whole-body IK drives taken from `profile`
+/// (IkSettings::neckYawJoint, neckPitchJoint; -2, none, where the profile names none).
+control::IkSettings withNeckJoints(control::IkSettings s, const control::KinematicModel& model,
+                                   const RobotProfile& profile);
+
 /// Finds a configuration with the soles at the stance's footsteps (flat, their yaws) and the CoM at
 /// `comTarget` [m], the waist upright with the mean of the feet's yaws, the other joints near
 /// the profile's nominal posture (nominalPosture), the neck (the profile's) straight.
