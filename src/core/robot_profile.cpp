@@ -45,6 +45,22 @@ constexpr RoleField kPairRoles[] = {
     {"shoulder_roll", &RobotProfile::shoulderRoll},
 };
 
+// Bounds of the profile's numbers: far beyond any humanoid, so that a typo (1e308) is named
+// instead of making the planner or the simulation blow up.
+constexpr double kMaxLength = 1.0;               // a sole's side [m]
+constexpr double kMaxDistance = 10.0;            // a site's offset, a body radius [m]
+constexpr double kMaxAngle = 6.283185307179586;  // a posture angle [rad]
+constexpr double kMaxStiffness = 1e6;            // kp [N m/rad]
+constexpr double kMaxDamping = 1e5;              // kd [N m s/rad]
+constexpr double kMaxTorque = 1e5;               // a torque limit [N m]
+constexpr double kMaxSpeed = 1e3;                // a speed limit [rad/s]
+
+std::string fmtNumber(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 std::string name(YamlMap& m, const std::string& key) {
   std::string s = m.string(key);
   if (s.empty()) m.fail(key, "expected a name", "''");
@@ -63,20 +79,26 @@ FootProfile footOf(YamlMap m) {
   f.sole = name(m, "sole");
   if (m.has("size")) {
     const std::vector<double> s = m.numbers("size", 2);
-    if (!(s[0] > 0.0) || !(s[1] > 0.0))
-      m.fail("size", "expected [length, width], both > 0 [m]",
-             std::to_string(s[0]) + ", " + std::to_string(s[1]));
+    if (!(s[0] > 0.0 && s[0] <= kMaxLength) || !(s[1] > 0.0 && s[1] <= kMaxLength))
+      m.fail("size", "expected [length, width], both > 0 and at most 1 [m]",
+             fmtNumber(s[0]) + ", " + fmtNumber(s[1]));
     f.size = std::array<double, 2>{s[0], s[1]};
   }
   m.finish();
   return f;
 }
 
-std::vector<std::pair<std::string, double>> namedNumbers(YamlMap m, bool positive) {
+// Every key of `m` with its number, each in (low, high] (`positive`) or [-high, high].
+std::vector<std::pair<std::string, double>> namedNumbers(YamlMap m, bool positive, double high,
+                                                         const char* unit) {
   std::vector<std::pair<std::string, double>> out;
   for (const std::string& k : m.keys()) {
     const double v = m.number(k);
-    if (positive && !(v > 0.0)) m.fail(k, "expected a value > 0", std::to_string(v));
+    if (positive && !(v > 0.0 && v <= high))
+      m.fail(k, "expected a value in (0, " + fmtNumber(high) + "] " + unit, fmtNumber(v));
+    if (!positive && !(std::abs(v) <= high))
+      m.fail(k, "expected a value in [-" + fmtNumber(high) + ", " + fmtNumber(high) + "] " + unit,
+             fmtNumber(v));
     out.emplace_back(k, v);
   }
   m.finish();
@@ -169,6 +191,9 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
       site.body = name(one, "body");
       if (one.has("pos")) {
         const std::vector<double> v = one.numbers("pos", 3);
+        for (const double x : v)
+          if (!(std::abs(x) <= kMaxDistance))
+            one.fail("pos", "expected offsets within +-10 m", fmtNumber(x));
         site.pos = {v[0], v[1], v[2]};
       }
       if (one.has("quat")) {
@@ -223,8 +248,9 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
       if (!seen.insert(joint).second)
         throw InputError(path, field, "joint already has another role", "'" + joint + "'");
   }
-  p.nominalPosture = m.has("nominal_posture") ? namedNumbers(m.map("nominal_posture"), false)
-                                              : std::vector<std::pair<std::string, double>>{};
+  p.nominalPosture = m.has("nominal_posture")
+                         ? namedNumbers(m.map("nominal_posture"), false, kMaxAngle, "[rad]")
+                         : std::vector<std::pair<std::string, double>>{};
   p.servoGains.reset();  // derived unless stated
   if (m.has("servo_gains")) {
     YamlMap g = m.map("servo_gains");
@@ -233,9 +259,9 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
                             {"waist", &set.waist},
                             {"other", &set.other}}) {
       const std::vector<double> v = g.numbers(key, 2);
-      if (!(v[0] > 0.0) || !(v[1] >= 0.0))
-        g.fail(key, "expected [kp > 0 N m/rad, kd >= 0 N m s/rad]",
-               std::to_string(v[0]) + ", " + std::to_string(v[1]));
+      if (!(v[0] > 0.0 && v[0] <= kMaxStiffness) || !(v[1] >= 0.0 && v[1] <= kMaxDamping))
+        g.fail(key, "expected [kp > 0 N m/rad, kd >= 0 N m s/rad], at most 1e6 and 1e5",
+               fmtNumber(v[0]) + ", " + fmtNumber(v[1]));
       *out = {v[0], v[1]};
     }
     g.finish();
@@ -248,8 +274,10 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
                  {LimitSource::Ctrlrange, LimitSource::Forcerange, LimitSource::Profile});
     p.speedLimits = sourceOf(l, "speed", LimitSource::Numeric,
                              {LimitSource::Numeric, LimitSource::Profile, LimitSource::None});
-    if (l.has("torque_values")) p.torqueValues = namedNumbers(l.map("torque_values"), true);
-    if (l.has("speed_values")) p.speedValues = namedNumbers(l.map("speed_values"), true);
+    if (l.has("torque_values"))
+      p.torqueValues = namedNumbers(l.map("torque_values"), true, kMaxTorque, "[N m]");
+    if (l.has("speed_values"))
+      p.speedValues = namedNumbers(l.map("speed_values"), true, kMaxSpeed, "[rad/s]");
     if (p.torqueLimits == LimitSource::Profile && p.torqueValues.empty())
       l.fail("torque_values", "needed with torque: profile (joint: limit [N m])");
     if (p.speedLimits == LimitSource::Profile && p.speedValues.empty())
@@ -266,12 +294,14 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
     YamlMap b = m.map("body");
     if (b.has("radius")) {
       const double r = b.number("radius");
-      if (!(r > 0.0)) b.fail("radius", "expected r_b > 0 [m]", std::to_string(r));
+      if (!(r > 0.0 && r <= kMaxDistance))
+        b.fail("radius", "expected r_b > 0 [m], at most 10", fmtNumber(r));
       p.bodyRadius = r;
     }
     if (b.has("support_radius")) {
       const double r = b.number("support_radius");
-      if (!(r >= 0.0)) b.fail("support_radius", "expected r_s >= 0 [m]", std::to_string(r));
+      if (!(r >= 0.0 && r <= kMaxDistance))
+        b.fail("support_radius", "expected r_s >= 0 [m], at most 10", fmtNumber(r));
       p.supportBodyRadius = r;
     }
     b.finish();

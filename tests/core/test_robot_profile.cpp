@@ -91,6 +91,11 @@ TEST(RobotProfile, OptionalPartsAreRead) {
               {{"  torque: ctrlrange", "  torque: profile\n  torque_values: {L_KNEE_P: 97.0}"},
                {"  speed: numeric", "  speed: none"},
                {"\nbody:", "\nplanner: {r_b: 0.3, dx_plus: 0.25}\nbody:"}});
+  EXPECT_NE(errorOf(variant("hugetorque.yaml", {{"  torque: ctrlrange",
+                                                 "  torque: profile\n  torque_values: "
+                                                 "{L_KNEE_P: 1e308}"}}))
+                .message.find("(0, 100000] [N m]"),
+            std::string::npos);
   const RobotProfile p = readRobotProfile(variant("plain.yaml", {}));
   EXPECT_EQ(p.torqueLimits, LimitSource::Ctrlrange);
   // Without servo_gains: derived (no value).
@@ -145,6 +150,12 @@ TEST(RobotProfile, MistakesNameTheFileTheFieldAndTheValue) {
       {"camera: head_camera", "camera: head_camera\nwheels: 4", "wheels", "", "unknown field"},
       {"legs: [3000, 150]", "legs: [0, 150]", "servo_gains.legs", "", "kp > 0"},
       {"legs: [3000, 150]", "legs: [3000]", "servo_gains.legs", "", "list of 2 numbers"},
+      {"legs: [3000, 150]", "legs: [1e308, 150]", "servo_gains.legs", "", "at most 1e6"},
+      {"radius: 0.32", "radius: 1e308", "body.radius", "", "at most 10"},
+      {"L_HIP_P: -0.4", "L_HIP_P: 1e308", "nominal_posture.L_HIP_P", "", "[rad]"},
+      {"left: {geoms: [l_foot], sole: l_sole_center}",
+       "left: {geoms: [l_foot], sole: l_sole_center, size: [1e308, 0.13]}", "feet.left.size", "",
+       "at most 1"},
   };
   int k = 0;
   for (const Case& c : cases) {
