@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include "wos/core/error.hpp"
 #include "wos/core/yaml_reader.hpp"
 
@@ -86,6 +88,38 @@ FootProfile footOf(YamlMap m) {
   }
   m.finish();
   return f;
+}
+
+// A position in a body's frame [m], each coordinate within +-10 m.
+std::array<double, 3> offsetOf(YamlMap& m, const std::string& key) {
+  const std::vector<double> v = m.numbers(key, 3);
+  for (const double x : v)
+    if (!(std::abs(x) <= kMaxDistance)) m.fail(key, "expected offsets within +-10 m", fmtNumber(x));
+  return {v[0], v[1], v[2]};
+}
+
+// A unit quaternion (w, x, y, z) from four numbers, normalised.
+std::array<double, 4> quaternionOf(YamlMap& m, const std::string& key) {
+  const std::vector<double> v = m.numbers(key, 4);
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+  if (!(n > 1e-9)) m.fail(key, "expected a non-zero quaternion (w, x, y, z)", "0");
+  return {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
+}
+
+// The quaternion (w, x, y, z) of the frame whose x and y axes are given (MJCF's xyaxes: six
+// numbers, y made orthogonal to x, z = x cross y).
+std::array<double, 4> quaternionOfAxes(YamlMap& m, const std::string& key) {
+  const std::vector<double> v = m.numbers(key, 6);
+  Eigen::Vector3d x(v[0], v[1], v[2]), y(v[3], v[4], v[5]);
+  if (!(x.norm() > 1e-9)) m.fail(key, "expected a non-zero x axis", "0");
+  x.normalize();
+  y -= x.dot(y) * x;
+  if (!(y.norm() > 1e-9)) m.fail(key, "expected a y axis not parallel to x");
+  y.normalize();
+  Eigen::Matrix3d r;
+  r << x, y, x.cross(y);
+  const Eigen::Quaterniond q(r);
+  return {q.w(), q.x(), q.y(), q.z()};
 }
 
 // Every key of `m` with its number, each in (low, high] (`positive`) or [-high, high].
@@ -189,19 +223,8 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
       ProfileSite site;
       site.name = key;
       site.body = name(one, "body");
-      if (one.has("pos")) {
-        const std::vector<double> v = one.numbers("pos", 3);
-        for (const double x : v)
-          if (!(std::abs(x) <= kMaxDistance))
-            one.fail("pos", "expected offsets within +-10 m", fmtNumber(x));
-        site.pos = {v[0], v[1], v[2]};
-      }
-      if (one.has("quat")) {
-        const std::vector<double> v = one.numbers("quat", 4);
-        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-        if (!(n > 1e-9)) one.fail("quat", "expected a non-zero quaternion (w, x, y, z)", "0");
-        site.quat = {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
-      }
+      if (one.has("pos")) site.pos = offsetOf(one, "pos");
+      if (one.has("quat")) site.quat = quaternionOf(one, "quat");
       one.finish();
       p.sites.push_back(site);
     }
@@ -226,7 +249,28 @@ RobotProfile parseRobotProfile(const std::string& text, const std::string& path)
     p.head = name(f, "head");
     f.finish();
   }
-  p.camera = m.has("camera") ? name(m, "camera") : p.head;
+  if (m.has("camera") && m.node("camera").IsMap()) {
+    YamlMap c = m.map("camera");
+    ProfileCamera cam;
+    cam.name = name(c, "name");
+    cam.body = name(c, "body");
+    if (c.has("pos")) cam.pos = offsetOf(c, "pos");
+    if (c.has("quat") && c.has("xyaxes"))
+      c.fail("xyaxes", "give the orientation as quat or as xyaxes, not both");
+    if (c.has("quat")) cam.quat = quaternionOf(c, "quat");
+    if (c.has("xyaxes")) cam.quat = quaternionOfAxes(c, "xyaxes");
+    if (c.has("vertical_fov")) {
+      cam.verticalFov = c.number("vertical_fov");
+      if (!(cam.verticalFov > 0.0 && cam.verticalFov < 3.1))
+        c.fail("vertical_fov", "expected a field of view in (0, 3.1) [rad]",
+               fmtNumber(cam.verticalFov));
+    }
+    c.finish();
+    p.camera = cam.name;
+    p.addedCamera = cam;
+  } else {
+    p.camera = m.has("camera") ? name(m, "camera") : p.head;
+  }
   {
     YamlMap j = m.map("joints");
     for (const RoleField& r : kPairRoles) {

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "wos/core/error.hpp"
+
 namespace wos::sim {
 
 namespace {
@@ -53,7 +55,13 @@ DepthSensor::DepthSensor(const Simulation& sim, const std::string& cameraName, i
   const mjModel* m = sim.model();
   camera_ = mj_name2id(m, mjOBJ_CAMERA, cameraName.c_str());
   if (camera_ < 0) {
-    throw std::runtime_error("DepthSensor: the model has no camera '" + cameraName + "'");
+    // A robot's camera is named by its profile: the error points there.
+    throw InputError(sim.profile().source(), "camera",
+                     "the robot model" +
+                         (sim.profile().model.empty() ? "" : " (" + sim.profile().model + ")") +
+                         " has no <camera> of that name (a profile can add one: camera: {name, "
+                         "body, pos, quat or xyaxes, vertical_fov}; docs/robot.md)",
+                     "'" + cameraName + "'");
   }
   if (width < 1 || width > 8192) {
     throw std::runtime_error(valueText("width [px]", width) + " must lie in [1, 8192]");

@@ -4,6 +4,7 @@
 
 #include <tinyxml2.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -239,52 +240,81 @@ std::string loadRobotModel(const std::string& path, RobotModelNotes* notes) {
   return printXml(doc);
 }
 
+namespace {
+
+// MJCF's list of numbers, each printed exactly.
+template <typename Numbers>
+std::string numberList(const Numbers& v) {
+  std::string out;
+  char buf[64];
+  for (const double x : v) {
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    if (!out.empty()) out += ' ';
+    out += buf;
+  }
+  return out;
+}
+
+// The one body named `name` that an element the profile adds (at `field`) is fixed to; an
+// InputError if the model (or a <site>/<camera> of the element's kind named `taken`) says no.
+tinyxml2::XMLElement* hostBody(tinyxml2::XMLElement* root, const RobotProfile& profile,
+                               const std::string& field, const std::string& body, const char* kind,
+                               const std::string& taken) {
+  tinyxml2::XMLElement* host = nullptr;
+  bool clash = false;
+  int bodies = 0;
+  forEachElement(root, [&](tinyxml2::XMLElement* e) {
+    const char* n = e->Attribute("name");
+    if (n == nullptr || insideDefault(e)) return;
+    if (std::string(e->Name()) == "body" && body == n) {
+      host = e;
+      ++bodies;
+    }
+    if (std::string(e->Name()) == kind && taken == n) clash = true;
+  });
+  if (clash)
+    throw InputError(profile.file, field,
+                     std::string("the model has a ") + kind + " of that name already",
+                     "'" + taken + "'");
+  if (host == nullptr)
+    throw InputError(profile.file, field + ".body",
+                     "the model (" + profile.model + ") has no body of that name",
+                     "'" + body + "'");
+  if (bodies > 1)
+    throw InputError(profile.file, field + ".body", "the model has two bodies of that name",
+                     "'" + body + "'");
+  return host;
+}
+
+}  // namespace
+
 std::string addProfileSites(const std::string& xml, const RobotProfile& profile) {
-  if (profile.sites.empty()) return xml;
+  if (profile.sites.empty() && !profile.addedCamera) return xml;
   tinyxml2::XMLDocument doc;
   parseXml(doc, xml, profile.model, "robot model");
   tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
   if (root == nullptr) throw InputError(profile.model, "robot model", "no <mujoco> element");
+  // Sites and cameras of a body may come in any order among its children in MJCF; at the end
+  // is always valid.
   for (const ProfileSite& site : profile.sites) {
-    const std::string field = "sites." + site.name;
-    tinyxml2::XMLElement* body = nullptr;
-    bool taken = false;
-    int bodies = 0;
-    forEachElement(root, [&](tinyxml2::XMLElement* e) {
-      const char* n = e->Attribute("name");
-      if (n == nullptr || insideDefault(e)) return;
-      if (std::string(e->Name()) == "body" && site.body == n) {
-        body = e;
-        ++bodies;
-      }
-      if (std::string(e->Name()) == "site" && site.name == n) taken = true;
-    });
-    if (taken)
-      throw InputError(profile.file, field, "the model has a site of that name already",
-                       "'" + site.name + "'");
-    if (body == nullptr)
-      throw InputError(profile.file, field + ".body",
-                       "the model (" + profile.model + ") has no body of that name",
-                       "'" + site.body + "'");
-    if (bodies > 1)
-      throw InputError(profile.file, field + ".body", "the model has two bodies of that name",
-                       "'" + site.body + "'");
+    tinyxml2::XMLElement* body =
+        hostBody(root, profile, "sites." + site.name, site.body, "site", site.name);
     tinyxml2::XMLElement* e = doc.NewElement("site");
     e->SetAttribute("name", site.name.c_str());
-    const auto numbers = [](const auto& v) {
-      std::string out;
-      char buf[64];
-      for (const double x : v) {
-        std::snprintf(buf, sizeof buf, "%.17g", x);
-        if (!out.empty()) out += ' ';
-        out += buf;
-      }
-      return out;
-    };
-    e->SetAttribute("pos", numbers(site.pos).c_str());
-    e->SetAttribute("quat", numbers(site.quat).c_str());
-    // Sites of a body come after its inertial, joints and geoms in MJCF's order; first child
-    // bodies would also do, but at the end is always valid.
+    e->SetAttribute("pos", numberList(site.pos).c_str());
+    e->SetAttribute("quat", numberList(site.quat).c_str());
+    body->InsertEndChild(e);
+  }
+  if (const auto& cam = profile.addedCamera) {
+    tinyxml2::XMLElement* body = hostBody(root, profile, "camera", cam->body, "camera", cam->name);
+    tinyxml2::XMLElement* e = doc.NewElement("camera");
+    e->SetAttribute("name", cam->name.c_str());
+    e->SetAttribute("pos", numberList(cam->pos).c_str());
+    e->SetAttribute("quat", numberList(cam->quat).c_str());
+    // MJCF's fovy is in degrees, whatever the compiler's angle unit.
+    e->SetAttribute(
+        "fovy", numberList(std::array<double, 1>{cam->verticalFov * 180.0 / 3.14159265358979323846})
+                    .c_str());
     body->InsertEndChild(e);
   }
   return printXml(doc);

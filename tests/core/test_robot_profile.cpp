@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -119,6 +121,28 @@ TEST(RobotProfile, OptionalPartsAreRead) {
   ASSERT_TRUE(r.feet[0].size.has_value());
   EXPECT_DOUBLE_EQ((*r.feet[0].size)[0], 0.24);
   EXPECT_EQ(r.feet[0].geoms.size(), 2u);
+  // A camera the profile adds, its orientation as MJCF's xyaxes (looking along the body's +x,
+  // image x along -y: the camera's -z is the body's +x) or as a quaternion.
+  EXPECT_FALSE(q.addedCamera.has_value());
+  const RobotProfile c = readRobotProfile(
+      variant("camera.yaml", {{"camera: head_camera",
+                               "camera: {name: eye, body: NECK_P_LINK, pos: [0.09, "
+                               "0, 0.05], xyaxes: [0, -1, 0, 0, 0, 1], "
+                               "vertical_fov: 1.0}"}}));
+  ASSERT_TRUE(c.addedCamera.has_value());
+  EXPECT_EQ(c.camera, "eye");
+  EXPECT_EQ(c.addedCamera->body, "NECK_P_LINK");
+  EXPECT_DOUBLE_EQ(c.addedCamera->pos[0], 0.09);
+  EXPECT_DOUBLE_EQ(c.addedCamera->verticalFov, 1.0);
+  // x = -y_body, y = z_body, z = x cross y = -x_body: the rotation (w, x, y, z) = (0.5, 0.5, -0.5,
+  // -0.5).
+  const std::array<double, 4> expected{0.5, 0.5, -0.5, -0.5};
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_NEAR(std::abs(c.addedCamera->quat[i]), std::abs(expected[i]), 1e-12) << i;
+  EXPECT_NEAR(c.addedCamera->quat[0] * c.addedCamera->quat[1], 0.25, 1e-12);
+  EXPECT_NEAR(c.addedCamera->quat[0] * c.addedCamera->quat[2], -0.25, 1e-12);
+  EXPECT_NEAR(c.addedCamera->quat[0] * c.addedCamera->quat[3], -0.25, 1e-12);
+  EXPECT_EQ(c.fieldNaming("eye"), "camera");
 }
 
 TEST(RobotProfile, MistakesNameTheFileTheFieldAndTheValue) {
@@ -156,6 +180,16 @@ TEST(RobotProfile, MistakesNameTheFileTheFieldAndTheValue) {
       {"left: {geoms: [l_foot], sole: l_sole_center}",
        "left: {geoms: [l_foot], sole: l_sole_center, size: [1e308, 0.13]}", "feet.left.size", "",
        "at most 1"},
+      {"camera: head_camera", "camera: {body: NECK_P_LINK}", "camera.name", "", "missing"},
+      {"camera: head_camera", "camera: {name: eye, body: NECK_P_LINK, vertical_fov: 0}",
+       "camera.vertical_fov", "0", "(0, 3.1) [rad]"},
+      {"camera: head_camera",
+       "camera: {name: eye, body: NECK_P_LINK, quat: [1, 0, 0, 0], xyaxes: [1, 0, 0, 0, 1, 0]}",
+       "camera.xyaxes", "", "not both"},
+      {"camera: head_camera", "camera: {name: eye, body: NECK_P_LINK, xyaxes: [1, 0, 0, 2, 0, 0]}",
+       "camera.xyaxes", "", "not parallel"},
+      {"camera: head_camera", "camera: {name: eye, body: NECK_P_LINK, pos: [0, 0, 1e9]}",
+       "camera.pos", "1e+09", "within +-10 m"},
   };
   int k = 0;
   for (const Case& c : cases) {

@@ -349,45 +349,55 @@ std::string rpyOf(const double* q) {
   return fmt::format("{:.17g} {:.17g} {:.17g}", roll, pitch, yaw);
 }
 
-// hrp4like written as a URDF (as a ROS description package would hold it: urdf/ and meshes/ in
-// `dir`) from its compiled model: links with their inertials, collision boxes, capsules as
-// cylinders, the head as an STL mesh referred to by package://; joints with HRP-4's effort and
-// velocity limits. No sites, no armature: the profile beside it adds the frames.
-fs::path hrp4likeAsUrdf(const fs::path& dir) {
-  const Simulation sim(wos::sim::testing::flatScenario(), wos::sim::testing::robotXml());
+// A binary STL cube of half side h [m], 12 triangles (the format MuJoCo 2.2.2 reads).
+void writeCube(const fs::path& file, float h) {
+  std::ofstream stl(file, std::ios::binary);
+  const char header[80] = "wos test head";
+  stl.write(header, 80);
+  const std::uint32_t count = 12;
+  stl.write(reinterpret_cast<const char*>(&count), 4);
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& f : faces)
+    for (const auto& tri : {std::array<int, 3>{f[0], f[1], f[2]}, {f[0], f[2], f[3]}}) {
+      float facet[12] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        const int v = tri[static_cast<std::size_t>(k)];
+        facet[3 + 3 * k] = (v & 4) ? h : -h;
+        facet[4 + 3 * k] = (v & 2) ? h : -h;
+        facet[5 + 3 * k] = (v & 1) ? h : -h;
+      }
+      stl.write(reinterpret_cast<const char*>(facet), sizeof facet);
+      const std::uint16_t attributes = 0;
+      stl.write(reinterpret_cast<const char*>(&attributes), 2);
+    }
+}
+
+std::string numbers3(const double* v) {
+  return fmt::format("{:.17g}, {:.17g}, {:.17g}", v[0], v[1], v[2]);
+}
+
+// A bundled robot (`name`: hrp4like or g1like) written as a URDF, as a ROS description package
+// would hold it (urdf/ and meshes/ in `dir`), from its compiled model: links with their
+// inertials, collision boxes, capsules as cylinders, spheres as spheres but the head, an STL
+// cube in meshes/ referred to by package://; joints with the robot's effort limits and, where it
+// has them, velocity limits. No sites, no camera, no armature: the profile written beside it (the
+// bundled one's, its path returned) adds the frames and the depth camera.
+fs::path urdfPackage(const std::string& name, const fs::path& dir) {
+  const Robot bundled = readRobot(wos::dataDirectory() + "/robots/" + name + ".yaml");
+  const Simulation sim(wos::sim::testing::flatScenario(), bundled);
   const mjModel* m = sim.model();
   fs::create_directories(dir / "urdf");
   fs::create_directories(dir / "meshes");
-  {
-    // A 0.18 m cube as 12 triangles (binary STL, which MuJoCo 2.2.2 reads).
-    std::ofstream stl(dir / "meshes" / "head.stl", std::ios::binary);
-    const char header[80] = "wos test head";
-    stl.write(header, 80);
-    const std::uint32_t count = 12;
-    stl.write(reinterpret_cast<const char*>(&count), 4);
-    const float h = 0.09f;
-    const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
-                             {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-    for (const auto& f : faces)
-      for (const auto& tri : {std::array<int, 3>{f[0], f[1], f[2]}, {f[0], f[2], f[3]}}) {
-        float facet[12] = {0, 0, 0};
-        for (int k = 0; k < 3; ++k) {
-          const int v = tri[static_cast<std::size_t>(k)];
-          facet[3 + 3 * k] = (v & 4) ? h : -h;
-          facet[4 + 3 * k] = (v & 2) ? h : -h;
-          facet[5 + 3 * k] = (v & 1) ? h : -h;
-        }
-        stl.write(reinterpret_cast<const char*>(facet), sizeof facet);
-        const std::uint16_t attributes = 0;
-        stl.write(reinterpret_cast<const char*>(&attributes), 2);
-      }
-  }
+  const int head = mj_name2id(m, mjOBJ_GEOM, "head");
+  EXPECT_GE(head, 0);
+  EXPECT_EQ(m->geom_type[head], mjGEOM_SPHERE);
+  writeCube(dir / "meshes" / "head.stl", static_cast<float>(m->geom_size[3 * head]));
   const int root = sim.layout().rootBody;
   std::ostringstream u;
-  u << "<?xml version=\"1.0\"?>\n<robot name=\"hrp4like\">\n";
+  u << "<?xml version=\"1.0\"?>\n<robot name=\"" << name << "\">\n";
   for (int b = root; b < m->nbody; ++b) {
-    const std::string name = mj_id2name(m, mjOBJ_BODY, b);
-    u << "  <link name=\"" << name << "\">\n";
+    u << "  <link name=\"" << mj_id2name(m, mjOBJ_BODY, b) << "\">\n";
     u << fmt::format(
         "    <inertial><origin xyz=\"{:.17g} {:.17g} {:.17g}\" rpy=\"{}\"/><mass "
         "value=\"{:.17g}\"/><inertia ixx=\"{:.17g}\" iyy=\"{:.17g}\" izz=\"{:.17g}\" ixy=\"0\" "
@@ -409,7 +419,9 @@ fs::path hrp4likeAsUrdf(const fs::path& dir) {
           shape = fmt::format("<cylinder radius=\"{:.17g}\" length=\"{:.17g}\"/>", s[0], 2 * s[1]);
           break;
         case mjGEOM_SPHERE:
-          shape = "<mesh filename=\"package://hrp4like_description/meshes/head.stl\"/>";
+          shape = g == head
+                      ? "<mesh filename=\"package://" + name + "_description/meshes/head.stl\"/>"
+                      : fmt::format("<sphere radius=\"{:.17g}\"/>", s[0]);
           break;
         default:
           ADD_FAILURE() << "geom type " << m->geom_type[g];
@@ -426,32 +438,43 @@ fs::path hrp4likeAsUrdf(const fs::path& dir) {
   }
   for (int j = 0; j < sim.layout().jointCount; ++j) {
     const int jid = j + 1, b = m->jnt_bodyid[jid];
+    const double speed = sim.speedLimits()(j);
     u << fmt::format(
         "  <joint name=\"{}\" type=\"revolute\"><parent link=\"{}\"/><child link=\"{}\"/>"
         "<origin xyz=\"{:.17g} {:.17g} {:.17g}\" rpy=\"{}\"/><axis xyz=\"{:.17g} {:.17g} "
-        "{:.17g}\"/><limit lower=\"{:.17g}\" upper=\"{:.17g}\" effort=\"{:.17g}\" "
-        "velocity=\"{:.17g}\"/></joint>\n",
+        "{:.17g}\"/><limit lower=\"{:.17g}\" upper=\"{:.17g}\" effort=\"{:.17g}\"{}/></joint>\n",
         sim.layout().jointNames[static_cast<std::size_t>(j)],
         mj_id2name(m, mjOBJ_BODY, m->body_parentid[b]), mj_id2name(m, mjOBJ_BODY, b),
         m->body_pos[3 * b], m->body_pos[3 * b + 1], m->body_pos[3 * b + 2],
         rpyOf(m->body_quat + 4 * b), m->jnt_axis[3 * jid], m->jnt_axis[3 * jid + 1],
         m->jnt_axis[3 * jid + 2], m->jnt_range[2 * jid], m->jnt_range[2 * jid + 1],
-        sim.torqueLimits()(j), sim.speedLimits()(j));
+        sim.torqueLimits()(j),
+        std::isfinite(speed) ? fmt::format(" velocity=\"{:.17g}\"", speed) : std::string());
   }
   u << "</robot>\n";
-  std::ofstream(dir / "urdf" / "hrp4like.urdf") << u.str();
-  // The profile: the bundled one's names, the frames as sites on the links.
+  std::ofstream(dir / "urdf" / (name + ".urdf")) << u.str();
+  // The profile: the bundled one's names, the frames as sites on the links, the camera added.
+  const RobotProfile& p = bundled.profile;
   std::string sites = "sites:\n";
-  for (const char* site : {"l_sole_center", "r_sole_center", "pelvis", "torso", "head_camera"}) {
-    const int s = mj_name2id(m, mjOBJ_SITE, site);
-    sites += fmt::format("  {}: {{body: {}, pos: [{:.17g}, {:.17g}, {:.17g}]}}\n", site,
-                         mj_id2name(m, mjOBJ_BODY, m->site_bodyid[s]), m->site_pos[3 * s],
-                         m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]);
+  for (const std::string& site : {p.feet[0].sole, p.feet[1].sole, p.pelvis, p.torso, p.head}) {
+    const int s = mj_name2id(m, mjOBJ_SITE, site.c_str());
+    sites +=
+        fmt::format("  {}: {{body: {}, pos: [{}]}}\n", site,
+                    mj_id2name(m, mjOBJ_BODY, m->site_bodyid[s]), numbers3(m->site_pos + 3 * s));
   }
-  std::string profile = slurp(wos::dataDirectory() + "/robots/hrp4like.yaml");
-  profile.replace(profile.find("model: hrp4like.xml"), 19, "model: urdf/hrp4like.urdf\n" + sites);
-  std::ofstream(dir / "hrp4like-urdf.yaml") << profile;
-  return dir / "hrp4like-urdf.yaml";
+  const int c = mj_name2id(m, mjOBJ_CAMERA, p.camera.c_str());
+  EXPECT_GE(c, 0);
+  const std::string camera = fmt::format(
+      "camera: {{name: {}, body: {}, pos: [{}], quat: [{:.17g}, {}], vertical_fov: {:.17g}}}",
+      p.camera, mj_id2name(m, mjOBJ_BODY, m->cam_bodyid[c]), numbers3(m->cam_pos + 3 * c),
+      m->cam_quat[4 * c], numbers3(m->cam_quat + 4 * c + 1),
+      m->cam_fovy[c] * 3.14159265358979323846 / 180.0);
+  std::string profile = slurp(wos::dataDirectory() + "/robots/" + name + ".yaml");
+  replace(profile, "model: " + name + ".xml", "model: urdf/" + name + ".urdf\n" + sites);
+  replace(profile, "camera: " + p.camera, camera);
+  const fs::path out = dir / (name + "-urdf.yaml");
+  std::ofstream(out) << profile;
+  return out;
 }
 
 }  // namespace
@@ -459,7 +482,7 @@ fs::path hrp4likeAsUrdf(const fs::path& dir) {
 TEST(RobotModel, AUrdfWithMeshesInItsPackageIsReadThroughAProfile) {
   const fs::path dir = test::tempDir("wos_test_robot_model") / "hrp4like_description";
   fs::remove_all(dir);
-  const fs::path profile = hrp4likeAsUrdf(dir);
+  const fs::path profile = urdfPackage("hrp4like", dir);
   const fs::path cwd = fs::current_path();
   fs::current_path(fs::temp_directory_path());  // from another working directory
   const Robot robot = readRobot(profile.string());
@@ -524,4 +547,139 @@ TEST(RobotModel, AUrdfWithMeshesInItsPackageIsReadThroughAProfile) {
     }
   }
   std::ofstream(urdfFile) << good;
+}
+
+namespace {
+
+// The compiled pose of camera `name` in its body, and its fovy, of `m`.
+struct CameraMount {
+  std::string body;
+  std::array<double, 3> pos{};
+  std::array<double, 4> quat{};
+  double fovy = 0;
+};
+CameraMount cameraMount(const mjModel* m, const std::string& name) {
+  const int c = mj_name2id(m, mjOBJ_CAMERA, name.c_str());
+  if (c < 0) return {};
+  CameraMount out;
+  out.body = mj_id2name(m, mjOBJ_BODY, m->cam_bodyid[c]);
+  for (int k = 0; k < 3; ++k) out.pos[static_cast<std::size_t>(k)] = m->cam_pos[3 * c + k];
+  for (int k = 0; k < 4; ++k) out.quat[static_cast<std::size_t>(k)] = m->cam_quat[4 * c + k];
+  out.fovy = m->cam_fovy[c];
+  return out;
+}
+
+}  // namespace
+
+// Issue 14's test of the second robot as users have models: g1like as a ROS-style URDF package
+// (meshes in a subfolder, package:// names) and as an MJCF split into <include>d files, each
+// read through a profile written beside it, from another working directory.
+TEST(RobotModel, TheSecondRobotAsAUrdfPackageIsReadThroughAProfileFromElsewhere) {
+  const fs::path dir = test::tempDir("wos_test_robot_model") / "g1like_description";
+  fs::remove_all(dir);
+  const fs::path profile = urdfPackage("g1like", dir);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const Robot robot = readRobot(profile.string());
+  fs::current_path(cwd);
+  const Robot bundledRobot = readRobot(wos::dataDirectory() + "/robots/g1like.yaml");
+  const Scenario flat = wos::sim::testing::flatScenario();
+  const Simulation urdf(flat, robot), bundled(flat, bundledRobot);
+  EXPECT_EQ(urdf.layout().jointNames, bundled.layout().jointNames);
+  EXPECT_EQ(urdf.layout().jointCount, 29);
+  EXPECT_NEAR(urdf.mass(), bundled.mass(), 1e-9);
+  EXPECT_EQ(urdf.model()->nmesh, 1);
+  for (Eigen::Index j = 0; j < urdf.torqueLimits().size(); ++j) {
+    EXPECT_EQ(urdf.torqueLimits()(j), bundled.torqueLimits()(j)) << j;
+    EXPECT_FALSE(std::isfinite(urdf.speedLimits()(j))) << j;  // g1like has none
+  }
+  EXPECT_EQ(urdf.layout().sole[0].length, 0.18);
+  EXPECT_EQ(urdf.layout().sole[1].width, 0.072);
+  for (const control::Frame f :
+       {control::Frame::LeftSole, control::Frame::RightSole, control::Frame::Pelvis,
+        control::Frame::Torso, control::Frame::Head})
+    EXPECT_LT((urdf.framePosition(f) - urdf.basePosition() -
+               (bundled.framePosition(f) - bundled.basePosition()))
+                  .norm(),
+              1e-9);
+  // The profile's camera is where the bundled model's <camera> is, with its field of view.
+  const CameraMount a = cameraMount(urdf.model(), "head_camera");
+  const CameraMount b = cameraMount(bundled.model(), "head_camera");
+  EXPECT_EQ(a.body, "torso_link");
+  EXPECT_EQ(a.body, b.body);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(a.pos[k], b.pos[k], 1e-12) << k;
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(a.quat[k], b.quat[k], 1e-9) << k;
+  EXPECT_NEAR(a.fovy, b.fovy, 1e-9);
+  // A camera body the model does not have is named with the profile's field.
+  std::string text = slurp(profile);
+  replace(text, "camera: {name: head_camera, body: torso_link,",
+          "camera: {name: head_camera, body: torso,");
+  std::ofstream(dir / "nocamera.yaml") << text;
+  try {
+    (void)readRobot((dir / "nocamera.yaml").string());
+    ADD_FAILURE() << "no error for a camera on a missing body";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (dir / "nocamera.yaml").string());
+    EXPECT_EQ(e.field(), "camera.body") << e.what();
+    EXPECT_EQ(e.value(), "'torso'") << e.what();
+  }
+}
+
+TEST(RobotModel, TheSecondRobotAsAnMjcfWithIncludesCompilesToTheBundledModel) {
+  // g1like.xml with its defaults and its actuators in files of parts/, the
+  // profile one folder up, read from another working directory.
+  const fs::path dir = test::tempDir("wos_test_robot_model") / "g1like_includes";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "model" / "parts");
+  std::string xml = slurp(wos::dataDirectory() + "/robots/g1like.xml");
+  const auto cut = [&](const std::string& begin, const std::string& end, const std::string& file) {
+    const std::size_t a = xml.find(begin);
+    const std::size_t b = xml.find(end, a);
+    ASSERT_NE(a, std::string::npos) << begin;
+    ASSERT_NE(b, std::string::npos) << end;
+    const std::string part = xml.substr(a, b + end.size() - a);
+    xml.replace(a, b + end.size() - a, "<include file=\"parts/" + file + "\"/>");
+    std::ofstream(dir / "model" / "parts" / file) << "<mujoco>\n" << part << "\n</mujoco>\n";
+  };
+  cut("<default>", "<motor ctrllimited=\"true\"/>\n  </default>", "defaults.xml");
+  cut("<actuator>", "</actuator>", "actuators.xml");
+  std::ofstream(dir / "model" / "g1like.xml") << xml;
+  std::string profile = slurp(wos::dataDirectory() + "/robots/g1like.yaml");
+  replace(profile, "model: g1like.xml", "model: model/g1like.xml");
+  std::ofstream(dir / "g1like.yaml") << profile;
+
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::temp_directory_path());
+  const Robot robot = readRobot((dir / "g1like.yaml").string());
+  fs::current_path(cwd);
+  const Robot bundledRobot = readRobot(wos::dataDirectory() + "/robots/g1like.yaml");
+  const Scenario flat = wos::sim::testing::flatScenario();
+  const Simulation split(flat, robot), bundled(flat, bundledRobot);
+  const mjModel* s = split.model();
+  const mjModel* r = bundled.model();
+  // The same model: sizes, and every body, joint, geom and actuator number.
+  ASSERT_EQ(s->nbody, r->nbody);
+  ASSERT_EQ(s->njnt, r->njnt);
+  ASSERT_EQ(s->ngeom, r->ngeom);
+  ASSERT_EQ(s->nu, r->nu);
+  const auto same = [](const double* x, const double* y, int n, const char* what) {
+    for (int i = 0; i < n; ++i) EXPECT_EQ(x[i], y[i]) << what << "[" << i << "]";
+  };
+  same(s->body_pos, r->body_pos, 3 * r->nbody, "body_pos");
+  same(s->body_quat, r->body_quat, 4 * r->nbody, "body_quat");
+  same(s->body_mass, r->body_mass, r->nbody, "body_mass");
+  same(s->body_inertia, r->body_inertia, 3 * r->nbody, "body_inertia");
+  same(s->jnt_range, r->jnt_range, 2 * r->njnt, "jnt_range");
+  same(s->dof_armature, r->dof_armature, r->nv, "dof_armature");
+  same(s->dof_damping, r->dof_damping, r->nv, "dof_damping");
+  same(s->geom_size, r->geom_size, 3 * r->ngeom, "geom_size");
+  same(s->geom_pos, r->geom_pos, 3 * r->ngeom, "geom_pos");
+  same(s->geom_friction, r->geom_friction, 3 * r->ngeom, "geom_friction");
+  same(s->actuator_ctrlrange, r->actuator_ctrlrange, 2 * r->nu, "actuator_ctrlrange");
+  for (int g = 0; g < r->ngeom; ++g) {
+    EXPECT_EQ(s->geom_contype[g], r->geom_contype[g]) << g;
+    EXPECT_EQ(s->geom_conaffinity[g], r->geom_conaffinity[g]) << g;
+  }
+  EXPECT_EQ(split.servoGains().kp(3), bundled.servoGains().kp(3));
+  EXPECT_EQ(split.layout().sole[0].length, bundled.layout().sole[0].length);
 }

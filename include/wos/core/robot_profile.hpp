@@ -33,6 +33,17 @@ struct ProfileSite {
   std::array<double, 4> quat{1.0, 0.0, 0.0, 0.0};  ///< orientation in the body's frame (w, x, y, z)
 };
 
+/// A camera the profile adds to the model (`camera:` given as a mapping), for a model without
+/// one (a URDF cannot hold a camera): the on-line walk's depth camera. Its frame is MuJoCo's:
+/// it looks along its -z, with +y up in the image.
+struct ProfileCamera {
+  std::string name;                                ///< the new camera's name
+  std::string body;                                ///< the model's body it is fixed to
+  std::array<double, 3> pos{0.0, 0.0, 0.0};        ///< position in the body's frame [m]
+  std::array<double, 4> quat{1.0, 0.0, 0.0, 0.0};  ///< orientation in the body's frame (w, x, y, z)
+  double verticalFov = 1.0122909661567112;         ///< vertical field of view [rad] (58 deg)
+};
+
 /// Joint servo gains per class of joint: {kp [N m/rad], kd [N m s/rad]}.
 struct ServoGainSet {
   std::array<double, 2> legs{3000.0, 150.0};  ///< the leg roles' joints (hip, knee, ankle)
@@ -73,6 +84,8 @@ struct RobotProfile {
   std::string torso = "torso";         ///< site of the torso frame
   std::string head = "head_camera";    ///< site of the head frame (gaze control)
   std::string camera = "head_camera";  ///< the model's camera used as the depth camera
+  /// The camera the profile adds (`camera:` as a mapping; then `camera` is its name), if any.
+  std::optional<ProfileCamera> addedCamera;
 
   // Joint roles, {left, right}.
   JointPair hipYaw{"L_HIP_Y", "R_HIP_Y"};          ///< hip yaw joints

@@ -67,10 +67,10 @@ std::string loadRobotModel(const std::string& path, RobotModelNotes* notes = nul
 std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointName,
                          RobotModelNotes* notes = nullptr);
 
-/// The self-contained MJCF `xml` with the profile's sites (RobotProfile::sites) added to their
-/// bodies, by editing the parsed XML tree (`xml` unchanged if there are none). Throws InputError
-/// naming the profile and the field if a body is missing (or named twice) or a site of that name
-/// exists already.
+/// The self-contained MJCF `xml` with the profile's sites (RobotProfile::sites) and camera
+/// (RobotProfile::addedCamera) added to their bodies, by editing the parsed XML tree (`xml`
+/// unchanged if there are none). Throws InputError naming the profile and the field if a body is
+/// missing (or named twice) or a site or camera of that name exists already.
 std::string addProfileSites(const std::string& xml, const RobotProfile& profile);
 
 }  // namespace wos::sim
