@@ -53,17 +53,24 @@ std::vector<SweepPoint> sweepPoints(const std::string& sweep) {
                    }});
   } else if (sweep == "contact") {
     // sim::ContactSettings of the feet: the default, a stiffer and a softer contact.
+    // sim::ContactSettings of the feet: the default, a stiffer and a softer contact, and
+    // MuJoCo's default impratio of 1 (soft friction).
     struct Contact {
       const char* label;
       std::array<double, 2> solref;
       std::array<double, 3> solimp;
+      double impratio;
     };
-    for (const Contact& c : {Contact{"default", {0.01, 1.0}, {0.9, 0.95, 0.001}},
-                             Contact{"stiff", {0.005, 1.0}, {0.9, 0.95, 0.001}},
-                             Contact{"soft", {0.02, 1.0}, {0.8, 0.95, 0.002}}})
-      p.push_back({c.label, {{"solref", c.solref}, {"solimp", c.solimp}}, [c](Options& o) {
+    for (const Contact& c : {Contact{"default", {0.01, 1.0}, {0.9, 0.95, 0.001}, 10.0},
+                             Contact{"stiff", {0.005, 1.0}, {0.9, 0.95, 0.001}, 10.0},
+                             Contact{"soft", {0.02, 1.0}, {0.8, 0.95, 0.002}, 10.0},
+                             Contact{"impratio 1", {0.01, 1.0}, {0.9, 0.95, 0.001}, 1.0}})
+      p.push_back({c.label,
+                   {{"solref", c.solref}, {"solimp", c.solimp}, {"impratio", c.impratio}},
+                   [c](Options& o) {
                      o.contact.solref = c.solref;
                      o.contact.solimp = c.solimp;
+                     o.contact.impratio = c.impratio;
                    }});
   } else if (sweep == "model-error") {
     for (unsigned seed = 1; seed <= 5; ++seed)

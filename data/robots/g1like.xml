@@ -15,7 +15,7 @@
 -->
 <mujoco model="g1like">
   <compiler angle="radian" inertiafromgeom="false"/>
-  <option timestep="0.002" gravity="0 0 -9.81" cone="elliptic" impratio="1"/>
+  <option timestep="0.002" gravity="0 0 -9.81" cone="elliptic" impratio="10"/>
   <size njmax="500" nconmax="200"/>
   <visual>
     <global offwidth="640" offheight="480"/>

@@ -196,6 +196,7 @@ std::string summaryJson(const WalkSummary& s, const WalkRequest& r) {
                           {"support_tilt_compensation", r.loop.supportTiltCompensation}};
   j["quality"] = qualityJson(s.quality);
   j["friction"] = s.friction;
+  j["impratio"] = r.loop.contact.impratio;
   j["physics_step_s"] = r.loop.physicsStep;
   j["control_step_s"] = r.loop.physicsStep * r.loop.physicsStepsPerControl;
   j["state"] = r.loop.groundTruthState ? "ground truth" : "estimated";

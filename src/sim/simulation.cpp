@@ -538,6 +538,10 @@ void Simulation::applyContactSettings(const ContactSettings& c) {
   if (!(c.friction > 0.0) || !std::isfinite(c.friction)) {
     throw std::invalid_argument("simulation: the friction coefficient must be positive");
   }
+  if (!(c.impratio >= 1.0 && c.impratio <= 1000.0)) {
+    throw std::invalid_argument("simulation: impratio must lie in [1, 1000]");
+  }
+  m->opt.impratio = c.impratio;
   const double other = c.otherFriction > 0.0 ? c.otherFriction : c.friction;
   for (int g = 0; g < m->ngeom; ++g) {
     const bool robot = m->geom_bodyid[g] >= layout_.firstRobotBody;

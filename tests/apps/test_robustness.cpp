@@ -60,7 +60,7 @@ TEST(Robustness, SweepsParseInRunOrder) {
   EXPECT_THROW(parseSweeps("gravity"), InputError);
   EXPECT_THROW(parseSweeps(""), InputError);
   EXPECT_EQ(sweepPoints("friction").size(), 5u);
-  EXPECT_EQ(sweepPoints("contact").size(), 3u);
+  EXPECT_EQ(sweepPoints("contact").size(), 4u);
   EXPECT_EQ(sweepPoints("model-error").size(), 5u);
   EXPECT_EQ(sweepPoints("sensing").size(), 2u);
   EXPECT_EQ(sweepPoints("variants").size(), 3u);
@@ -68,8 +68,12 @@ TEST(Robustness, SweepsParseInRunOrder) {
   pipeline::WalkLoopOptions o;
   sweepPoints("contact")[2].apply(o);
   EXPECT_DOUBLE_EQ(o.contact.solref[0], 0.02);
+  EXPECT_DOUBLE_EQ(o.contact.impratio, 10.0);
   EXPECT_DOUBLE_EQ(o.contact.solimp[0], 0.8);
   EXPECT_DOUBLE_EQ(o.contact.solimp[2], 0.002);
+  sweepPoints("contact")[3].apply(o);
+  EXPECT_DOUBLE_EQ(o.contact.impratio, 1.0);
+  EXPECT_DOUBLE_EQ(o.contact.solimp[0], 0.9);
   sweepPoints("variants")[2].apply(o);
   EXPECT_TRUE(o.heavySoles);
   sweepPoints("friction")[4].apply(o);

@@ -305,6 +305,11 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   applyBodyModel(WalkRequest{}, o.planner);
   o.loop.frictionOverride = 0.5;
   o.loop.maxRelocalizationYawStep = 0.0;
+  // The route as it was recorded: MuJoCo's soft friction (impratio 1) and the swing retiming up
+  // to 1.5 s, the defaults until 2026-12-25 (with today's the feet slip less, the odometry drifts
+  // less and no landing of this route needs a repair).
+  o.loop.contact.impratio = 1.0;
+  o.loop.maxSingleSupport = 1.5;
   o.maxSimTime = 60.0;
   o.stopPlanningCap = 120.0;
   OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);

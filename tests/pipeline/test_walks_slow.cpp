@@ -294,6 +294,11 @@ TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {
   const FootstepPlan plan = loadPlan("walks/maze_seed5.json");
   WalkLoopOptions with;
   with.frictionOverride = 0.5;
+  // MuJoCo's soft friction (impratio 1, the default until 2026-12-25) and the swing retiming of
+  // then: the slips that make the odometry drift. (With the default impratio 10 the feet barely
+  // slip, and without the fixes they landed within 3.9 mm.)
+  with.contact.impratio = 1.0;
+  with.maxSingleSupport = 1.5;
   ASSERT_GT(with.localizationRate, 0.0);  // the default
   ASSERT_FALSE(with.groundTruthState);
   WalkLoopOptions without = with;

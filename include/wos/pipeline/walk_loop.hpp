@@ -61,7 +61,7 @@ struct WalkLoopOptions {
   /// where the limits admit none in the plan's T_ss; false: the trajectory's own apex shape.
   bool smoothSwing = true;
   SwingProfileLimits swingLimits;  ///< the bounds of those profiles
-  double maxSingleSupport = 1.5;   ///< longest T_ss the retiming may give a step [s]
+  double maxSingleSupport = 2.5;   ///< longest T_ss the retiming may give a step [s]
   /// The feet's contact model; its friction applies where the scenario gives none.
   sim::ContactSettings contact;
   double frictionOverride = 0.0;  ///< > 0: this friction coefficient, whatever the scenario's [-]

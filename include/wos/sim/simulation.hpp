@@ -111,6 +111,11 @@ struct ContactSettings {
   std::array<double, 3> solimp{0.9, 0.95, 0.001};
   /// Friction of every other robot-world contact (shins, hands when falling) [-]; <= 0: mu.
   double otherFriction = 0.0;
+  /// MuJoCo's impratio, the ratio of the frictional to the normal constraints' impedance with
+  /// elliptic cones, set on the model whatever its file says [-] (>= 1). 10 makes static friction
+  /// stick: with 1, MuJoCo's soft friction let a loaded sole creep at friction ratios near 0.1
+  /// (docs/simulation.md, "Contacts").
+  double impratio = 10.0;
 };
 
 /// Options of the simulation.
