@@ -377,7 +377,7 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       "Walks stored plans NAME_seedN.json of --plans in MuJoCo under sweeps of the physics and\n"
       "the model, one JSON line per run to OUT/robustness.jsonl, the tables to OUT/robustness.md\n"
       "and the survived push impulses to OUT/impulse.png. Sweeps (--sweep): friction (mu 1.0,\n"
-      "0.8, 0.6, 0.5, 0.4), contact (the feet's solref/solimp: default, stiff, soft),\n"
+      "0.8, 0.6, 0.5, 0.4), contact (the feet's solref/solimp: default, stiff, soft; impratio 1),\n"
       "model-error (seeds 1..5), sensing (ground truth or sensors and estimator), variants\n"
       "(armature x0.5, x2, heavy soles), push (4 directions x 3 phases of a single support on\n"
       "--push-plans: the largest 0.1 s push survived, by bisection). Split with --shard I/N, "

@@ -7,7 +7,8 @@
   unitree_g1/g1_mjx.xml (its actuatorfrcrange and armature per joint class). Geometry is our own,
   after that file's collision primitives: capsules and spheres, and one box per foot (0.18 x
   0.072 m, the extent of the published foot box and its side capsules). The head, fixed to the
-  torso in the G1 (no neck joint), carries the depth camera, pitched 0.35 rad down as hrp4like's.
+  torso in the G1 (no neck joint), carries the depth camera, pitched 0.6 rad down (our choice:
+  with no neck pitch to look down, hrp4like's 0.35 rad left the treads before the feet unseen).
   No joint speed limits are given in that source: none are enforced (limits.speed: none).
   Robot geoms in group 1, contype 2 / conaffinity 1, as hrp4like's.
 
@@ -110,7 +111,7 @@
             <geom name="torso" type="capsule" size="0.09" fromto="0.01 0 0.08 0.01 0 0.2"/>
             <geom name="head" type="sphere" size="0.06" pos="0 0 0.43"/>
             <site name="torso" pos="0 0 0.15"/>
-            <camera name="head_camera" pos="0.06 0 0.45" xyaxes="0 -1 0 0.34290 0 0.93937" fovy="58"/>
+            <camera name="head_camera" pos="0.06 0 0.45" xyaxes="0 -1 0 0.56464 0 0.82534" fovy="58"/>
             <site name="head_camera" pos="0.06 0 0.45"/>
             <body name="left_shoulder_pitch_link" pos="0.0039563 0.10022 0.24778" quat="0.990264 0.139201 1.38722e-05 -9.86868e-05">
               <inertial pos="0 0.035892 -0.011628" quat="0.654152 0.0130458 -0.326267 0.68225" mass="0.718" diaginertia="0.000465864 0.000432842 0.000406394"/>

@@ -14,7 +14,8 @@ joints:                      # [left, right]; the G1's legs are hip pitch, roll,
   ankle_pitch: [L_ANKLE_P, R_ANKLE_P]
   ankle_roll: [L_ANKLE_R, R_ANKLE_R]
   shoulder_roll: [L_SHOULDER_R, R_SHOULDER_R]
-  waist: [WAIST_Y, WAIST_R, WAIST_P]
+  waist: [WAIST_R, WAIST_P]
+  neck_yaw: WAIST_Y           # no neck: gaze control turns the waist (and the head camera on the torso)
 nominal_posture:
   L_HIP_P: -0.5
   R_HIP_P: -0.5

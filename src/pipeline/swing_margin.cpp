@@ -187,8 +187,11 @@ SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const Ele
   std::vector<double> lower(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const double tau = static_cast<double>(k) / n;
-    const double nk = need[static_cast<std::size_t>(k)];
-    if (std::isinf(nk) && nk > 0) return out;  // unknown cells under the sweep
+    double nk = need[static_cast<std::size_t>(k)];
+    // Unknown cells under the sweep (an on-line map): at least as high as the step's own swing
+    // there, which the planner checked; not the fallback to that swing's shape for the whole step
+    // (its vertical speed reached 1.2 m/s where a tread beside the path was not yet seen).
+    if (std::isinf(nk) && nk > 0) nk = step.atPhase(tau).position.z();
     const bool moving = tau >= tv - 1e-9 && tau <= 1.0 - tv + 1e-9;
     double minLift = moving ? o.hMin : 0.0;
     if (moving && tau > 0.5 && lim.landingLiftRamp > 0.0) {

@@ -226,6 +226,37 @@ TEST(SwingMargin, RetimingLengthensASwingTheLimitsCannotFitInItsTime) {
   EXPECT_TRUE(none.z.empty());
 }
 
+TEST(SwingMargin, OverUnknownCellsTheSmoothProfileStaysAboveThePlannedSwing) {
+  // A flat step whose sweep covers unknown cells mid-way: the profile exists, within its limits,
+  // and where those cells are it is at least as high as the step's own (checked) swing.
+  Scenario s = testing::floorScenario();
+  ElevationMap map = buildElevationMap(s);
+  for (double x = 0.14; x <= 0.16; x += 0.01)
+    for (double y = -0.16; y <= -0.04; y += 0.01)
+      map.set(map.index(Vec2(x, y)), ElevationMap::kUnknown);
+  SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.08);
+  step.singleSupportDuration = 1.2;
+  const SwingHeightProfile known =
+      smoothClearanceProfile(step, buildElevationMap(s), s.foot, {}, {});
+  const SwingHeightProfile p = smoothClearanceProfile(step, map, s.foot, {}, {});
+  ASSERT_FALSE(p.z.empty());
+  ASSERT_FALSE(known.z.empty());
+  const ProfileRates r = ratesOf(p, step.singleSupportDuration);
+  EXPECT_LE(r.maxSpeed, SwingProfileLimits{}.maxSpeed * 1.05);
+  const std::vector<double> need = requiredSoleHeights(step, map, s.foot, {}, 100);
+  int unknownSamples = 0;
+  for (int k = 0; k <= 100; ++k) {
+    if (!(std::isinf(need[static_cast<std::size_t>(k)]) && need[static_cast<std::size_t>(k)] > 0))
+      continue;
+    ++unknownSamples;
+    const double tau = k / 100.0;
+    EXPECT_GE(p.height(tau), step.atPhase(tau).position.z() - 1e-6) << tau;
+  }
+  EXPECT_GT(unknownSamples, 0);
+  // Higher than over the known floor, where h_min is enough.
+  EXPECT_GT(p.height(0.5), known.height(0.5) + 0.02);
+}
+
 TEST(SwingMargin, NoSmoothProfileWhereTheFootCannotLiftInTime) {
   // A landing against a riser 0.3 m high would need the sole above it at touch-down.
   Scenario s = testing::floorScenario();

@@ -78,8 +78,9 @@ struct SwingProfileLimits {
 /// and a minimum lift h_min away from the footsteps, |dz/dt|, |d2z/dt2| and |d3z/dt3| within
 /// `limits`, rest at lift-off (zero velocity and acceleration), and a touch-down at the constant
 /// descent speed limits.touchdownSpeed, never exceeded over the last limits.touchdownPhase of the
-/// swing. Empty if no such profile exists within T_ss (an obstacle too close to a footstep for the
-/// limits, or unknown cells under the sweep).
+/// swing. Where the sweep covers unknown cells (an on-line map) the bound there is the step's own
+/// swing height (SwingTrajectory::atPhase). Empty if no such profile exists within T_ss (an
+/// obstacle too close to a footstep for the limits).
 SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const ElevationMap& map,
                                           const FootGeometry& foot,
                                           const SwingMarginOptions& options,
