@@ -218,7 +218,8 @@ const char* sweepTitle(const std::string& sweep) {
   if (sweep == "friction") return "Friction (WalkLoopOptions::frictionOverride)";
   if (sweep == "contact")
     return "Contact stiffness (sim::ContactSettings solref / solimp of the feet; default "
-           "(0.01, 1) / (0.9, 0.95, 0.001), stiff (0.005, 1), soft (0.02, 1) / (0.8, 0.95, 0.002))";
+           "(0.01, 1) / (0.9, 0.95, 0.001), stiff (0.005, 1), soft (0.02, 1) / (0.8, 0.95, 0.002); "
+           "impratio 10, and the default contact with MuJoCo's impratio 1)";
   if (sweep == "model-error")
     return "Model error (WalkLoopOptions::modelErrorSeed: link masses +-10 %, CoM up to 1 cm; "
            "the controller keeps the nominal model)";

@@ -68,6 +68,12 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const sim::Robot& robot, Online
       noiseRng_(options_.noiseSeed) {
   if (!(options_.cameraRate > 0.0)) throw std::invalid_argument("online walk: camera rate <= 0");
   options_.loop = onlineLoopOptions(options_.loop);
+  // The swing's obstacles on the noisy map: not the cells of a footstep's own tread (R1's z-bar).
+  if (options_.onlineSwingRules) {
+    options_.loop.swingMargins.floorTolerance =
+        std::max(options_.loop.swingMargins.floorTolerance, options_.sensor.heightTolerance);
+    options_.loop.swingMargins.verticalPhasesFree = true;
+  }
   // The initial stance is the "limited exogenous knowledge" of Sec. 4.1: its heights come from
   // the true map, which is used for nothing else.
   const ElevationMap truth = buildElevationMap(scenario_, 0.0);

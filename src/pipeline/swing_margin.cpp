@@ -63,7 +63,7 @@ std::vector<double> requiredSoleHeights(const SwingTrajectory& step, const Eleva
         top = std::numeric_limits<double>::infinity();
         return false;
       }
-      if (z > floorZ + 1e-6) top = std::max(top, static_cast<double>(z));
+      if (z > floorZ + o.floorTolerance) top = std::max(top, static_cast<double>(z));
       return true;
     });
     need[static_cast<std::size_t>(k)] = top + o.verticalMargin;
@@ -193,6 +193,10 @@ SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const Ele
     // (its vertical speed reached 1.2 m/s where a tread beside the path was not yet seen).
     if (std::isinf(nk) && nk > 0) nk = step.atPhase(tau).position.z();
     const bool moving = tau >= tv - 1e-9 && tau <= 1.0 - tv + 1e-9;
+    // While the sole only rises off or descends onto its footstep it cannot strike what its own
+    // footprint touches (the top of a higher riser beside it, which R1 lets the sole touch): with
+    // verticalPhasesFree only the swing's horizontal travel has obstacles.
+    if (!moving && o.verticalPhasesFree) nk = -std::numeric_limits<double>::infinity();
     double minLift = moving ? o.hMin : 0.0;
     if (moving && tau > 0.5 && lim.landingLiftRamp > 0.0) {
       const double left = (1.0 - SwingTrajectory::horizontalProgress(tau)) * travel;

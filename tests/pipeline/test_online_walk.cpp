@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "wos/pipeline/walk.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/sim/robot_model.hpp"
 #include "wos_test_temp.hpp"
 
 namespace wos::pipeline {
@@ -225,7 +227,9 @@ struct ScenarioWalk {
   const OnlineReport& report() const { return walk->report(); }
 };
 
-ScenarioWalk walkScenarioOnline(const std::string& name) {
+// `robotProfile`: "" for the bundled hrp4like model, else a robot profile, whose sole, body radii
+// and planner parameters are used as `wos walk --online --robot` uses them.
+ScenarioWalk walkScenarioOnline(const std::string& name, const std::string& robotProfile = "") {
   const char* data = std::getenv("WOS_DATA_DIR");
   EXPECT_NE(data, nullptr);
   ScenarioWalk w;
@@ -234,14 +238,24 @@ ScenarioWalk walkScenarioOnline(const std::string& name) {
   // state, relocalization at every touch-down), at issue 13's friction of 0.5.
   OnlineOptions o;
   o.iterationsPerStep = 6000;
-  applyBodyModel(WalkRequest{}, o.planner);  // what wos walk --online plans with
+  std::optional<sim::Robot> robot;
+  if (robotProfile.empty()) {
+    applyBodyModel(WalkRequest{}, o.planner);  // what wos walk --online plans with
+  } else {
+    robot = sim::readRobot(robotProfile);
+    const WalkRequest wr = forRobot(WalkRequest{}, *robot, w.scenario);
+    o.loop = wr.loop;
+    o.planner = withRobotParameters(o.planner, *robot);
+    applyBodyModel(wr, o.planner);
+  }
   o.loop.frictionOverride = 0.5;
   o.maxSimTime = 300.0;
   // The wall-time cap of a Fig. 17 stop's unlimited planning: generous, since CI runs two slow
   // tests at a time (with 30 s the on-line Corridor's one stop found no plan under that load).
   o.stopPlanningCap = 120.0;
-  w.walk =
-      std::make_unique<OnlineWalk>(w.scenario, sim::readTextFile(sim::defaultRobotModelPath()), o);
+  w.walk = robot ? std::make_unique<OnlineWalk>(w.scenario, *robot, o)
+                 : std::make_unique<OnlineWalk>(w.scenario,
+                                                sim::readTextFile(sim::defaultRobotModelPath()), o);
   w.walk->run();
   const OnlineReport& r = w.report();
   const WalkLoop& loop = w.walk->loop();
@@ -262,6 +276,17 @@ ScenarioWalk walkScenarioOnline(const std::string& name) {
   EXPECT_GT(summary.relocalizations, 0);
   EXPECT_LT(summary.maxTrueLandingError, 0.02);
   return w;
+}
+
+// Issue 14: the second robot (g1like, no neck: its gaze turns the waist) walks the on-line Maze
+// to the goal, a good walk by the strict definition (measured on 2026-12-25 at friction 0.7:
+// 76 steps, 113 s).
+TEST(OnlineWalkSlow, TheSecondRobotWalksTheMazeOnLine) {
+  const char* data = std::getenv("WOS_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  const ScenarioWalk w = walkScenarioOnline("maze", std::string(data) + "/robots/g1like.yaml");
+  EXPECT_EQ(w.walk->loop().simulation().layout().jointCount, 29);
+  EXPECT_GT(w.report().gazeFrames, 0);
 }
 
 // The paper's dynamic Maze (Fig. 16): the robot reaches the goal although a
@@ -305,11 +330,12 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   applyBodyModel(WalkRequest{}, o.planner);
   o.loop.frictionOverride = 0.5;
   o.loop.maxRelocalizationYawStep = 0.0;
-  // The route as it was recorded: MuJoCo's soft friction (impratio 1) and the swing retiming up
-  // to 1.5 s, the defaults until 2026-12-25 (with today's the feet slip less, the odometry drifts
-  // less and no landing of this route needs a repair).
+  // The route as it was recorded: MuJoCo's soft friction (impratio 1), the swing retiming up to
+  // 1.5 s and the off-line swing rules, the defaults until 2026-12-25 (with today's the feet slip
+  // less, the swings differ, and no landing of this route needs a repair).
   o.loop.contact.impratio = 1.0;
   o.loop.maxSingleSupport = 1.5;
+  o.onlineSwingRules = false;
   o.maxSimTime = 60.0;
   o.stopPlanningCap = 120.0;
   OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);

@@ -257,6 +257,51 @@ TEST(SwingMargin, OverUnknownCellsTheSmoothProfileStaysAboveThePlannedSwing) {
   EXPECT_GT(p.height(0.5), known.height(0.5) + 0.02);
 }
 
+TEST(SwingMargin, ALiftOffBesideAHigherRiserRisesBeforeItMoves) {
+  // The lift-off footprint's heel overlaps the top cell of a riser 0.1 m high behind it (R1 lets
+  // the sole touch it). While the sole only rises it cannot strike that riser: the profile rises
+  // during the vertical phase and clears the riser once the foot moves (without that rule the
+  // riser was an obstacle from the first sample on, no profile existed at any T_ss and the step
+  // swung with its apex shape). On in the on-line walk (SwingMarginOptions::verticalPhasesFree).
+  Scenario s = testing::floorScenario();
+  const double heel = -0.5 * s.foot.length;
+  Patch riser;
+  riser.center = Vec2(heel + 0.005 - 0.2, -0.1);
+  riser.size = Vec2(0.4, 0.6);
+  riser.height = 0.1;
+  s.patches.push_back(riser);
+  const ElevationMap map = buildElevationMap(s);
+  ASSERT_NEAR(map.at(map.index(Vec2(heel + 0.001, -0.1))), 0.1, 1e-6);  // under the heel
+  SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.05);
+  step.singleSupportDuration = 2.5;
+  SwingMarginOptions online;
+  online.verticalPhasesFree = true;
+  EXPECT_TRUE(smoothClearanceProfile(step, map, s.foot, {}, {}).z.empty());  // off-line's rule
+  const SwingHeightProfile p = smoothClearanceProfile(step, map, s.foot, online, {});
+  ASSERT_FALSE(p.z.empty());
+  EXPECT_LE(ratesOf(p, step.singleSupportDuration).maxSpeed, SwingProfileLimits{}.maxSpeed * 1.05);
+  const double tv = SwingTrajectory::kVerticalPhase;
+  EXPECT_NEAR(p.height(0.0), 0.0, 1e-9);
+  EXPECT_GE(p.height(tv + 0.01), 0.1 + SwingMarginOptions{}.verticalMargin - 1e-6);
+}
+
+TEST(SwingMargin, ATreadsOwnNoisyCellsAreNotObstaclesWithTheFloorTolerance) {
+  // An on-line map's tread: cells under the landing 5 mm above the footstep's height. Exact
+  // (1e-6) they are obstacles the sole must clear by the vertical margin until it lands; with
+  // the sensor-based planner's z-bar as the floor tolerance they are the tread itself.
+  Scenario s = testing::floorScenario();
+  ElevationMap map = buildElevationMap(s);
+  for (double x = 0.2; x <= 0.4; x += 0.01)
+    for (double y = -0.16; y <= -0.04; y += 0.01) map.set(map.index(Vec2(x, y)), 0.005f);
+  const SwingTrajectory step = stepBetween(0.0, 0.0, 0.3, 0.0, 0.05);
+  SwingMarginOptions exact, noisy;
+  noisy.floorTolerance = 0.02;
+  const std::vector<double> a = requiredSoleHeights(step, map, s.foot, exact, 100);
+  const std::vector<double> b = requiredSoleHeights(step, map, s.foot, noisy, 100);
+  EXPECT_NEAR(a[90], 0.005 + exact.verticalMargin, 1e-6);
+  EXPECT_TRUE(std::isinf(b[90]) && b[90] < 0);
+}
+
 TEST(SwingMargin, NoSmoothProfileWhereTheFootCannotLiftInTime) {
   // A landing against a riser 0.3 m high would need the sole above it at touch-down.
   Scenario s = testing::floorScenario();

@@ -54,6 +54,10 @@ struct OnlineOptions {
   /// Wall-time cap of the "unlimited" budget at a Fig. 17 stop (the planner is invoked again and
   /// again from the stop stance until it returns a goal or frontier plan) [s].
   double stopPlanningCap = 120.0;
+  /// The swing profiles' on-line rules (docs/simulation.md, "Swing"): a footstep's own tread is
+  /// the cells within the sensor-based planner's z-bar of it, and the vertical phases have no
+  /// obstacles. false: the off-line rules (the on-line walk's until 2026-12-25).
+  bool onlineSwingRules = true;
   std::uint64_t seed = 1;                  ///< planner RNG seed
   planning::PlannerParameters planner;     ///< off-line parameters (criterion, catalogue, ...)
   planning::SensorPlannerSettings sensor;  ///< n-bar, z-bar, kappa-bar, k_gamma of Eq. (23)

@@ -25,6 +25,16 @@ struct SwingMarginOptions {
   double hMax = 0.24;               ///< h_max [m]
   double dh = 0.01;                 ///< Delta h [m]
   double sampleSpacing = 0.01;      ///< largest travel of the sole between two checked samples [m]
+  /// Cells at most this above the footstep being left (first half of the swing) or reached
+  /// (second half) are that footstep's own surface, not obstacles [m]: exact maps 1e-6; an
+  /// on-line map, whose noise puts a tread's cells a few mm apart, the sensor-based planner's
+  /// z-bar (R1's tolerance).
+  double floorTolerance = 1e-6;
+  /// While the sole only rises off or descends onto its footstep (the vertical phases), what its
+  /// own footprint touches is not an obstacle (the top cell of a higher riser beside it, which R1
+  /// lets it touch): on in the on-line walk. Off off-line, where a map whose ground is above a
+  /// planned landing (WalkLoop.EarlyTouchDownsEndTheStep: 1 cm) must keep the sole above it.
+  bool verticalPhasesFree = false;
 };
 
 /// The smallest apex h in {hMin, hMin + dh, ..., <= hMax} for which the trajectory of `step`
