@@ -189,8 +189,7 @@ SwingHeightProfile smoothClearanceProfile(const SwingTrajectory& step, const Ele
     const double tau = static_cast<double>(k) / n;
     double nk = need[static_cast<std::size_t>(k)];
     // Unknown cells under the sweep (an on-line map): at least as high as the step's own swing
-    // there, which the planner checked; not the fallback to that swing's shape for the whole step
-    // (its vertical speed reached 1.2 m/s where a tread beside the path was not yet seen).
+    // there, which the planner checked, rather than that swing's shape for the whole step.
     if (std::isinf(nk) && nk > 0) nk = step.atPhase(tau).position.z();
     const bool moving = tau >= tv - 1e-9 && tau <= 1.0 - tv + 1e-9;
     // While the sole only rises off or descends onto its footstep it cannot strike what its own
