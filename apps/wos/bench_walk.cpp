@@ -81,15 +81,7 @@ std::function<int()> addBenchWalk(CLI::App& bench) {
   walk->add_option("--table", o->table, "Markdown table output");
   walk->add_option("--robot", o->robot,
                    "Robot profile (.yaml) or MJCF (default: data/robots/hrp4like.yaml)");
-  walk->add_option("--friction", o->loop.frictionOverride,
-                   "Friction coefficient of every walk (default: each scenario's, else 0.7)")
-      ->check(finite())
-      ->check(CLI::Range(0.01, 5.0));
-  walk->add_option("--impratio", o->loop.contact.impratio,
-                   "MuJoCo's impratio of every walk (1: MuJoCo's default, soft friction)")
-      ->check(finite())
-      ->check(CLI::Range(1.0, 1000.0))
-      ->capture_default_str();
+  addContactOptions(*walk, o->loop);
   walk->add_option("--armature-scale", o->loop.armatureScale,
                    "Scale of the robot model's joint armatures")
       ->check(finite())

@@ -116,18 +116,7 @@ std::function<int()> setupWalk(CLI::App& app) {
                  "(< 0: wos plan's default, 0; on-line: --set footprint_margin=...)")
       ->check(finite())
       ->capture_default_str();
-  app.add_option("--friction", req->loop.frictionOverride,
-                 "Coulomb friction coefficient of the feet on the ground (default: the "
-                 "scenario's 'friction', else 0.7)")
-      ->check(finite())
-      ->check(CLI::Range(0.01, 5.0));
-  app.add_option("--impratio", req->loop.contact.impratio,
-                 "MuJoCo's impratio for every contact: how much harder friction is than the "
-                 "normal contact (1: MuJoCo's default, soft friction that lets a loaded sole "
-                 "creep; docs/simulation.md, \"Contacts\")")
-      ->check(finite())
-      ->check(CLI::Range(1.0, 1000.0))
-      ->capture_default_str();
+  addContactOptions(app, req->loop);
   app.add_option("--armature-scale", req->loop.armatureScale,
                  "Scale of the robot model's joint armatures (rotor inertias; robustness checks)")
       ->check(finite())

@@ -48,6 +48,21 @@ void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
       ->capture_default_str();
 }
 
+void addContactOptions(CLI::App& app, pipeline::WalkLoopOptions& loop) {
+  app.add_option("--friction", loop.frictionOverride,
+                 "Coulomb friction coefficient of the feet on the ground (default: the "
+                 "scenario's 'friction', else 0.7)")
+      ->check(finite())
+      ->check(CLI::Range(0.01, 5.0));
+  app.add_option("--impratio", loop.contact.impratio,
+                 "MuJoCo's impratio for every contact: how much harder friction is than the "
+                 "normal contact (1: MuJoCo's default, soft friction that lets a loaded sole "
+                 "creep; docs/simulation.md, \"Contacts\")")
+      ->check(finite())
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+}
+
 void addLocalizationOption(CLI::App& app, pipeline::WalkLoopOptions& loop) {
   app.add_option("--localization-rate", loop.localizationRate,
                  "Off-line: localization fixes of the head camera's world pose per second (the "

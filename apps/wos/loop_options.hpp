@@ -17,6 +17,10 @@ void addStabilizerOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 /// feedback on its measured pose, docs/simulation.md) to `app`, writing into `loop`.
 void addSwingFeedbackOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
 
+/// Adds --friction (WalkLoopOptions::frictionOverride) and --impratio (the contact's
+/// ContactSettings::impratio; docs/simulation.md, "Contacts"), range-checked.
+void addContactOptions(CLI::App& app, pipeline::WalkLoopOptions& loop);
+
 /// Adds --localization-rate (WalkLoopOptions::localizationRate), range-checked.
 void addLocalizationOption(CLI::App& app, pipeline::WalkLoopOptions& loop);
 

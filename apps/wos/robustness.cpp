@@ -52,7 +52,6 @@ std::vector<SweepPoint> sweepPoints(const std::string& sweep) {
                      o.frictionOverride = mu;
                    }});
   } else if (sweep == "contact") {
-    // sim::ContactSettings of the feet: the default, a stiffer and a softer contact.
     // sim::ContactSettings of the feet: the default, a stiffer and a softer contact, and
     // MuJoCo's default impratio of 1 (soft friction).
     struct Contact {
