@@ -4,11 +4,10 @@
 
 #include <tinyxml2.h>
 
-#include <array>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -242,19 +241,6 @@ std::string loadRobotModel(const std::string& path, RobotModelNotes* notes) {
 
 namespace {
 
-// MJCF's list of numbers, each printed exactly.
-template <typename Numbers>
-std::string numberList(const Numbers& v) {
-  std::string out;
-  char buf[64];
-  for (const double x : v) {
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    if (!out.empty()) out += ' ';
-    out += buf;
-  }
-  return out;
-}
-
 // The one body named `name` that an element the profile adds (at `field`) is fixed to; an
 // InputError if the model (or a <site>/<camera> of the element's kind named `taken`) says no.
 tinyxml2::XMLElement* hostBody(tinyxml2::XMLElement* root, const RobotProfile& profile,
@@ -301,20 +287,18 @@ std::string addProfileSites(const std::string& xml, const RobotProfile& profile)
         hostBody(root, profile, "sites." + site.name, site.body, "site", site.name);
     tinyxml2::XMLElement* e = doc.NewElement("site");
     e->SetAttribute("name", site.name.c_str());
-    e->SetAttribute("pos", numberList(site.pos).c_str());
-    e->SetAttribute("quat", numberList(site.quat).c_str());
+    e->SetAttribute("pos", xmlNumbers(site.pos).c_str());
+    e->SetAttribute("quat", xmlNumbers(site.quat).c_str());
     body->InsertEndChild(e);
   }
   if (const auto& cam = profile.addedCamera) {
     tinyxml2::XMLElement* body = hostBody(root, profile, "camera", cam->body, "camera", cam->name);
     tinyxml2::XMLElement* e = doc.NewElement("camera");
     e->SetAttribute("name", cam->name.c_str());
-    e->SetAttribute("pos", numberList(cam->pos).c_str());
-    e->SetAttribute("quat", numberList(cam->quat).c_str());
+    e->SetAttribute("pos", xmlNumbers(cam->pos).c_str());
+    e->SetAttribute("quat", xmlNumbers(cam->quat).c_str());
     // MJCF's fovy is in degrees, whatever the compiler's angle unit.
-    e->SetAttribute(
-        "fovy", numberList(std::array<double, 1>{cam->verticalFov * 180.0 / 3.14159265358979323846})
-                    .c_str());
+    e->SetAttribute("fovy", xmlNumber(cam->verticalFov * 180.0 / std::numbers::pi).c_str());
     body->InsertEndChild(e);
   }
   return printXml(doc);

@@ -2,7 +2,6 @@
 #include <tinyxml2.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -48,12 +47,6 @@ struct UrdfJoint {
   double effort = 0.0;    // [N m]
   double velocity = 0.0;  // [rad/s]
 };
-
-std::string number(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -234,7 +227,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
     motor->SetAttribute("joint", u.name.c_str());
     if (u.effort > 0.0) {
       motor->SetAttribute("ctrllimited", "true");
-      motor->SetAttribute("ctrlrange", (number(-u.effort) + " " + number(u.effort)).c_str());
+      motor->SetAttribute("ctrlrange", xmlNumbers({-u.effort, u.effort}).c_str());
       ++motors;
     } else {
       motor->SetAttribute("ctrllimited", "false");
@@ -243,7 +236,7 @@ std::string mjcfFromUrdf(const std::string& path, const std::string& freeJointNa
     if (u.velocity > 0.0) {
       tinyxml2::XMLElement* numeric = doc.NewElement("numeric");
       numeric->SetAttribute("name", ("wos_speed_limit_" + u.name).c_str());
-      numeric->SetAttribute("data", number(u.velocity).c_str());
+      numeric->SetAttribute("data", xmlNumber(u.velocity).c_str());
       custom->InsertEndChild(numeric);
       ++speeds;
     }

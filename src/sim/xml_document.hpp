@@ -4,6 +4,8 @@
 
 #include <tinyxml2.h>
 
+#include <cstdio>
+#include <initializer_list>
 #include <string>
 
 #include "wos/core/error.hpp"
@@ -22,6 +24,29 @@ inline std::string printXml(const tinyxml2::XMLDocument& doc) {
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   return std::string(printer.CStr());
+}
+
+// An attribute's number, printed exactly (%.17g: it reads back as the same double).
+inline std::string xmlNumber(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// An attribute's list of numbers (MJCF's "x y z"), each printed as xmlNumber does.
+template <typename Numbers>
+std::string xmlNumbers(const Numbers& v) {
+  std::string out;
+  for (const double x : v) {
+    if (!out.empty()) out += ' ';
+    out += xmlNumber(x);
+  }
+  return out;
+}
+
+// The same for a braced list, e.g. xmlNumbers({-e, e}).
+inline std::string xmlNumbers(std::initializer_list<double> v) {
+  return xmlNumbers<std::initializer_list<double>>(v);
 }
 
 }  // namespace wos::sim
