@@ -439,10 +439,7 @@ TEST(RobotProfileWalk, AModelNamedAnotherWayWalksThroughItsProfileAsTheBundledOn
   const std::filesystem::path dir = test::tempDir("wos_test_robot_profile_walk") / "renamed";
   const std::string profile = renamedRobot(dir);
   // Read from another working directory: the model's path is the profile's folder's.
-  const std::filesystem::path cwd = std::filesystem::current_path();
-  std::filesystem::current_path(std::filesystem::temp_directory_path());
-  const sim::Robot renamed = sim::readRobot(profile);
-  std::filesystem::current_path(cwd);
+  const sim::Robot renamed = test::fromAnotherDirectory([&] { return sim::readRobot(profile); });
   const Scenario s = testing::floorScenario();
   const sim::Simulation a(s, renamed), b(s, robot());
   EXPECT_EQ(a.torqueLimits(), b.torqueLimits());

@@ -87,11 +87,9 @@ TEST(RobotModel, AUsersModelWithMeshesIncludesAndNewerLimitsCompilesAsTheBundled
   const fs::path dir = test::tempDir("wos_test_robot_model") / "user";
   const fs::path model = userModel(dir);
   // From another working directory: the mesh and the include are found beside the model.
-  const fs::path before = fs::current_path();
-  fs::current_path(fs::temp_directory_path());
   RobotModelNotes notes;
-  const std::string xml = loadRobotModel(model.string(), &notes);
-  fs::current_path(before);
+  const std::string xml =
+      test::fromAnotherDirectory([&] { return loadRobotModel(model.string(), &notes); });
   EXPECT_GE(notes.conversions.size(), 3u);
   EXPECT_NO_THROW(checkRobotModel(xml, model.string()));
 
@@ -483,10 +481,7 @@ TEST(RobotModel, AUrdfWithMeshesInItsPackageIsReadThroughAProfile) {
   const fs::path dir = test::tempDir("wos_test_robot_model") / "hrp4like_description";
   fs::remove_all(dir);
   const fs::path profile = urdfPackage("hrp4like", dir);
-  const fs::path cwd = fs::current_path();
-  fs::current_path(fs::temp_directory_path());  // from another working directory
-  const Robot robot = readRobot(profile.string());
-  fs::current_path(cwd);
+  const Robot robot = test::fromAnotherDirectory([&] { return readRobot(profile.string()); });
   const Scenario flat = wos::sim::testing::flatScenario();
   const Simulation urdf(flat, robot), bundled(flat, wos::sim::testing::robotXml());
   EXPECT_EQ(urdf.layout().jointNames, bundled.layout().jointNames);
@@ -578,10 +573,7 @@ TEST(RobotModel, TheSecondRobotAsAUrdfPackageIsReadThroughAProfileFromElsewhere)
   const fs::path dir = test::tempDir("wos_test_robot_model") / "g1like_description";
   fs::remove_all(dir);
   const fs::path profile = urdfPackage("g1like", dir);
-  const fs::path cwd = fs::current_path();
-  fs::current_path(fs::temp_directory_path());
-  const Robot robot = readRobot(profile.string());
-  fs::current_path(cwd);
+  const Robot robot = test::fromAnotherDirectory([&] { return readRobot(profile.string()); });
   const Robot bundledRobot = readRobot(wos::dataDirectory() + "/robots/g1like.yaml");
   const Scenario flat = wos::sim::testing::flatScenario();
   const Simulation urdf(flat, robot), bundled(flat, bundledRobot);
@@ -648,10 +640,8 @@ TEST(RobotModel, TheSecondRobotAsAnMjcfWithIncludesCompilesToTheBundledModel) {
   replace(profile, "model: g1like.xml", "model: model/g1like.xml");
   std::ofstream(dir / "g1like.yaml") << profile;
 
-  const fs::path cwd = fs::current_path();
-  fs::current_path(fs::temp_directory_path());
-  const Robot robot = readRobot((dir / "g1like.yaml").string());
-  fs::current_path(cwd);
+  const Robot robot =
+      test::fromAnotherDirectory([&] { return readRobot((dir / "g1like.yaml").string()); });
   const Robot bundledRobot = readRobot(wos::dataDirectory() + "/robots/g1like.yaml");
   const Scenario flat = wos::sim::testing::flatScenario();
   const Simulation split(flat, robot), bundled(flat, bundledRobot);

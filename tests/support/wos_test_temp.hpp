@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 #include <system_error>
+#include <utility>
 
 namespace wos::test {
 
@@ -26,6 +27,22 @@ inline std::filesystem::path tempDir(const std::string& suite) {
 /// The path <tmp>/<suite>-<h>/<name> (the directory is created).
 inline std::filesystem::path tempFile(const std::string& suite, const std::string& name) {
   return tempDir(suite) / name;
+}
+
+/// f() run with the temporary directory as the working directory (files a test reads must then
+/// be found from their own paths, as a user's from anywhere); the working directory is restored
+/// afterwards, also when f throws. Returns what f returns.
+template <typename F>
+auto fromAnotherDirectory(F&& f) {
+  struct Restore {
+    std::filesystem::path cwd = std::filesystem::current_path();
+    ~Restore() {
+      std::error_code ec;
+      std::filesystem::current_path(cwd, ec);
+    }
+  } restore;
+  std::filesystem::current_path(std::filesystem::temp_directory_path());
+  return std::forward<F>(f)();
 }
 
 }  // namespace wos::test
