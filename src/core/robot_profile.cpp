@@ -56,6 +56,7 @@ constexpr double kMaxStiffness = 1e6;            // kp [N m/rad]
 constexpr double kMaxDamping = 1e5;              // kd [N m s/rad]
 constexpr double kMaxTorque = 1e5;               // a torque limit [N m]
 constexpr double kMaxSpeed = 1e3;                // a speed limit [rad/s]
+constexpr double kMaxDirection = 1e6;            // a quaternion's or an axis's component [-]
 
 std::string fmtNumber(double x) {
   char buf[32];
@@ -101,6 +102,9 @@ std::array<double, 3> offsetOf(YamlMap& m, const std::string& key) {
 // A unit quaternion (w, x, y, z) from four numbers, normalised.
 std::array<double, 4> quaternionOf(YamlMap& m, const std::string& key) {
   const std::vector<double> v = m.numbers(key, 4);
+  for (const double x : v)  // (1e308 squared is inf: the normalised quaternion would be 0)
+    if (!(std::abs(x) <= kMaxDirection))
+      m.fail(key, "expected quaternion components within +-1e6", fmtNumber(x));
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
   if (!(n > 1e-9)) m.fail(key, "expected a non-zero quaternion (w, x, y, z)", "0");
   return {v[0] / n, v[1] / n, v[2] / n, v[3] / n};
@@ -110,6 +114,9 @@ std::array<double, 4> quaternionOf(YamlMap& m, const std::string& key) {
 // numbers, y made orthogonal to x, z = x cross y).
 std::array<double, 4> quaternionOfAxes(YamlMap& m, const std::string& key) {
   const std::vector<double> v = m.numbers(key, 6);
+  for (const double c : v)
+    if (!(std::abs(c) <= kMaxDirection))
+      m.fail(key, "expected axes with components within +-1e6", fmtNumber(c));
   Eigen::Vector3d x(v[0], v[1], v[2]), y(v[3], v[4], v[5]);
   if (!(x.norm() > 1e-9)) m.fail(key, "expected a non-zero x axis", "0");
   x.normalize();

@@ -190,6 +190,11 @@ TEST(RobotProfile, MistakesNameTheFileTheFieldAndTheValue) {
        "camera.xyaxes", "", "not parallel"},
       {"camera: head_camera", "camera: {name: eye, body: NECK_P_LINK, pos: [0, 0, 1e9]}",
        "camera.pos", "1e+09", "within +-10 m"},
+      {"camera: head_camera",
+       "camera: {name: eye, body: NECK_P_LINK, xyaxes: [1e308, 0, 0, 0, 1e308, 0]}",
+       "camera.xyaxes", "", "axes"},
+      {"camera: head_camera", "camera: {name: eye, body: NECK_P_LINK, quat: [1e308, 1e308, 0, 0]}",
+       "camera.quat", "", "quaternion"},
   };
   int k = 0;
   for (const Case& c : cases) {
