@@ -75,8 +75,7 @@ PlanSlot planFresh(const std::string& scenario, int seed, std::uint64_t iteratio
   planning::FootstepPlanner planner(params, static_cast<std::uint64_t>(seed));
   const planning::PlanningProblem problem =
       planning::PlanningProblem::fromScenario(slot.walk.world);
-  if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||
-      planner.statistics().treeSize > 0)
+  if (planning::readyToSolve(planner.setup(problem)))
     planner.solve(planning::iterationBudget(iterations));
   const std::optional<FootstepPlan> plan = planner.bestPlan();
   slot.planned = plan.has_value();

@@ -160,7 +160,7 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const sim::Robot& robot, Online
 
   // The initial invocation from the initial stance; the robot stands while it plans.
   launch(start, false);
-  const planning::ReplanOutcome o = waitForJob();
+  const planning::PlannerStatus o = waitForJob();
   applyResult(o, std::max(loop_->nextStepStart(), loop_->gaitGenerator().time()) + restartDelay());
 }
 
@@ -270,10 +270,10 @@ void OnlineWalk::launch(const Stance& next, bool atStop) {
   job_ = std::move(job);
 }
 
-planning::ReplanOutcome OnlineWalk::waitForJob() {
+planning::PlannerStatus OnlineWalk::waitForJob() {
   if (job_->outcome) return *job_->outcome;
   const Clock::time_point t0 = Clock::now();
-  const planning::ReplanOutcome o = job_->result.get();
+  const planning::PlannerStatus o = job_->result.get();
   job_->row.waitSeconds = secondsSince(t0);
   job_->row.stats = planner_.statistics();
   job_->row.stats.outcome = o;
@@ -308,14 +308,11 @@ void OnlineWalk::repairLanding() {
   launch(next, false);
 }
 
-void OnlineWalk::applyResult(planning::ReplanOutcome o, double startTime) {
+void OnlineWalk::applyResult(planning::PlannerStatus o, double startTime) {
   Job job = std::move(*job_);
   job_.reset();
   const std::optional<FootstepPlan>& plan = planner_.plan();
-  const bool usable =
-      (o == planning::ReplanOutcome::Goal || o == planning::ReplanOutcome::Frontier ||
-       o == planning::ReplanOutcome::KeptValidPart) &&
-      plan.has_value() && plan->footsteps.size() >= 2;
+  const bool usable = planning::hasPlan(o) && plan.has_value() && plan->footsteps.size() >= 2;
   if (usable) {
     loop_->replacePlan(*plan, startTime, *job.map);  // P^{j+1,*} takes over at t_s^{j+1}
     return;
@@ -324,7 +321,7 @@ void OnlineWalk::applyResult(planning::ReplanOutcome o, double startTime) {
   // run there; after NoPlan the planner gets the unlimited budget of a Fig. 17 stop, and the run
   // ends (reason "no_plan") only if that finds nothing either.
   loop_->replacePlan(restingPlan(job.stance), startTime, *job.map);
-  if (o == planning::ReplanOutcome::InvalidStart && haltReason_.empty()) {
+  if (o == planning::PlannerStatus::InvalidStart && haltReason_.empty()) {
     haltReason_ = planning::toString(o);
   }
 }
@@ -355,12 +352,12 @@ void OnlineWalk::stopAtSubgoal() {
   const Stance here{p.footsteps[k], p.footsteps[k + 1]};
   while (true) {
     launch(here, true);
-    const planning::ReplanOutcome o = waitForJob();
+    const planning::PlannerStatus o = waitForJob();
     const std::optional<FootstepPlan>& plan = planner_.plan();
     const bool subgoal =
-        (o == planning::ReplanOutcome::Goal || o == planning::ReplanOutcome::Frontier) && plan &&
-        plan->stepCount() > 0;
-    if (subgoal || o == planning::ReplanOutcome::InvalidStart) {
+        (o == planning::PlannerStatus::ExactSolution || o == planning::PlannerStatus::Frontier) &&
+        plan && plan->stepCount() > 0;
+    if (subgoal || o == planning::PlannerStatus::InvalidStart) {
       report_.stopPlanningSeconds += secondsSince(t0);
       const double start =
           std::max(loop_->nextStepStart(), loop_->gaitGenerator().time()) + restartDelay();
@@ -370,7 +367,7 @@ void OnlineWalk::stopAtSubgoal() {
     job_.reset();
     if (secondsSince(t0) > options_.stopPlanningCap) {
       report_.stopPlanningSeconds += secondsSince(t0);
-      haltReason_ = o == planning::ReplanOutcome::NoPlan
+      haltReason_ = o == planning::PlannerStatus::NoPlan
                         ? std::string("no_plan")
                         : fmt::format("no new subgoal within {:.0f} s of planning at a stop",
                                       options_.stopPlanningCap);
@@ -441,7 +438,7 @@ bool OnlineWalk::step() {
   // start check's result comes back within milliseconds), not walked onto and stopped at.
   if (job_ && !job_->outcome && !job_->row.atStop &&
       job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
-      waitForJob() == planning::ReplanOutcome::InvalidStart)
+      waitForJob() == planning::PlannerStatus::InvalidStart)
     repairLanding();
   // A step after which the robot must come to rest (no plan, or a landing not repaired): the
   // rest is applied as soon as that is known, during the step's single support, so that IS-MPC
@@ -449,8 +446,8 @@ bool OnlineWalk::step() {
   // midpoint: GaitGenerator::replacePlan). Applied only at the boundary, the DCM had been led on
   // to the next step and the QP could not bring it back in time.
   if (job_ && job_->outcome && !job_->row.atStop && loop.swinging() &&
-      (*job_->outcome == planning::ReplanOutcome::NoPlan ||
-       *job_->outcome == planning::ReplanOutcome::InvalidStart))
+      (*job_->outcome == planning::PlannerStatus::NoPlan ||
+       *job_->outcome == planning::PlannerStatus::InvalidStart))
     applyResult(*job_->outcome, startTimeFor(*job_));
   loop.mutableSimulation().updateMovingObstacles(loop.time());
   if (!loop.stepMpc()) {
@@ -544,9 +541,9 @@ void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocatio
   out << plannerCsvHeader() << "\n";
   for (const PlannerInvocation& r : rows) {
     const planning::ReplanStatistics& s = r.stats;
-    const char* gf = s.outcome == planning::ReplanOutcome::Goal       ? "goal"
-                     : s.outcome == planning::ReplanOutcome::Frontier ? "frontier"
-                                                                      : "none";
+    const char* gf = s.outcome == planning::PlannerStatus::ExactSolution ? "goal"
+                     : s.outcome == planning::PlannerStatus::Frontier    ? "frontier"
+                                                                         : "none";
     out << fmt::format(
         "{},{:.3f},{},{},{},{},{},{},{},{:.4f},{},{},{:.3f},{},{},{:.4f},{:.4f},{},{},{},{},{}\n",
         r.step, r.simTime, planning::toString(s.outcome), s.iterations, s.treeSize,

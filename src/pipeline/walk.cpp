@@ -292,8 +292,7 @@ WalkSummary runWalk(const WalkRequest& given) {
     params.validate("--body-radius/--support-body-radius/--footprint-margin");
     planning::FootstepPlanner planner(params, request.seed);
     const planning::PlanningProblem problem = planning::PlanningProblem::fromScenario(scenario);
-    if (planner.setup(problem) == planning::PlannerStatus::ExactSolution ||
-        planner.statistics().treeSize > 0) {
+    if (planning::readyToSolve(planner.setup(problem))) {
       // The budget, then on until a first plan (a newcomer's walk should walk), up to maxBudget.
       const planning::PlannerTerminationCondition solved(
           [](const planning::PlannerProgress& p) { return std::isfinite(p.bestCost()); });

@@ -67,7 +67,7 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
   open_.clear();
   goal_ = -1;
   const PlannerStatus st = checkProblem(problem, *checker_);
-  if (st != PlannerStatus::Timeout) return st;
+  if (st != PlannerStatus::Ready) return st;
   // The cheapest possible step: l_1 always, l_3 at least 1 / (largest clearance) (Eq. 7).
   double maxClearance = params_.minClearance;
   const ElevationMap& m = *problem.map;
@@ -80,7 +80,7 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
   index_.emplace(keyOf(problem.start.swing, problem.start.support), 0);
   push(0);
   ready_ = true;
-  return PlannerStatus::Timeout;
+  return PlannerStatus::Ready;
 }
 
 PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc) {

@@ -11,8 +11,16 @@ namespace wos::planning {
 
 std::string toString(PlannerStatus s) {
   switch (s) {
+    case PlannerStatus::Ready:
+      return "ready";
     case PlannerStatus::ExactSolution:
       return "exact_solution";
+    case PlannerStatus::Frontier:
+      return "frontier";
+    case PlannerStatus::KeptValidPart:
+      return "kept_valid_part";
+    case PlannerStatus::NoPlan:
+      return "no_plan";
     case PlannerStatus::Timeout:
       return "timeout";
     case PlannerStatus::Exhausted:
@@ -84,7 +92,7 @@ PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
     return PlannerStatus::InvalidGoal;
   }
   message_.clear();
-  return PlannerStatus::Timeout;
+  return PlannerStatus::Ready;
 }
 
 FootstepPlanner::FootstepPlanner(PlannerParameters params, std::uint64_t seed)
@@ -100,7 +108,7 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
   goalVertices_.clear();
   bestDirty_ = true;
   const PlannerStatus st = checkProblem(problem, *checker_);
-  if (st != PlannerStatus::Timeout) return st;
+  if (st != PlannerStatus::Ready) return st;
   tree_ = FootstepTree(params_.kMu, params_.kGamma);
   tree_.reset(problem.start);  // Algorithm 1, lines 1-2
   if (problem.goal.contains(problem.start.support.xy())) goalVertices_.push_back(tree_.root());
@@ -111,7 +119,7 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
     sampleCells_ = region_.cellsIn(problem.sampling());
   goalUnreachable_ = goalVertices_.empty() && !region_.mayReach(problem.goal);
   ready_ = true;
-  return goalVertices_.empty() ? PlannerStatus::Timeout : PlannerStatus::ExactSolution;
+  return goalVertices_.empty() ? PlannerStatus::Ready : PlannerStatus::ExactSolution;
 }
 
 void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
@@ -259,16 +267,47 @@ Vec2 FootstepPlanner::samplePoint() {
 }
 
 VertexId FootstepPlanner::iterate() {
+  // Procedure 1 (ExpandTree), one iteration.
   ++stats_.iterations;
-  const FeasibilityChecker& ck = *checker_;
-  // Selecting a vertex for expansion (Sec. 3.2.3).
   const Vec2 pRand = samplePoint();
-  const VertexId near = tree_.nearest(pRand);
+  const VertexId near = selectVertex(pRand);
   if (near == kNoVertex) return kNoVertex;
+  Footstep cand;
+  bool candKnown = true;
+  const std::optional<double> hNear = generateCandidate(near, pRand, cand, candKnown);
+  if (!hNear) return kNoVertex;
+  const FeasibilityChecker& ck = *checker_;
+  if (!candKnown) {
+    // A frontier vertex (Sec. 4.3): never a parent, so neither ChooseParent (its z is conjectured
+    // from its parent) nor ReWire from it; never in V_goal.
+    ++stats_.added;
+    return tree_.addVertex(near, cand, ck.edgeCost(tree_.swingOf(near), cand), *hNear, false);
+  }
+  const ParentChoice parent = chooseParent(near, cand, *hNear);
+  // v^new = (f_sup^min, f_sup^cand): its swing foot is v^min's support by construction.
+  const VertexId vNew = tree_.addVertex(parent.vertex, cand, parent.edgeCost, parent.apex);
+  ++stats_.added;
+  if (problem_.goal.contains(cand.xy())) {  // cand's height is known here
+    goalVertices_.push_back(vNew);
+    bestDirty_ = true;
+  }
+  reWire(vNew, cand);
+  return vNew;
+}
+
+VertexId FootstepPlanner::selectVertex(const Vec2& pRand) const {
+  // Selecting a vertex for expansion (Sec. 3.2.3): v^near, the vertex nearest to p_rand under
+  // mu (Eq. 5), by the k-d tree.
+  return tree_.nearest(pRand);
+}
+
+std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Vec2& pRand,
+                                                         Footstep& cand, bool& candKnown) {
   // Generating a candidate vertex: a primitive of the subset of id(v^near) -- uniformly random
   // (the paper), or with probability primitive_greedy the one whose new stance is closest to
   // p_rand under mu; with primitive_attempts > 1 the next ones in that order (random order
   // without repetition, or increasing mu) until one passes R1-R3.
+  const FeasibilityChecker& ck = *checker_;
   const Footstep supNear = tree_.vertex(near).support;
   const Footstep swgNear = tree_.swingOf(near);
   const auto& prims = params_.catalogue.forSupport(supNear.foot);
@@ -286,8 +325,7 @@ VertexId FootstepPlanner::iterate() {
     std::stable_sort(order_.begin(), order_.end(),
                      [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
   }
-  Footstep cand;
-  bool candKnown = true;
+  candKnown = true;
   std::optional<double> hNear;
   for (std::size_t j = 0; j < attempts && !hNear; ++j) {
     if (!greedy) {  // partial Fisher-Yates: order_[j] uniform among the untried ones
@@ -316,22 +354,21 @@ VertexId FootstepPlanner::iterate() {
     }
     hNear = h;
   }
-  if (!hNear) return kNoVertex;
-  if (!candKnown) {
-    // A frontier vertex (Sec. 4.3): never a parent, so neither ChooseParent (its z is conjectured
-    // from its parent) nor ReWire from it; never in V_goal.
-    ++stats_.added;
-    return tree_.addVertex(near, cand, ck.edgeCost(swgNear, cand), *hNear, false);
-  }
+  return hNear;
+}
 
+FootstepPlanner::ParentChoice FootstepPlanner::chooseParent(VertexId near, const Footstep& cand,
+                                                            double apexNear) {
   // ChooseParent (Procedure 3). The cost test comes first (it is cheap); candidates are tried in
   // order of cost, which yields exactly the procedure's v^min (ties: first in N's order).
-  // N is gathered unsorted; only the subsets that pass the cost tests are ordered (by id, as
-  // the sorted N of Procedures 3-4 would visit them).
+  // N is gathered unsorted (kept in neighbours_ for ReWire); only the subsets that pass the cost
+  // tests are ordered (by id, as the sorted N of Procedures 3-4 would visit them).
+  const FeasibilityChecker& ck = *checker_;
+  const Footstep supNear = tree_.vertex(near).support;
   tree_.neighboursUnsorted(cand, supNear.foot, params_.rNeigh, neighbours_);
-  const double lNear = ck.edgeCost(swgNear, cand);
+  const double lNear = ck.edgeCost(tree_.swingOf(near), cand);
   VertexId vMin = near;
-  double lMin = lNear, hMin = *hNear;
+  double lMin = lNear, hMin = apexNear;
   const double cNear = tree_.vertex(near).cost + lNear;
   candidates_.clear();
   const double candTerm = ck.landingTerm(cand);  // l_3 of cand: the same for every neighbour
@@ -371,18 +408,16 @@ VertexId FootstepPlanner::iterate() {
     ++stats_.betterParents;
     break;
   }
-  // v^new = (f_sup^min, f_sup^cand): its swing foot is v^min's support by construction.
-  const VertexId vNew = tree_.addVertex(vMin, cand, lMin, hMin);
-  ++stats_.added;
-  if (problem_.goal.contains(cand.xy())) {  // cand's height is known here
-    goalVertices_.push_back(vNew);
-    bestDirty_ = true;
-  }
+  return {vMin, lMin, hMin};
+}
 
-  // ReWire (Procedure 4), over N in id order. Until the first rewire no cost changes, so only
-  // the neighbours passing the cost test then (sorted by id) are visited; after a rewire costs
-  // may change (regenerated children's edges can cost more), so the rest of N, in id order, is
-  // tested again in full: the same sequence of tests as a loop over the id-sorted N.
+void FootstepPlanner::reWire(VertexId vNew, const Footstep& cand) {
+  // ReWire (Procedure 4), over N (chooseParent's neighbours_) in id order. Until the first
+  // rewire no cost changes, so only the neighbours passing the cost test then (sorted by id) are
+  // visited; after a rewire costs may change (regenerated children's edges can cost more), so
+  // the rest of N, in id order, is tested again in full: the same sequence of tests as a loop
+  // over the id-sorted N.
+  const FeasibilityChecker& ck = *checker_;
   const Footstep swgNew = tree_.swingOf(vNew);
   const double cNew = tree_.vertex(vNew).cost;
   const double cNewLow = cNew + ck.minEdgeCost();  // c^new + l <= c(v) needs c^new + min l < c(v)
@@ -401,13 +436,13 @@ VertexId FootstepPlanner::iterate() {
   for (VertexId v : neighbours_)
     if (stepsOnly ? v != tree_.root() && cNewLow < tree_.costOf(v) : passesCost(v))
       rewireCandidates_.push_back(v);
-  if (rewireCandidates_.empty()) return vNew;
+  if (rewireCandidates_.empty()) return;
   std::sort(rewireCandidates_.begin(), rewireCandidates_.end());
   bool rewired = false;
   for (std::size_t i = 0; i < rewireCandidates_.size(); ++i) {
     const VertexId v = rewireCandidates_[i];
     if (!passesCost(v)) continue;
-    if (!rewire(v, vNew, cand, swgNew)) continue;
+    if (!rewireNeighbour(v, vNew, cand, swgNew)) continue;
     if (!rewired) {  // from now on, test every later neighbour (id > v) of N
       rewired = true;
       std::sort(neighbours_.begin(), neighbours_.end());
@@ -416,11 +451,10 @@ VertexId FootstepPlanner::iterate() {
       i = static_cast<std::size_t>(-1);
     }
   }
-  return vNew;
 }
 
-bool FootstepPlanner::rewire(VertexId v, VertexId vNew, const Footstep& cand,
-                             const Footstep& swgNew) {
+bool FootstepPlanner::rewireNeighbour(VertexId v, VertexId vNew, const Footstep& cand,
+                                      const Footstep& swgNew) {
   const FeasibilityChecker& ck = *checker_;
   const Vertex& x = tree_.vertex(v);
   const double l = ck.edgeCost(swgNew, x.support);

@@ -18,22 +18,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-std::string toString(ReplanOutcome o) {
-  switch (o) {
-    case ReplanOutcome::Goal:
-      return "goal";
-    case ReplanOutcome::Frontier:
-      return "frontier";
-    case ReplanOutcome::KeptValidPart:
-      return "kept_valid_part";
-    case ReplanOutcome::NoPlan:
-      return "no_plan";
-    case ReplanOutcome::InvalidStart:
-      return "invalid_start";
-  }
-  return "unknown";
-}
-
 SensorBasedFootstepPlanner::SensorBasedFootstepPlanner(PlannerParameters params,
                                                        SensorPlannerSettings settings,
                                                        std::uint64_t seed)
@@ -132,7 +116,7 @@ std::optional<Vec2> SensorBasedFootstepPlanner::repairLanding(
   return std::nullopt;
 }
 
-ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalRegion& goal,
+PlannerStatus SensorBasedFootstepPlanner::replan(const Stance& next, const GoalRegion& goal,
                                                  std::shared_ptr<const ElevationMap> map,
                                                  const FootGeometry& foot,
                                                  const PlannerTerminationCondition& ptc,
@@ -161,7 +145,7 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   landingRepair_.reset();
   if (!checkStart(next, *checker).empty()) {
     landingRepair_ = repairLanding(next, *checker);
-    stats_.outcome = ReplanOutcome::InvalidStart;
+    stats_.outcome = PlannerStatus::InvalidStart;
     stats_.planningSeconds = seconds(t0);
     return stats_.outcome;  // T^j and its v* are kept for the next invocation
   }
@@ -235,7 +219,7 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   const std::vector<VertexId> frontier = planner_.frontierVertices();
   stats_.frontierVertices = frontier.size();
   if (best_ != kNoVertex) {  // Eq. (8)
-    stats_.outcome = ReplanOutcome::Goal;
+    stats_.outcome = PlannerStatus::ExactSolution;
     stats_.bestCost = tree.vertex(best_).cost;
   } else if (!frontier.empty()) {  // Eq. (24); ties: the vertex nearer to G
     // The root takes part only if it is the only frontier vertex: with an admissible g, c + g
@@ -251,7 +235,7 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
       const double d = (f.xy() - goal.center).norm();
       if (c < bestF || (c == bestF && d < bestD)) bestF = c, bestD = d, best_ = v;
     }
-    stats_.outcome = ReplanOutcome::Frontier;
+    stats_.outcome = PlannerStatus::Frontier;
     stats_.bestCost = bestF;
   } else {
     // Fig. 17: the deepest vertex of the previous v*'s branch that survived (it is on the same
@@ -265,10 +249,10 @@ ReplanOutcome SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
         break;
       }
     if (best_ != kNoVertex) {
-      stats_.outcome = ReplanOutcome::KeptValidPart;
+      stats_.outcome = PlannerStatus::KeptValidPart;
       stats_.bestCost = tree.vertex(best_).cost;
     } else {
-      stats_.outcome = ReplanOutcome::NoPlan;
+      stats_.outcome = PlannerStatus::NoPlan;
       stats_.bestCost = std::numeric_limits<double>::infinity();
     }
   }

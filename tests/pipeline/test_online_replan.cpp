@@ -135,11 +135,11 @@ TEST(OnlineReplan, MapperKeepsAFlatFloorFlatOverManyFrames) {
 
 TEST(OnlineReplan, PlannerCsvHasOneRowPerInvocation) {
   std::vector<PlannerInvocation> rows(3);
-  rows[0].stats.outcome = planning::ReplanOutcome::Frontier;
-  rows[1].stats.outcome = planning::ReplanOutcome::Goal;
+  rows[0].stats.outcome = planning::PlannerStatus::Frontier;
+  rows[1].stats.outcome = planning::PlannerStatus::ExactSolution;
   rows[1].step = 1;
   rows[1].stats.iterations = 1234;
-  rows[2].stats.outcome = planning::ReplanOutcome::KeptValidPart;
+  rows[2].stats.outcome = planning::PlannerStatus::KeptValidPart;
   const std::string path = test::tempFile("wos_test_online_replan", "planner.csv").string();
   writePlannerCsv(path, rows);
   std::ifstream in(path);
@@ -155,7 +155,7 @@ TEST(OnlineReplan, PlannerCsvHasOneRowPerInvocation) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_NE(lines[0].find(",frontier,"), std::string::npos);
   EXPECT_EQ(lines[1].rfind("1,", 0), 0u);
-  EXPECT_NE(lines[1].find(",goal,1234,"), std::string::npos);
+  EXPECT_NE(lines[1].find(",exact_solution,1234,"), std::string::npos);
   EXPECT_NE(lines[2].find(",kept_valid_part,"), std::string::npos);
   EXPECT_NE(lines[2].find(",none,"), std::string::npos);
   std::filesystem::remove(path);

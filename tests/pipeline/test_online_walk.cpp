@@ -110,12 +110,12 @@ TEST(OnlineWalkSlow, WalksToAGoalBeyondTheInitialMap) {
 
   // Several replans; frontier plans first (G is not in M_z^0); the map grows.
   ASSERT_GE(report.invocations.size(), 5u);
-  EXPECT_EQ(report.invocations.front().stats.outcome, planning::ReplanOutcome::Frontier);
+  EXPECT_EQ(report.invocations.front().stats.outcome, planning::PlannerStatus::Frontier);
   EXPECT_GT(report.invocations.back().knownCells, report.invocations.front().knownCells);
   EXPECT_GT(report.finalKnownCells, report.initialKnownCells);
   bool goalPlan = false;
   for (const PlannerInvocation& inv : report.invocations) {
-    goalPlan = goalPlan || inv.stats.outcome == planning::ReplanOutcome::Goal;
+    goalPlan = goalPlan || inv.stats.outcome == planning::PlannerStatus::ExactSolution;
   }
   EXPECT_TRUE(goalPlan) << "no invocation found a plan to G";
   EXPECT_FALSE(s.fell) << s.fallReason;
@@ -311,8 +311,8 @@ TEST(OnlineWalkSlow, CorridorIsWalkedToTheGoal) {
   // The goal was not in M_z^0: the first plans led to the frontier, the last ones into G.
   const auto& inv = w.report().invocations;
   ASSERT_FALSE(inv.empty());
-  EXPECT_EQ(inv.front().stats.outcome, planning::ReplanOutcome::Frontier);
-  EXPECT_EQ(inv.back().stats.outcome, planning::ReplanOutcome::Goal);
+  EXPECT_EQ(inv.front().stats.outcome, planning::PlannerStatus::Frontier);
+  EXPECT_EQ(inv.back().stats.outcome, planning::PlannerStatus::ExactSolution);
 }
 
 // The landing repair (docs/online.md) on a recorded route: the on-line Corridor as CI walks it,
@@ -356,9 +356,9 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   bool refusedThenPlanned = false;
   for (std::size_t i = 0; i + 1 < r.invocations.size(); ++i)
     refusedThenPlanned |=
-        r.invocations[i].stats.outcome == planning::ReplanOutcome::InvalidStart &&
+        r.invocations[i].stats.outcome == planning::PlannerStatus::InvalidStart &&
         r.invocations[i + 1].step == r.invocations[i].step &&
-        r.invocations[i + 1].stats.outcome != planning::ReplanOutcome::InvalidStart;
+        r.invocations[i + 1].stats.outcome != planning::PlannerStatus::InvalidStart;
   EXPECT_TRUE(refusedThenPlanned);
   EXPECT_EQ(walk.loop().plan().validate(), "");
 }

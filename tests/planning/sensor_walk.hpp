@@ -42,7 +42,7 @@ struct WalkResult {
   bool reached = false;                 ///< the support foot ended in G
   int invocations = 0;                  ///< replan() calls
   int executedSteps = 0;                ///< steps taken
-  std::vector<ReplanOutcome> outcomes;  ///< one per invocation
+  std::vector<PlannerStatus> outcomes;  ///< one per invocation
   std::string failure;                  ///< first problem found ("" if none)
   std::string trace;                    ///< one line per invocation, for diagnosing a failure
   double maxInitializeSeconds = 0;      ///< largest InitializeTree + UpdateTree time [s]
@@ -77,7 +77,7 @@ inline WalkResult simulateWalk(SensorBasedFootstepPlanner& planner, const Elevat
       return r;
     }
     const auto map = std::make_shared<const ElevationMap>(seen);
-    ReplanOutcome o = planner.replan(s, goal, map, foot, iterationBudget(iterations));
+    PlannerStatus o = planner.replan(s, goal, map, foot, iterationBudget(iterations));
     if (!planner.plan() || planner.plan()->steps.empty()) {
       // Fig. 17: the robot has reached its last subgoal and stands; the planner runs until a new
       // subgoal exists (capped, so that a test cannot hang).

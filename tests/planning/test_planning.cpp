@@ -128,6 +128,38 @@ TEST(PlannerParameters, YamlSetAndErrors) {
   EXPECT_THROW(parseCriterion("fast"), InputError);
 }
 
+TEST(PlannerStatus, OneNamePerStatusAndSetupSaysReady) {
+  // One status for off-line and on-line planning: every value has its own name.
+  const std::vector<PlannerStatus> all{
+      PlannerStatus::Ready,         PlannerStatus::ExactSolution, PlannerStatus::Frontier,
+      PlannerStatus::KeptValidPart, PlannerStatus::NoPlan,        PlannerStatus::Timeout,
+      PlannerStatus::Exhausted,     PlannerStatus::MemoryLimit,   PlannerStatus::InvalidStart,
+      PlannerStatus::InvalidGoal,   PlannerStatus::NotSetUp};
+  std::set<std::string> names;
+  for (PlannerStatus s : all) {
+    const std::string n = toString(s);
+    EXPECT_NE(n, "unknown");
+    EXPECT_TRUE(names.insert(n).second) << n;
+    EXPECT_EQ(readyToSolve(s), s == PlannerStatus::Ready || s == PlannerStatus::ExactSolution);
+    EXPECT_EQ(hasPlan(s), s == PlannerStatus::ExactSolution || s == PlannerStatus::Frontier ||
+                              s == PlannerStatus::KeptValidPart);
+  }
+  // A valid problem is reported valid by setup() (not as a Timeout), by both planners; a solve()
+  // that ends without a plan is a Timeout.
+  const PlanningProblem prob = problemOf(ptest::flatScenario(4, 3, 3.2));
+  FootstepPlanner rrt({}, 1);
+  EXPECT_EQ(rrt.setup(prob), PlannerStatus::Ready);
+  EXPECT_EQ(rrt.solve(iterationBudget(1)), PlannerStatus::Timeout);
+  AStarFootstepPlanner astar{PlannerParameters{}};
+  EXPECT_EQ(astar.setup(prob), PlannerStatus::Ready);
+  // The start already in G: setup() has the solution.
+  PlanningProblem there = prob;
+  there.goal.center = prob.start.support.xy();
+  there.goal.radius = 0.3;
+  EXPECT_EQ(rrt.setup(there), PlannerStatus::ExactSolution);
+  EXPECT_TRUE(readyToSolve(rrt.setup(there)));
+}
+
 TEST(Termination, Composition) {
   PlannerProgress p;
   p.iterations = 10;
@@ -530,7 +562,7 @@ TEST(FootstepPlanner, InvariantsAfterEveryIterationAndCheckedPlan) {
     PlannerParameters p;
     p.setCriterion(crit);
     FootstepPlanner planner(p, 5);
-    ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+    ASSERT_EQ(planner.setup(prob), PlannerStatus::Ready);
     ASSERT_EQ(solveValidatingEachIteration(planner, 3000), "");
     ASSERT_EQ(planner.validate(true), "");
     const auto st = planner.statistics();
@@ -560,8 +592,8 @@ TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
     p.pathBiasSigma = 0.2;
     p.rewireKeepsSubtrees = 1;
     FootstepPlanner reference(paper, 7), planner(p, 7);
-    ASSERT_EQ(reference.setup(prob), PlannerStatus::Timeout);
-    ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+    ASSERT_EQ(reference.setup(prob), PlannerStatus::Ready);
+    ASSERT_EQ(planner.setup(prob), PlannerStatus::Ready);
     ASSERT_EQ(reference.solve(solutionFound() || iterationBudget(200000)),
               PlannerStatus::ExactSolution);
     ASSERT_EQ(planner.solve(solutionFound() || iterationBudget(200000)),
@@ -604,7 +636,7 @@ TEST(FootstepPlanner, UnreachableGoalIsReportedAtOnce) {
   s.patches.push_back({Vec2(3.2, 1.5), Vec2(1.2, 1.2), 0.0, 0.0, "goal island"});
   const PlanningProblem prob = problemOf(s);
   FootstepPlanner p({}, 1);
-  ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(p.setup(prob), PlannerStatus::Ready);
   ASSERT_TRUE(p.reachableRegion().valid());
   EXPECT_FALSE(p.reachableRegion().mayReach(prob.goal));
   EXPECT_EQ(p.solve(iterationBudget(3000)), PlannerStatus::Exhausted);
@@ -624,7 +656,7 @@ TEST(FootstepPlanner, UnreachableGoalBeyondTheAnalysisTimesOut) {
   s.goal = {Vec2(2.2, 1.5), 0.5};
   const PlanningProblem prob = problemOf(s);
   FootstepPlanner p({}, 1);
-  ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(p.setup(prob), PlannerStatus::Ready);
   EXPECT_TRUE(p.reachableRegion().mayReach(prob.goal));
   EXPECT_EQ(p.solve(iterationBudget(3000)), PlannerStatus::Timeout);
   EXPECT_FALSE(p.bestPlan());
@@ -667,7 +699,7 @@ TEST(ReachableRegion, HoldsEveryVertexThePaperSamplingCreates) {
       PlannerParameters par;
       par.footprintMargin = margin;
       FootstepPlanner p(par, 3);
-      ASSERT_EQ(p.setup(prob), PlannerStatus::Timeout) << name;
+      ASSERT_EQ(p.setup(prob), PlannerStatus::Ready) << name;
       ASSERT_TRUE(p.reachableRegion().valid()) << name;
       EXPECT_TRUE(p.reachableRegion().mayReach(prob.goal)) << name;
       p.solve(iterationBudget(6000));
@@ -677,7 +709,7 @@ TEST(ReachableRegion, HoldsEveryVertexThePaperSamplingCreates) {
     const Scenario s = randomBoxes(seed);
     const PlanningProblem prob = problemOf(s);
     FootstepPlanner p({}, seed);
-    if (p.setup(prob) != PlannerStatus::Timeout) continue;  // the start stands on a box
+    if (p.setup(prob) != PlannerStatus::Ready) continue;  // the start stands on a box
     if (!p.reachableRegion().mayReach(prob.goal)) {
       EXPECT_EQ(p.solve(iterationBudget(10)), PlannerStatus::Exhausted);
       continue;
@@ -750,14 +782,14 @@ TEST(FootstepPlanner, SampleReachableKeepsInvariantsAndCheckedPlans) {
   p.sampleReachable = 1;
   const auto run = [&](std::uint64_t seed, std::uint64_t its) {
     FootstepPlanner pl(p, seed);
-    EXPECT_EQ(pl.setup(prob), PlannerStatus::Timeout);
+    EXPECT_EQ(pl.setup(prob), PlannerStatus::Ready);
     pl.solve(iterationBudget(its));
     return pl.statistics();
   };
   EXPECT_EQ(run(9, 4000).treeSize, run(9, 4000).treeSize);
   EXPECT_EQ(run(9, 4000).rewires, run(9, 4000).rewires);
   FootstepPlanner planner(p, 9);
-  ASSERT_EQ(planner.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(planner.setup(prob), PlannerStatus::Ready);
   ASSERT_EQ(solveValidatingEachIteration(planner, 3000), "");
   ASSERT_EQ(planner.solve(solutionFound() || iterationBudget(200000)),
             PlannerStatus::ExactSolution);
@@ -809,7 +841,7 @@ TEST(AStar, FindsTheKnownOptimumOnAnOpenMap) {
   p.astarPositionBin = 0.005;
   p.astarYawBin = 0.01;
   AStarFootstepPlanner a(p);
-  ASSERT_EQ(a.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(a.setup(prob), PlannerStatus::Ready);
   ASSERT_EQ(a.solve(timeBudget(60)), PlannerStatus::ExactSolution);
   const auto plan = a.bestPlan();
   ASSERT_TRUE(plan);

@@ -32,7 +32,7 @@ Outcome runScenario(const std::string& name, Criterion c, std::uint64_t iteratio
   double costs = 0;
   for (int seed = 1; seed <= runs; ++seed) {
     FootstepPlanner planner(p, static_cast<std::uint64_t>(seed));
-    EXPECT_EQ(planner.setup(prob, checker), PlannerStatus::Timeout) << planner.message();
+    EXPECT_EQ(planner.setup(prob, checker), PlannerStatus::Ready) << planner.message();
     const PlannerStatus st = planner.solve(iterationBudget(iterations));
     ++o.runs;
     EXPECT_EQ(planner.validate(false), "") << name << " seed " << seed;

@@ -229,7 +229,7 @@ TEST(SensorBasedPlanner, FullyKnownMapFindsTheGoalLikeTheOfflinePlanner) {
   const std::uint64_t budget = 8000;
   SensorBasedFootstepPlanner sp({}, settings, 5);
   ASSERT_EQ(sp.replan(prob.start, s.goal, prob.map, s.foot, iterationBudget(budget)),
-            ReplanOutcome::Goal);
+            PlannerStatus::ExactSolution);
   ASSERT_EQ(sp.validate(), "");
   const auto& plan = sp.plan();
   ASSERT_TRUE(plan);
@@ -246,7 +246,7 @@ TEST(SensorBasedPlanner, FullyKnownMapFindsTheGoalLikeTheOfflinePlanner) {
   EXPECT_EQ(plan->footsteps[1].position, prob.start.support.position);
 
   FootstepPlanner off({}, 5);
-  ASSERT_EQ(off.setup(prob), PlannerStatus::Timeout);
+  ASSERT_EQ(off.setup(prob), PlannerStatus::Ready);
   ASSERT_EQ(off.solve(iterationBudget(budget)), PlannerStatus::ExactSolution);
   const double offCost = off.statistics().bestCost;
   std::cout << "on-line cost " << sp.statistics().bestCost << ", off-line cost " << offCost << " ("
@@ -269,7 +269,7 @@ TEST(SensorBasedPlanner, MapKnownAroundTheStartGivesAFrontierPlan) {
   const auto map = std::make_shared<const ElevationMap>(seen);
   const SensorPlannerSettings settings;
   SensorBasedFootstepPlanner sp({}, settings, 3);
-  ASSERT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(3000)), ReplanOutcome::Frontier);
+  ASSERT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(3000)), PlannerStatus::Frontier);
   ASSERT_EQ(sp.validate(), "");
   const auto& plan = sp.plan();
   ASSERT_TRUE(plan);
@@ -313,7 +313,7 @@ TEST(SensorBasedPlanner, FrontierPlansOfEveryCriterionHeadForTheGoal) {
     PlannerParameters p;
     p.setCriterion(crit);
     SensorBasedFootstepPlanner sp(p, {}, 3);
-    ASSERT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(3000)), ReplanOutcome::Frontier)
+    ASSERT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(3000)), PlannerStatus::Frontier)
         << toString(crit);
     EXPECT_EQ(sp.validate(), "") << toString(crit);
     const Footstep& last = sp.plan()->footsteps.back();
@@ -337,11 +337,11 @@ TEST(SensorBasedPlanner, SubgoalFoundStopsAtTheFirstFrontierVertex) {
   ptest::reveal(seen, truth, start.midpoint().head<2>(), 0.8);
   const auto map = std::make_shared<const ElevationMap>(seen);
   SensorBasedFootstepPlanner sp({}, {}, 6);
-  EXPECT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(0)), ReplanOutcome::NoPlan);
+  EXPECT_EQ(sp.replan(start, s.goal, map, s.foot, iterationBudget(0)), PlannerStatus::NoPlan);
   EXPECT_EQ(sp.tree().unknownHeightCount(), 0u);
   const std::uint64_t cap = 100000;
   EXPECT_EQ(sp.replan(start, s.goal, map, s.foot, sp.subgoalFound() || iterationBudget(cap)),
-            ReplanOutcome::Frontier);
+            PlannerStatus::Frontier);
   EXPECT_LT(sp.statistics().iterations, cap);
   EXPECT_EQ(sp.tree().unknownHeightCount(), 1u);  // stopped right after the first one
   EXPECT_EQ(sp.statistics().frontierVertices, 1u);
@@ -361,9 +361,9 @@ TEST(SensorBasedPlanner, WalkRevealingTheStairsMapReachesTheGoal) {
   EXPECT_EQ(r.failure, "");
   EXPECT_TRUE(r.reached);
   int frontier = 0;
-  for (ReplanOutcome o : r.outcomes) frontier += o == ReplanOutcome::Frontier;
+  for (PlannerStatus o : r.outcomes) frontier += o == PlannerStatus::Frontier;
   EXPECT_GT(frontier, 0);  // the goal was out of sight at the start
-  EXPECT_EQ(r.outcomes.back(), ReplanOutcome::Goal);
+  EXPECT_EQ(r.outcomes.back(), PlannerStatus::ExactSolution);
 }
 
 TEST(SensorBasedPlanner, TreeReuseAcrossInvocations) {
@@ -377,7 +377,7 @@ TEST(SensorBasedPlanner, TreeReuseAcrossInvocations) {
   SensorBasedFootstepPlanner sp({}, {}, 11);
   std::size_t previousSize = 0;
   for (int j = 1; j <= 4; ++j) {
-    ASSERT_EQ(sp.replan(next, s.goal, map, s.foot, iterationBudget(1500)), ReplanOutcome::Frontier);
+    ASSERT_EQ(sp.replan(next, s.goal, map, s.foot, iterationBudget(1500)), PlannerStatus::Frontier);
     const ReplanStatistics& st = sp.statistics();
     EXPECT_EQ(st.invocation, j);
     EXPECT_EQ(sp.validate(), "") << "invocation " << j;
@@ -407,7 +407,7 @@ TEST(SensorBasedPlanner, ReplansAroundAnObstacleOnThePlan) {
   SensorBasedFootstepPlanner sp({}, settings, 2);
   ASSERT_EQ(sp.replan(start, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(4000)),
-            ReplanOutcome::Goal);
+            PlannerStatus::ExactSolution);
   const FootstepPlan before = *sp.plan();
   ASSERT_GE(before.footsteps.size(), 8u);
   // A crate 0.5 m tall appears around the plan's middle footstep.
@@ -417,7 +417,7 @@ TEST(SensorBasedPlanner, ReplansAroundAnObstacleOnThePlan) {
   const Stance next{before.footsteps[1], before.footsteps[2]};
   ASSERT_EQ(sp.replan(next, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(4000)),
-            ReplanOutcome::Goal);
+            PlannerStatus::ExactSolution);
   EXPECT_EQ(sp.validate(), "");
   EXPECT_GT(sp.statistics().removedVertices, 0u);
   EXPECT_GT(sp.statistics().reusedVertices, sp.statistics().removedVertices);
@@ -439,7 +439,7 @@ TEST(SensorBasedPlanner, KeepsTheValidPartWhenNoGoalNorFrontierRemains) {
   SensorBasedFootstepPlanner sp({}, settings, 4);
   ASSERT_EQ(sp.replan(start, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(4000)),
-            ReplanOutcome::Goal);
+            PlannerStatus::ExactSolution);
   EXPECT_EQ(sp.statistics().frontierVertices, 0u);  // the enclosure leaves no unknown in reach
   const FootstepPlan before = *sp.plan();
   // A wall across the whole room at x in [2.0, 2.2]: G becomes unreachable, nothing is unknown.
@@ -448,7 +448,7 @@ TEST(SensorBasedPlanner, KeepsTheValidPartWhenNoGoalNorFrontierRemains) {
   const Stance next{before.footsteps[1], before.footsteps[2]};
   ASSERT_EQ(sp.replan(next, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(3000)),
-            ReplanOutcome::KeptValidPart);
+            PlannerStatus::KeptValidPart);
   EXPECT_EQ(sp.validate(), "");
   EXPECT_EQ(sp.statistics().goalVertices, 0u);
   EXPECT_EQ(sp.statistics().frontierVertices, 0u);
@@ -471,9 +471,9 @@ TEST(SensorBasedPlanner, KeepsTheValidPartWhenNoGoalNorFrontierRemains) {
   ElevationMap m2 = buildElevationMap(s);
   const double x2 = std::max(next2.support.position.x(), next2.swing.position.x()) + 0.16;
   fillBox(m2, Vec2(x2, 0), Vec2(x2 + 0.2, 2.4), 1.2f);
-  const ReplanOutcome o = sp.replan(next2, s.goal, std::make_shared<const ElevationMap>(m2), s.foot,
+  const PlannerStatus o = sp.replan(next2, s.goal, std::make_shared<const ElevationMap>(m2), s.foot,
                                     iterationBudget(2000));
-  EXPECT_EQ(o, ReplanOutcome::NoPlan);
+  EXPECT_EQ(o, PlannerStatus::NoPlan);
   EXPECT_FALSE(sp.plan());
   EXPECT_EQ(sp.validate(), "");
 }
@@ -490,11 +490,11 @@ TEST(SensorBasedPlanner, InvalidStartAndDeepVerticesKeptBelowKappa) {
           ElevationMap::kHole);
   EXPECT_EQ(sp.replan(start, s.goal, std::make_shared<const ElevationMap>(holed), s.foot,
                       iterationBudget(100)),
-            ReplanOutcome::InvalidStart);
-  EXPECT_EQ(toString(ReplanOutcome::InvalidStart), "invalid_start");
+            PlannerStatus::InvalidStart);
+  EXPECT_EQ(toString(PlannerStatus::InvalidStart), "invalid_start");
   ASSERT_EQ(sp.replan(start, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(3000)),
-            ReplanOutcome::Goal);
+            PlannerStatus::ExactSolution);
   const FootstepPlan before = *sp.plan();
   ASSERT_GE(before.footsteps.size(), 8u);
   // An obstacle on the plan 5 steps ahead of the next root: deeper than kappa-bar = 2, so
@@ -504,7 +504,7 @@ TEST(SensorBasedPlanner, InvalidStartAndDeepVerticesKeptBelowKappa) {
   const Stance next{before.footsteps[1], before.footsteps[2]};
   EXPECT_EQ(
       sp.replan(next, s.goal, std::make_shared<const ElevationMap>(m), s.foot, iterationBudget(0)),
-      ReplanOutcome::Goal);
+      PlannerStatus::ExactSolution);
   EXPECT_EQ(sp.statistics().removedVertices, 0u);
   EXPECT_EQ(sp.validate(), "");  // the stale deep vertices are not claimed valid
   EXPECT_EQ(sp.statistics().iterations, 0u);
@@ -542,12 +542,12 @@ TEST(SensorBasedPlanner, SpeckledNoisyFloorGivesAFrontierPlan) {
     }
   const auto map = std::make_shared<const ElevationMap>(seen);
   SensorBasedFootstepPlanner sp({}, SensorPlannerSettings{}, 3);
-  const ReplanOutcome o = sp.replan(start, s.goal, map, s.foot, iterationBudget(3000));
+  const PlannerStatus o = sp.replan(start, s.goal, map, s.foot, iterationBudget(3000));
   const PlannerStatistics st = sp.expander().statistics();
   std::cout << "speckled: tree " << sp.tree().size() << ", R1 " << st.rejectedR1 << ", R2 "
             << st.rejectedR2 << ", swing " << st.rejectedSwing << ", body " << st.rejectedBody
             << "\n";
-  EXPECT_EQ(o, ReplanOutcome::Frontier);
+  EXPECT_EQ(o, PlannerStatus::Frontier);
   EXPECT_GT(sp.statistics().frontierVertices, 0u);
   EXPECT_EQ(sp.validate(), "");
 }
@@ -594,11 +594,12 @@ TEST(SensorBasedPlanner, LandingRepairMovesALandingOffARiserOntoItsTread) {
   EXPECT_NE(sp.checkStart(shorter, checker), "");
   // replan() refuses the stance and keeps the repair for the caller.
   EXPECT_EQ(sp.replan(w.stance, w.s.goal, map, w.s.foot, iterationBudget(100)),
-            ReplanOutcome::InvalidStart);
+            PlannerStatus::InvalidStart);
   ASSERT_TRUE(sp.landingRepair().has_value());
   EXPECT_EQ((*sp.landingRepair() - *d).norm(), 0.0);
   // From the repaired stance the planner plans; the repair is cleared.
-  EXPECT_EQ(sp.replan(moved, w.s.goal, map, w.s.foot, iterationBudget(3000)), ReplanOutcome::Goal);
+  EXPECT_EQ(sp.replan(moved, w.s.goal, map, w.s.foot, iterationBudget(3000)),
+            PlannerStatus::ExactSolution);
   EXPECT_FALSE(sp.landingRepair().has_value());
 }
 

@@ -19,7 +19,7 @@ ptest::WalkResult walkScenario(const std::string& name, std::uint64_t seed, doub
   const ptest::WalkResult r = ptest::simulateWalk(sp, truth, initialStance(sc, truth), sc.goal,
                                                   sc.foot, radius, iterations, maxInvocations);
   int counts[5] = {0, 0, 0, 0, 0};
-  for (ReplanOutcome o : r.outcomes) ++counts[static_cast<int>(o)];
+  for (PlannerStatus o : r.outcomes) ++counts[static_cast<int>(o)];
   std::cout << name << " seed " << seed << ": " << (r.reached ? "reached" : "not reached")
             << " after " << r.executedSteps << " steps, " << r.invocations << " invocations, "
             << r.recoveries << " recoveries (goal " << counts[0] << ", frontier " << counts[1]

@@ -169,22 +169,22 @@ class OnlineWalk {
 
  private:
   struct Job {
-    std::future<planning::ReplanOutcome> result;
+    std::future<planning::PlannerStatus> result;
     std::shared_ptr<const ElevationMap> map;
     Stance stance;
     std::size_t replaceFrom = 0;                     // stepsBegun() of the loop at launch
     double boundary = 0.0;                           // t_s^{j+1}: when the result takes over [s]
     PlannerInvocation row;                           // the row being filled
-    std::optional<planning::ReplanOutcome> outcome;  // once waitForJob() has taken the result
+    std::optional<planning::PlannerStatus> outcome;  // once waitForJob() has taken the result
   };
   void captureFrame();
   void updateGaze(double dt);
   void launch(const Stance& next, bool atStop);
-  planning::ReplanOutcome waitForJob();
+  planning::PlannerStatus waitForJob();
   // The landing repair: a job that returned InvalidStart during the step, with a repair shift,
   // moves the landing in progress and is launched again from the repaired stance.
   void repairLanding();
-  void applyResult(planning::ReplanOutcome o, double startTime);
+  void applyResult(planning::PlannerStatus o, double startTime);
   double startTimeFor(const Job& job) const;
   double restartDelay() const;
   void stopAtSubgoal();

@@ -19,25 +19,12 @@
 #include "wos/planning/feasibility.hpp"
 #include "wos/planning/footstep_tree.hpp"
 #include "wos/planning/planner_parameters.hpp"
+#include "wos/planning/planner_status.hpp"
 #include "wos/planning/planning_problem.hpp"
 #include "wos/planning/reachable_region.hpp"
 #include "wos/planning/termination.hpp"
 
 namespace wos::planning {
-
-/// Outcome of setup() or solve().
-enum class PlannerStatus {
-  ExactSolution,  ///< a plan reaching G exists
-  Timeout,        ///< stopped by the termination condition with no plan reaching G
-  Exhausted,     ///< G is unreachable: A* expanded every reachable state, or RRT*'s ReachableRegion
-                 ///< proved it
-  MemoryLimit,   ///< (A*) the node cap was reached with no plan
-  InvalidStart,  ///< the initial stance violates R1 or its feet are the same foot
-  InvalidGoal,   ///< the goal region lies off the map or has no positive radius
-  NotSetUp,      ///< solve() before a successful setup()
-};
-/// "exact_solution", "timeout", ...
-std::string toString(PlannerStatus s);
 
 /// Counters of one planner run.
 struct PlannerStatistics {
@@ -63,7 +50,8 @@ class PlannerBase {
  public:
   virtual ~PlannerBase() = default;
   /// Takes the problem; precomputes the map data unless `checker` (for the same map and
-  /// parameters) is given. Returns InvalidStart / InvalidGoal or ExactSolution / Timeout.
+  /// parameters) is given. Returns InvalidStart / InvalidGoal, or ExactSolution (the start
+  /// stance is in G) or Ready.
   virtual PlannerStatus setup(const PlanningProblem& problem,
                               std::shared_ptr<const FeasibilityChecker> checker = nullptr) = 0;
   /// Plans until `ptc` says stop (or, for A*, the search ends).
@@ -144,7 +132,8 @@ class FootstepPlanner : public PlannerBase {
   PlannerStatistics statistics() const override;
   std::string name() const override { return "rrt"; }
 
-  /// One iteration of Procedure 1 (selection, candidate, ChooseParent, AddVertex, ReWire).
+  /// One iteration of Procedure 1: samplePoint, selectVertex, generateCandidate, chooseParent,
+  /// AddVertex, reWire.
   /// Returns the new vertex or kNoVertex if the expansion attempt was aborted.
   VertexId iterate();
   /// v* of Eq. (8): the vertex of V_goal with minimum cost; kNoVertex if V_goal is empty.
@@ -179,10 +168,30 @@ class FootstepPlanner : public PlannerBase {
   /// R2 and R3 of a child of `parent` landing at `to` (the step from parent's f_swg while its
   /// support stands): the apex, or nullopt.
   std::optional<double> stepApex(VertexId parent, const Footstep& to) const;
+  /// Selecting a vertex for expansion (Sec. 3.2.3): v^near, nearest to p_rand under mu (Eq. 5).
+  VertexId selectVertex(const Vec2& pRand) const;
+  /// Generating a candidate vertex (Sec. 3.2.3): a primitive of U applied to v^near's support
+  /// that passes R1, R2 and R3 (its swing trajectory by Procedure 2, the body volume B); writes
+  /// it to `cand` (with `known` false for an on-line footstep of unspecified height) and returns
+  /// its swing apex from v^near, or nullopt if no primitive tried passed.
+  std::optional<double> generateCandidate(VertexId near, const Vec2& pRand, Footstep& cand,
+                                          bool& known);
+  /// ChooseParent's v^min with the edge to `cand`.
+  struct ParentChoice {
+    VertexId vertex;  ///< v^min
+    double edgeCost;  ///< l(v^min, cand)
+    double apex;      ///< the swing apex of the step from v^min [m]
+  };
+  /// ChooseParent (Procedure 3): among v^near and its neighbours N (left in neighbours_ for
+  /// reWire), the parent giving cand the least cost whose step to cand passes R2 and R3.
+  ParentChoice chooseParent(VertexId near, const Footstep& cand, double apexNear);
+  /// ReWire (Procedure 4): every neighbour of v^new that gets cheaper through it (and whose step
+  /// from it passes R2 and R3) is reparented under it.
+  void reWire(VertexId vNew, const Footstep& cand);
   /// ReWire of one neighbour v whose cost test passed: R2, R3 from swgNew (v^new's swing foot)
   /// to v's support while cand (v^new's support) stands, then reparent v under vNew and
   /// regenerate its children's steps; false if v keeps its parent.
-  bool rewire(VertexId v, VertexId vNew, const Footstep& cand, const Footstep& swgNew);
+  bool rewireNeighbour(VertexId v, VertexId vNew, const Footstep& cand, const Footstep& swgNew);
   void collectGoalVertices();  // rebuilds V_goal from the whole tree (adopt, updateTree)
 
   PlannerParameters params_;

@@ -38,19 +38,6 @@ struct SensorPlannerSettings {
   double landingRepairMargin = 0.02;
 };
 
-/// What one invocation (Algorithm 2) returned.
-enum class ReplanOutcome {
-  Goal,      ///< V_goal not empty: a complete plan to G
-  Frontier,  ///< V_goal empty: a partial plan to argmin_{V_fron} c + g (Eq. 24)
-  /// V_goal and V_fron empty: the still-valid part of the previous plan (Fig. 17), up to its
-  /// deepest vertex that still has a child (a feasible next step)
-  KeptValidPart,
-  NoPlan,        ///< nothing: not even the previous plan survives UpdateTree
-  InvalidStart,  ///< the given stance violates R1 on M_z^j
-};
-/// "goal", "frontier", "kept_valid_part", "no_plan", "invalid_start".
-std::string toString(ReplanOutcome o);
-
 /// Counters of one invocation.
 struct ReplanStatistics {
   int invocation = 0;                ///< j (1 for the first call)
@@ -72,7 +59,8 @@ struct ReplanStatistics {
   std::uint64_t rejectedSwing = 0;  ///< ExpandTree candidates rejected by R3 (swing trajectory)
   std::uint64_t rejectedBody = 0;   ///< ExpandTree candidates rejected by R3 (body volume B)
   std::uint64_t added = 0;          ///< vertices added by ExpandTree
-  ReplanOutcome outcome = ReplanOutcome::NoPlan;  ///< what was returned
+  /// What was returned: ExactSolution, Frontier, KeptValidPart, NoPlan or InvalidStart.
+  PlannerStatus outcome = PlannerStatus::NoPlan;
 };
 
 /// Algorithm 2: the anytime sensor-based footstep planner. Not thread-safe; the on-line loop runs
@@ -83,11 +71,12 @@ class SensorBasedFootstepPlanner {
   /// settings and an RNG seed.
   explicit SensorBasedFootstepPlanner(PlannerParameters params = {},
                                       SensorPlannerSettings settings = {}, std::uint64_t seed = 1);
-  /// One invocation j: InitializeTree from T^j and the stance `next` = (f_swg^{j+1}, f_sup^{j+1}),
+  /// One invocation j (returns ExactSolution, Frontier, KeptValidPart, NoPlan or InvalidStart):
+  /// InitializeTree from T^j and the stance `next` = (f_swg^{j+1}, f_sup^{j+1}),
   /// UpdateTree on `map` = M_z^j, ExpandTree until `ptc`, RetrieveBestPlan (Eq. 8 or Eq. 24).
   /// The first call builds the tree from scratch. `foot` is the sole; `sampling` the region where
   /// p_rand is drawn (none: the map's bounds).
-  ReplanOutcome replan(const Stance& next, const GoalRegion& goal,
+  PlannerStatus replan(const Stance& next, const GoalRegion& goal,
                        std::shared_ptr<const ElevationMap> map, const FootGeometry& foot,
                        const PlannerTerminationCondition& ptc,
                        std::optional<Bounds> sampling = std::nullopt);
