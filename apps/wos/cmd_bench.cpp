@@ -89,7 +89,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
   for (const std::string& c : o.criteria) {
     params.push_back(makeParameters(parseCriterion(c), o.params, sets));
     PlannerParameters q = params.back();
-    q.astarWeight = PlannerParameters{}.astarWeight;  // w has its own field
+    q.astar.weight = PlannerParameters{}.astar.weight;  // w has its own field
     labels.push_back(nonDefaultParameters(q));
   }
   std::map<std::pair<std::size_t, std::size_t>, std::shared_ptr<const FeasibilityChecker>> checkers;
@@ -125,7 +125,7 @@ int runBench(const BenchOptions& o, const CLI::App& app) {
         r.planner = planner->name();
         r.criterion = o.criteria[jb.criterion];
         r.budgetSeconds = o.budgets[jb.budget];
-        r.weight = o.planner == "astar" ? params[jb.criterion].astarWeight : 0.0;
+        r.weight = o.planner == "astar" ? params[jb.criterion].astar.weight : 0.0;
         r.seed = seed;
         r.success = planner->bestPlan().has_value();
         r.cost = r.success ? st.bestCost : 0.0;

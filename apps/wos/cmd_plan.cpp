@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -66,7 +67,7 @@ void drawPlanPicture(const std::string& path, const Scenario& sc, const Planning
     p.drawFootsteps(plan->footsteps, problem.foot, true, style);
     bool raised = false;
     for (const SwingTrajectory& s : plan->steps)
-      if (s.apexHeight > params.hMin + 1e-9) {
+      if (s.apexHeight > params.swing.hMin + 1e-9) {
         const Vec2 apex = s.atPhase(0.5).position.head<2>();
         p.drawDot(apex, 2.5, viz::palette::kGoal);
         p.drawText(apex + Vec2(0.07, 0.05), fmt::format("{:.0f}", 100 * s.apexHeight),
@@ -75,7 +76,7 @@ void drawPlanPicture(const std::string& path, const Scenario& sc, const Planning
       }
     if (raised)
       p.addLegendEntry({viz::Swatch::Fill, viz::palette::kGoal,
-                        fmt::format("apex h [cm] > {:.0f}", 100 * params.hMin)});
+                        fmt::format("apex h [cm] > {:.0f}", 100 * params.swing.hMin)});
     p.addLegendEntry({viz::Swatch::Line, swing, "swing path"});
   }
   p.setTitle(fmt::format("{}: {} plan", sc.name, planner.name() == "rrt" ? "RRT*" : "A*"));
@@ -183,6 +184,14 @@ std::function<int()> setup(CLI::App& app) {
                  "'paper' (the defaults) or 'recommended' (our measured extensions; "
                  "docs/planner.md)");
   app.add_option("--set", o->sets, "Override one parameter, KEY=VALUE (repeatable), e.g. r_b=0.3");
+  app.add_flag_callback(
+      "--list-parameters",
+      [] {
+        std::fputs(planning::parameterTableMarkdown().c_str(), stdout);
+        throw CLI::Success();
+      },
+      "Print every parameter key (for --set and --params files) with its group, default, the "
+      "paper's value and meaning, as a Markdown table, and exit");
   app.add_option("--map", o->map,
                  "Plan on this saved elevation map instead of the scenario's (a map.json written "
                  "by `wos walk --online`; its unknown cells count as infeasible)")

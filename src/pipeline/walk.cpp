@@ -236,8 +236,8 @@ planning::PlannerParameters withRobotParameters(planning::PlannerParameters para
 }
 
 void applyBodyModel(const WalkRequest& request, planning::PlannerParameters& params) {
-  if (request.bodyRadius > 0.0) params.rB = request.bodyRadius;
-  params.rS = std::max(0.0, request.supportBodyRadius);
+  if (request.bodyRadius > 0.0) params.body.rB = request.bodyRadius;
+  params.body.rS = std::max(0.0, request.supportBodyRadius);
 }
 
 namespace {

@@ -36,10 +36,10 @@ AStarFootstepPlanner::AStarFootstepPlanner(PlannerParameters params) : params_(s
 AStarFootstepPlanner::Key AStarFootstepPlanner::keyOf(const Footstep& swing,
                                                       const Footstep& support) const {
   const auto qp = [&](double v) {
-    return static_cast<std::int32_t>(std::floor(v / params_.astarPositionBin));
+    return static_cast<std::int32_t>(std::floor(v / params_.astar.positionBin));
   };
   const auto qa = [&](double a) {
-    return static_cast<std::int32_t>(std::floor((wrapAngle(a) + kPi) / params_.astarYawBin));
+    return static_cast<std::int32_t>(std::floor((wrapAngle(a) + kPi) / params_.astar.yawBin));
   };
   return {{qp(swing.position.x()), qp(swing.position.y()), qa(swing.theta),
            qp(support.position.x()), qp(support.position.y()), qa(support.theta)}};
@@ -54,7 +54,7 @@ double AStarFootstepPlanner::heuristic(const Footstep& support) const {
 void AStarFootstepPlanner::push(std::int32_t n) {
   const Node& x = nodes_[static_cast<std::size_t>(n)];
   const double h = heuristic(x.support);
-  open_.push_back({x.g + params_.astarWeight * h, h, pushes_++, n});
+  open_.push_back({x.g + params_.astar.weight * h, h, pushes_++, n});
   std::push_heap(open_.begin(), open_.end(),
                  [](const auto& a, const auto& b) { return worse(a, b); });
 }
@@ -104,7 +104,7 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
       status = PlannerStatus::Exhausted;
       break;
     }
-    if (static_cast<double>(nodes_.size()) >= params_.astarMaxNodes) {
+    if (static_cast<double>(nodes_.size()) >= params_.astar.maxNodes) {
       status = PlannerStatus::MemoryLimit;
       break;
     }
@@ -112,7 +112,7 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
     const OpenEntry e = open_.back();
     open_.pop_back();
     Node& cur = nodes_[static_cast<std::size_t>(e.node)];
-    if (cur.closed || e.f > cur.g + params_.astarWeight * e.h + 1e-12) continue;  // stale entry
+    if (cur.closed || e.f > cur.g + params_.astar.weight * e.h + 1e-12) continue;  // stale entry
     cur.closed = true;
     ++stats_.iterations;
     if (problem_.goal.contains(cur.support.xy())) {

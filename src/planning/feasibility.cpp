@@ -84,7 +84,7 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   footCircumradius_ = 0.5 * std::hypot(footLength_, footWidth_);
   // A swing sample's rectangle grows by at most res/2 per side, its circumradius by res/sqrt(2).
   footHalf_ = static_cast<int>(std::ceil((footCircumradius_ + res_) / res_)) + 1;
-  bodyHalf_ = static_cast<int>(std::ceil(params_.rB / res_)) + 1;
+  bodyHalf_ = static_cast<int>(std::ceil(params_.body.rB / res_)) + 1;
   maxFoot_ = squareMax(obstacle_, nx_, ny_, footHalf_);
   {
     // The fast path of R1 (footstepHeight, surveyFootprint). An exact distance to the nearest cell
@@ -109,7 +109,7 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   }
   maxBody_ = squareMax(obstacle_, nx_, ny_, bodyHalf_);
   if (params_.weights.clearance != 0) {  // l_3 is used: no lazy computation on the hot path
-    clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
+    clearance_ = flatten(computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
     clearanceReady_ = true;
     // landingTerm() is w3 / max(c, min_clearance) with c one of these floats, or 0 off the map.
     float cMax = 0.0f;
@@ -201,13 +201,13 @@ bool FeasibilityChecker::kinematicallyAdmissible(const Footstep& next,
   const Vec2 d = next.xy() - previous.xy();
   const double lx = c * d.x() + s * d.y();
   // Eq. (1): R^T (p^j - p^(j-1)) +- (0, ell); + when f^j is the right foot (it lies to the right).
-  const double ly = -s * d.x() + c * d.y() + (next.foot == Foot::Right ? p.ell : -p.ell);
-  if (lx < -p.dxMinus - kLimitEps || lx > p.dxPlus + kLimitEps) return false;
-  if (ly < -p.dyMinus - kLimitEps || ly > p.dyPlus + kLimitEps) return false;
+  const double ly = -s * d.x() + c * d.y() + (next.foot == Foot::Right ? p.kinematics.ell : -p.kinematics.ell);
+  if (lx < -p.kinematics.dxMinus - kLimitEps || lx > p.kinematics.dxPlus + kLimitEps) return false;
+  if (ly < -p.kinematics.dyMinus - kLimitEps || ly > p.kinematics.dyPlus + kLimitEps) return false;
   const double dz = next.position.z() - previous.position.z();  // Eq. (2)
-  if (dz < -p.dzMinus - kLimitEps || dz > p.dzPlus + kLimitEps) return false;
+  if (dz < -p.kinematics.dzMinus - kLimitEps || dz > p.kinematics.dzPlus + kLimitEps) return false;
   const double dth = angleDiff(next.theta, previous.theta);  // Eq. (3)
-  return dth >= -p.dthetaMinus - kLimitEps && dth <= p.dthetaPlus + kLimitEps;
+  return dth >= -p.kinematics.dthetaMinus - kLimitEps && dth <= p.kinematics.dthetaPlus + kLimitEps;
 }
 
 double FeasibilityChecker::maxHeightIn(const OrientedRect& r, double stopAbove) const {
@@ -262,11 +262,11 @@ std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
   // Intervals of equal tau; d sigma / d tau <= kMaxProgressRate, so no point of the sole travels
   // more than `spacing` cells per interval.
   const int n = std::max(2, static_cast<int>(std::ceil(SwingTrajectory::kMaxProgressRate * travel /
-                                                       (p.swingSampleSpacing * res_))));
-  const int kMax = static_cast<int>(std::floor((p.hMax - p.hMin) / p.dh + 1e-9));
+                                                       (p.swing.sampleSpacing * res_))));
+  const int kMax = static_cast<int>(std::floor((p.swing.hMax - p.swing.hMin) / p.swing.dh + 1e-9));
   if (kMax < 0) return std::nullopt;
-  const double hTop = p.hMin + kMax * p.dh;
-  double hReq = p.hMin;  // the trajectory must use an apex of at least this
+  const double hTop = p.swing.hMin + kMax * p.swing.dh;
+  double hReq = p.swing.hMin;  // the trajectory must use an apex of at least this
   const double zb = to.position.z();
   double s0 = 0.0, b0 = 0.0, base0 = za;
   for (int k = 0; k < n; ++k) {
@@ -300,25 +300,25 @@ std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
     b0 = b1;
     base0 = base1;
   }
-  const int i = hReq <= p.hMin ? 0 : static_cast<int>(std::ceil((hReq - p.hMin) / p.dh - 1e-9));
+  const int i = hReq <= p.swing.hMin ? 0 : static_cast<int>(std::ceil((hReq - p.swing.hMin) / p.swing.dh - 1e-9));
   if (i > kMax) return std::nullopt;
-  return p.hMin + i * p.dh;
+  return p.swing.hMin + i * p.swing.dh;
 }
 
 bool FeasibilityChecker::bodyCollisionFree(const Footstep& a, const Footstep& b) const {
   const Vec2 m = 0.5 * (a.xy() + b.xy());
-  const double top = 0.5 * (a.position.z() + b.position.z()) + params_.zB;
+  const double top = 0.5 * (a.position.z() + b.position.z()) + params_.body.zB;
   const CellIndex c0 = map_->index(m);
   const bool midpointFree = gridAt(maxBody_, c0.ix, c0.iy, kInfF) < top ||
-                            map_->forEachCellInDisc(m, params_.rB, [&](const CellIndex& c) {
+                            map_->forEachCellInDisc(m, params_.body.rB, [&](const CellIndex& c) {
                               return obstacleZ(c.ix, c.iy) < top;  // NaN (unknown, blocking) fails
                             });
-  if (!midpointFree || params_.rS <= 0.0) return midpointFree;
+  if (!midpointFree || params_.body.rS <= 0.0) return midpointFree;
   // The support body disc about the landing b (the torso over b in the next single support).
-  const double topB = b.position.z() + params_.zS;
+  const double topB = b.position.z() + params_.body.zS;
   const CellIndex cb = map_->index(b.xy());
-  if (params_.rS <= params_.rB && gridAt(maxBody_, cb.ix, cb.iy, kInfF) < topB) return true;
-  return map_->forEachCellInDisc(b.xy(), params_.rS,
+  if (params_.body.rS <= params_.body.rB && gridAt(maxBody_, cb.ix, cb.iy, kInfF) < topB) return true;
+  return map_->forEachCellInDisc(b.xy(), params_.body.rS,
                                  [&](const CellIndex& c) { return obstacleZ(c.ix, c.iy) < topB; });
 }
 
@@ -336,7 +336,7 @@ SwingTrajectory FeasibilityChecker::trajectory(const Footstep& from, const Foots
 double FeasibilityChecker::clearance(const Vec2& p) const {
   if (!clearanceReady_)
     std::call_once(clearanceOnce_, [this]() {
-      clearance_ = flatten(computeClearance(*map_, std::max(params_.dzMinus, params_.dzPlus)));
+      clearance_ = flatten(computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
     });
   const CellIndex c = map_->index(p);
   return gridAt(clearance_, c.ix, c.iy, 0.0f);

@@ -96,7 +96,7 @@ PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
 }
 
 FootstepPlanner::FootstepPlanner(PlannerParameters params, std::uint64_t seed)
-    : params_(std::move(params)), rng_(seed), tree_(params_.kMu, params_.kGamma) {
+    : params_(std::move(params)), rng_(seed), tree_(params_.rrt.kMu, params_.rrt.kGamma) {
   params_.validate();
 }
 
@@ -109,13 +109,13 @@ PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
   bestDirty_ = true;
   const PlannerStatus st = checkProblem(problem, *checker_);
   if (st != PlannerStatus::Ready) return st;
-  tree_ = FootstepTree(params_.kMu, params_.kGamma);
+  tree_ = FootstepTree(params_.rrt.kMu, params_.rrt.kGamma);
   tree_.reset(problem.start);  // Algorithm 1, lines 1-2
   if (problem.goal.contains(problem.start.support.xy())) goalVertices_.push_back(tree_.root());
   region_ = sensed_ ? ReachableRegion() : ReachableRegion(*checker_, problem.start);
   stats_.precomputeSeconds += region_.seconds();
   sampleCells_.clear();
-  if (params_.sampleReachable != 0 && region_.valid())
+  if (params_.rrt.sampleReachable != 0 && region_.valid())
     sampleCells_ = region_.cellsIn(problem.sampling());
   goalUnreachable_ = goalVertices_.empty() && !region_.mayReach(problem.goal);
   ready_ = true;
@@ -236,21 +236,21 @@ std::vector<VertexId> FootstepPlanner::frontierVertices() const {
 }
 
 Vec2 FootstepPlanner::samplePoint() {
-  if (params_.goalBias > 0 && uniform01() < params_.goalBias) {
+  if (params_.rrt.goalBias > 0 && uniform01() < params_.rrt.goalBias) {
     const double r = problem_.goal.radius * std::sqrt(uniform01());
     const double a = 2 * kPi * uniform01();
     return problem_.goal.center + r * Vec2(std::cos(a), std::sin(a));
   }
   // Path bias draws nothing before a plan exists: until then the samples are the paper's.
-  const VertexId best = params_.pathBias > 0 ? bestGoalVertex() : kNoVertex;
-  if (best != kNoVertex && uniform01() < params_.pathBias) {
+  const VertexId best = params_.rrt.pathBias > 0 ? bestGoalVertex() : kNoVertex;
+  if (best != kNoVertex && uniform01() < params_.rrt.pathBias) {
     // A vertex of the branch to v*, uniformly: its depth, then that many parents up.
     const int d = tree_.depth(best);
     const auto up = std::min(d, static_cast<int>(uniform01() * (d + 1)));
     VertexId u = best;
     for (int i = 0; i < up; ++i) u = tree_.vertex(u).parent;
     // Box-Muller: two independent N(0, sigma^2) offsets.
-    const double r = params_.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
+    const double r = params_.rrt.pathBiasSigma * std::sqrt(-2 * std::log1p(-uniform01()));
     const double a = 2 * kPi * uniform01();
     return tree_.vertex(u).support.xy() + r * Vec2(std::cos(a), std::sin(a));
   }
@@ -312,15 +312,15 @@ std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Ve
   const Footstep swgNear = tree_.swingOf(near);
   const auto& prims = params_.catalogue.forSupport(supNear.foot);
   const std::size_t attempts =
-      std::min(prims.size(), static_cast<std::size_t>(params_.primitiveAttempts));
-  const bool greedy = params_.primitiveGreedy > 0 && uniform01() < params_.primitiveGreedy;
+      std::min(prims.size(), static_cast<std::size_t>(params_.rrt.primitiveAttempts));
+  const bool greedy = params_.rrt.primitiveGreedy > 0 && uniform01() < params_.rrt.primitiveGreedy;
   order_.resize(prims.size());
   for (std::size_t i = 0; i < prims.size(); ++i) order_[i] = i;
   if (greedy) {
     scores_.resize(prims.size());
     for (std::size_t i = 0; i < prims.size(); ++i) {
       const Footstep f = PrimitiveCatalogue::apply(supNear, prims[i]);
-      scores_[i] = FootstepTree::muOfStance(supNear, f, pRand, params_.kMu);
+      scores_[i] = FootstepTree::muOfStance(supNear, f, pRand, params_.rrt.kMu);
     }
     std::stable_sort(order_.begin(), order_.end(),
                      [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
@@ -365,7 +365,7 @@ FootstepPlanner::ParentChoice FootstepPlanner::chooseParent(VertexId near, const
   // tests are ordered (by id, as the sorted N of Procedures 3-4 would visit them).
   const FeasibilityChecker& ck = *checker_;
   const Footstep supNear = tree_.vertex(near).support;
-  tree_.neighboursUnsorted(cand, supNear.foot, params_.rNeigh, neighbours_);
+  tree_.neighboursUnsorted(cand, supNear.foot, params_.rrt.rNeigh, neighbours_);
   const double lNear = ck.edgeCost(tree_.swingOf(near), cand);
   VertexId vMin = near;
   double lMin = lNear, hMin = apexNear;
@@ -462,7 +462,7 @@ bool FootstepPlanner::rewireNeighbour(VertexId v, VertexId vNew, const Footstep&
   if (!h) return false;
   // Ancestors of v^new cost no more than v^new (Sec. 3.2.3); this guards rounding only.
   if (tree_.isAncestorOrSelf(v, vNew)) return false;
-  if (params_.rewireKeepsSubtrees != 0) {
+  if (params_.rrt.rewireKeepsSubtrees != 0) {
     // Every child's step from the relocated swing foot (cand) must stay feasible, else no rewire.
     childApex_.clear();
     for (VertexId c = x.firstChild; c != kNoVertex; c = tree_.vertex(c).nextSibling) {

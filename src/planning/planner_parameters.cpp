@@ -13,65 +13,91 @@
 namespace wos::planning {
 namespace {
 
-// The table of scalar keys: name, member accessor, and the largest value that still means
-// something (in the key's unit: m, s, rad, or none; docs/planner.md). Beyond it a value is a
-// typo, or it overflows the grids built from it (a margin of 1e12 m turned R1 off).
-struct Key {
-  const char* name;
-  std::function<double&(PlannerParameters&)> ref;
-  double max;
-};
+#define WOS_KEY(member) [](PlannerParameters& p) -> double& { return p.member; }
 
-const std::vector<Key>& keys() {
-  static const std::vector<Key> k = {
-      {"k_mu", [](PlannerParameters& p) -> double& { return p.kMu; }, 1e6},
-      {"k_gamma", [](PlannerParameters& p) -> double& { return p.kGamma; }, 1e6},
-      {"r_neigh", [](PlannerParameters& p) -> double& { return p.rNeigh; }, 10},
-      {"goal_bias", [](PlannerParameters& p) -> double& { return p.goalBias; }, 1},
-      {"primitive_greedy", [](PlannerParameters& p) -> double& { return p.primitiveGreedy; }, 1},
-      {"primitive_attempts", [](PlannerParameters& p) -> double& { return p.primitiveAttempts; },
-       1000},
-      {"path_bias", [](PlannerParameters& p) -> double& { return p.pathBias; }, 1},
-      {"path_bias_sigma", [](PlannerParameters& p) -> double& { return p.pathBiasSigma; }, 100},
-      {"rewire_keeps_subtrees",
-       [](PlannerParameters& p) -> double& { return p.rewireKeepsSubtrees; }, 1},
-      {"sample_reachable", [](PlannerParameters& p) -> double& { return p.sampleReachable; }, 1},
-      {"h_min", [](PlannerParameters& p) -> double& { return p.hMin; }, 1},
-      {"h_max", [](PlannerParameters& p) -> double& { return p.hMax; }, 1},
-      {"dh", [](PlannerParameters& p) -> double& { return p.dh; }, 1},
-      {"swing_sample_spacing", [](PlannerParameters& p) -> double& { return p.swingSampleSpacing; },
-       1},
-      {"dx_minus", [](PlannerParameters& p) -> double& { return p.dxMinus; }, 5},
-      {"dx_plus", [](PlannerParameters& p) -> double& { return p.dxPlus; }, 5},
-      {"dy_minus", [](PlannerParameters& p) -> double& { return p.dyMinus; }, 5},
-      {"dy_plus", [](PlannerParameters& p) -> double& { return p.dyPlus; }, 5},
-      {"dz_minus", [](PlannerParameters& p) -> double& { return p.dzMinus; }, 5},
-      {"dz_plus", [](PlannerParameters& p) -> double& { return p.dzPlus; }, 5},
-      {"dtheta_minus", [](PlannerParameters& p) -> double& { return p.dthetaMinus; }, 3.15},
-      {"dtheta_plus", [](PlannerParameters& p) -> double& { return p.dthetaPlus; }, 3.15},
-      {"ell", [](PlannerParameters& p) -> double& { return p.ell; }, 5},
-      {"z_b", [](PlannerParameters& p) -> double& { return p.zB; }, 10},
-      {"h_b", [](PlannerParameters& p) -> double& { return p.hB; }, 10},
-      {"r_b", [](PlannerParameters& p) -> double& { return p.rB; }, 5},
-      {"r_s", [](PlannerParameters& p) -> double& { return p.rS; }, 5},
-      {"z_s", [](PlannerParameters& p) -> double& { return p.zS; }, 10},
-      {"footprint_margin", [](PlannerParameters& p) -> double& { return p.footprintMargin; }, 0.5},
-      {"height_tolerance", [](PlannerParameters& p) -> double& { return p.heightTolerance; }, 1},
-      {"weight_steps", [](PlannerParameters& p) -> double& { return p.weights.steps; }, 1e6},
-      {"weight_height", [](PlannerParameters& p) -> double& { return p.weights.height; }, 1e6},
-      {"weight_clearance", [](PlannerParameters& p) -> double& { return p.weights.clearance; },
-       1e6},
-      {"min_clearance", [](PlannerParameters& p) -> double& { return p.minClearance; }, 10},
-      {"t_ss", [](PlannerParameters& p) -> double& { return p.singleSupportDuration; }, 10},
-      {"t_ds", [](PlannerParameters& p) -> double& { return p.doubleSupportDuration; }, 10},
-      {"astar_weight", [](PlannerParameters& p) -> double& { return p.astarWeight; }, 1e6},
-      {"astar_position_bin", [](PlannerParameters& p) -> double& { return p.astarPositionBin; },
-       10},
-      {"astar_yaw_bin", [](PlannerParameters& p) -> double& { return p.astarYawBin; }, 3.15},
-      {"astar_max_nodes", [](PlannerParameters& p) -> double& { return p.astarMaxNodes; }, 1e9},
+// Every scalar key: its group, YAML name, member, the largest value that still means something
+// (in the key's unit; beyond it a value is a typo, or it overflows the grids built from it: a
+// margin of 1e12 m turned R1 off), the paper's value and the meaning (docs/planner.md's table is
+// parameterTableMarkdown() of this).
+const std::vector<ParameterKey>& table() {
+  static const std::vector<ParameterKey> k = {
+      {"rrt", "k_mu", WOS_KEY(rrt.kMu), 1e6, "1", "angular weight of mu [m/rad]"},
+      {"rrt", "k_gamma", WOS_KEY(rrt.kGamma), 1e6, "0", "angular weight of gamma (Eq. 4) [m/rad]"},
+      {"rrt", "r_neigh", WOS_KEY(rrt.rNeigh), 10, "-",
+       "neighbour radius [m]: encloses the whole R2-admissible region (sqrt(0.24^2 + 0.32^2 + "
+       "0.16^2) = 0.431 m), so no larger value changes the result"},
+      {"rrt", "goal_bias", WOS_KEY(rrt.goalBias), 1, "- (0)",
+       "probability of sampling p_rand in G"},
+      {"rrt", "primitive_greedy", WOS_KEY(rrt.primitiveGreedy), 1, "- (0)",
+       "probability of taking the primitive closest to p_rand under mu (recommended: 0.5)"},
+      {"rrt", "primitive_attempts", WOS_KEY(rrt.primitiveAttempts), 1000, "- (1)",
+       "primitives tried per iteration until one passes R1-R3 (recommended: 3)"},
+      {"rrt", "path_bias", WOS_KEY(rrt.pathBias), 1, "- (0)",
+       "probability, once a plan exists, of drawing p_rand about the best plan (recommended: "
+       "0.6, see docs/benchmarks.md)"},
+      {"rrt", "path_bias_sigma", WOS_KEY(rrt.pathBiasSigma), 100, "-",
+       "standard deviation per axis of `path_bias`'s offsets [m] (recommended: 0.2)"},
+      {"rrt", "rewire_keeps_subtrees", WOS_KEY(rrt.rewireKeepsSubtrees), 1, "- (0)",
+       "1: a rewire whose relocated swing foot would break one of the vertex's children's steps "
+       "is not made (0, the paper's footnote 8: the child's subtree is removed); recommended 1 "
+       "with `path_bias`"},
+      {"rrt", "sample_reachable", WOS_KEY(rrt.sampleReachable), 1, "- (0)",
+       "1: p_rand uniform over the foot-centre cells reachable from the start "
+       "(`ReachableRegion`, off-line maps) instead of the whole map (recommended: 1)"},
+      {"swing", "h_min", WOS_KEY(swing.hMin), 1, "0.02",
+       "first apex height tried (Procedure 2) [m]"},
+      {"swing", "h_max", WOS_KEY(swing.hMax), 1, "0.24",
+       "last apex height tried (Procedure 2) [m]"},
+      {"swing", "dh", WOS_KEY(swing.dh), 1, "0.02", "apex height increment (Procedure 2) [m]"},
+      {"swing", "swing_sample_spacing", WOS_KEY(swing.sampleSpacing), 1, "-",
+       "max travel of any sole point per swing interval [cells]"},
+      {"kinematics", "dx_minus", WOS_KEY(kinematics.dxMinus), 5, "0.08", "Eq. (1) [m]"},
+      {"kinematics", "dx_plus", WOS_KEY(kinematics.dxPlus), 5, "0.24", "Eq. (1) [m]"},
+      {"kinematics", "dy_minus", WOS_KEY(kinematics.dyMinus), 5, "0.07", "Eq. (1) [m]"},
+      {"kinematics", "dy_plus", WOS_KEY(kinematics.dyPlus), 5, "0.07", "Eq. (1) [m]"},
+      {"kinematics", "dz_minus", WOS_KEY(kinematics.dzMinus), 5, "0.16", "Eq. (2) [m]"},
+      {"kinematics", "dz_plus", WOS_KEY(kinematics.dzPlus), 5, "0.16", "Eq. (2) [m]"},
+      {"kinematics", "dtheta_minus", WOS_KEY(kinematics.dthetaMinus), 3.15, "**0.3**",
+       "Eq. (3) [rad]; see below"},
+      {"kinematics", "dtheta_plus", WOS_KEY(kinematics.dthetaPlus), 3.15, "**0.3**",
+       "Eq. (3) [rad]; see below"},
+      {"kinematics", "ell", WOS_KEY(kinematics.ell), 5, "0.25",
+       "nominal lateral distance between the feet, Eq. (1) [m]"},
+      {"body", "z_b", WOS_KEY(body.zB), 10, "0.3",
+       "height of B's base above the stance midpoint [m]"},
+      {"body", "h_b", WOS_KEY(body.hB), 10, "1.2", "height of the body cylinder B [m]"},
+      {"body", "r_b", WOS_KEY(body.rB), 5, "0.25", "radius of the body cylinder B [m]"},
+      {"body", "r_s", WOS_KEY(body.rS), 5, "-",
+       "support body disc about each landing (0: off) [m]; `wos walk` plans with r_s = 0.25 "
+       "(`--support-body-radius`), see \"Feasibility\""},
+      {"body", "z_s", WOS_KEY(body.zS), 10, "-",
+       "height of the support body disc's base above the landing [m]"},
+      {"footholds", "footprint_margin", WOS_KEY(footprintMargin), 0.5, "-",
+       "sole enlargement per side for R1 and R3 [m]; `wos walk` plans with 0.01 (the paper's "
+       "\"enlarged footprint\", see below)"},
+      {"footholds", "height_tolerance", WOS_KEY(heightTolerance), 1, "-", "\"same height\" [m]"},
+      {"cost", "weight_steps", WOS_KEY(weights.steps), 1e6, "-",
+       "weight of l_1 (set by `--criterion`)"},
+      {"cost", "weight_height", WOS_KEY(weights.height), 1e6, "-",
+       "weight of l_2 (set by `--criterion`) [1/m]"},
+      {"cost", "weight_clearance", WOS_KEY(weights.clearance), 1e6, "-",
+       "weight of l_3 (set by `--criterion`) [m]"},
+      {"cost", "min_clearance", WOS_KEY(minClearance), 10, "-", "sigma floor in l_3 [m]"},
+      {"timing", "t_ss", WOS_KEY(singleSupportDuration), 10, "Sec. 3.3",
+       "single support duration written into the plan [s]"},
+      {"timing", "t_ds", WOS_KEY(doubleSupportDuration), 10, "Sec. 3.3",
+       "double support duration written into the plan [s]"},
+      {"astar", "astar_weight", WOS_KEY(astar.weight), 1e6, "5", "w of the heuristic"},
+      {"astar", "astar_position_bin", WOS_KEY(astar.positionBin), 10, "-",
+       "A* duplicate detection: position bin [m]"},
+      {"astar", "astar_yaw_bin", WOS_KEY(astar.yawBin), 3.15, "-",
+       "A* duplicate detection: yaw bin [rad]"},
+      {"astar", "astar_max_nodes", WOS_KEY(astar.maxNodes), 1e9, "-", "A* node cap"},
   };
   return k;
 }
+
+#undef WOS_KEY
 
 std::string num(double v) {
   std::ostringstream os;
@@ -123,45 +149,45 @@ void PlannerParameters::validate(const std::string& source) const {
     if (!std::isfinite(value)) throw InputError(source, name, "must be finite", num(value));
   {
     PlannerParameters copy = *this;
-    for (const Key& k : keys())
+    for (const ParameterKey& k : table())
       if (k.ref(copy) > k.max)
         throw InputError(source, k.name, "must be at most " + num(k.max), num(k.ref(copy)));
   }
-  positive(kMu, "k_mu");
-  nonNegative(kGamma, "k_gamma");
-  positive(rNeigh, "r_neigh");
-  need(goalBias >= 0 && goalBias <= 1, "goal_bias", "must lie in [0, 1]", goalBias);
-  need(primitiveGreedy >= 0 && primitiveGreedy <= 1, "primitive_greedy", "must lie in [0, 1]",
-       primitiveGreedy);
-  need(primitiveAttempts >= 1 && primitiveAttempts <= 1000 &&
-           primitiveAttempts == std::floor(primitiveAttempts),
-       "primitive_attempts", "must be an integer in [1, 1000]", primitiveAttempts);
-  need(pathBias >= 0 && pathBias <= 1, "path_bias", "must lie in [0, 1]", pathBias);
-  positive(pathBiasSigma, "path_bias_sigma");
-  need(rewireKeepsSubtrees == 0 || rewireKeepsSubtrees == 1, "rewire_keeps_subtrees",
-       "must be 0 or 1", rewireKeepsSubtrees);
-  need(sampleReachable == 0 || sampleReachable == 1, "sample_reachable", "must be 0 or 1",
-       sampleReachable);
-  nonNegative(hMin, "h_min");
-  need(hMax >= hMin, "h_max", "must be >= h_min", hMax);
-  positive(dh, "dh");
-  need(swingSampleSpacing > 0 && swingSampleSpacing <= 1, "swing_sample_spacing",
-       "must lie in (0, 1] cells", swingSampleSpacing);
-  for (auto [v, k] : {std::pair{dxMinus, "dx_minus"},
-                      {dxPlus, "dx_plus"},
-                      {dyMinus, "dy_minus"},
-                      {dyPlus, "dy_plus"},
-                      {dzMinus, "dz_minus"},
-                      {dzPlus, "dz_plus"},
-                      {dthetaMinus, "dtheta_minus"},
-                      {dthetaPlus, "dtheta_plus"}})
+  positive(rrt.kMu, "k_mu");
+  nonNegative(rrt.kGamma, "k_gamma");
+  positive(rrt.rNeigh, "r_neigh");
+  need(rrt.goalBias >= 0 && rrt.goalBias <= 1, "goal_bias", "must lie in [0, 1]", rrt.goalBias);
+  need(rrt.primitiveGreedy >= 0 && rrt.primitiveGreedy <= 1, "primitive_greedy",
+       "must lie in [0, 1]", rrt.primitiveGreedy);
+  need(rrt.primitiveAttempts >= 1 && rrt.primitiveAttempts <= 1000 &&
+           rrt.primitiveAttempts == std::floor(rrt.primitiveAttempts),
+       "primitive_attempts", "must be an integer in [1, 1000]", rrt.primitiveAttempts);
+  need(rrt.pathBias >= 0 && rrt.pathBias <= 1, "path_bias", "must lie in [0, 1]", rrt.pathBias);
+  positive(rrt.pathBiasSigma, "path_bias_sigma");
+  need(rrt.rewireKeepsSubtrees == 0 || rrt.rewireKeepsSubtrees == 1, "rewire_keeps_subtrees",
+       "must be 0 or 1", rrt.rewireKeepsSubtrees);
+  need(rrt.sampleReachable == 0 || rrt.sampleReachable == 1, "sample_reachable", "must be 0 or 1",
+       rrt.sampleReachable);
+  nonNegative(swing.hMin, "h_min");
+  need(swing.hMax >= swing.hMin, "h_max", "must be >= h_min", swing.hMax);
+  positive(swing.dh, "dh");
+  need(swing.sampleSpacing > 0 && swing.sampleSpacing <= 1, "swing_sample_spacing",
+       "must lie in (0, 1] cells", swing.sampleSpacing);
+  for (auto [v, k] : {std::pair{kinematics.dxMinus, "dx_minus"},
+                      {kinematics.dxPlus, "dx_plus"},
+                      {kinematics.dyMinus, "dy_minus"},
+                      {kinematics.dyPlus, "dy_plus"},
+                      {kinematics.dzMinus, "dz_minus"},
+                      {kinematics.dzPlus, "dz_plus"},
+                      {kinematics.dthetaMinus, "dtheta_minus"},
+                      {kinematics.dthetaPlus, "dtheta_plus"}})
     nonNegative(v, k);
-  nonNegative(ell, "ell");
-  nonNegative(zB, "z_b");
-  positive(hB, "h_b");
-  positive(rB, "r_b");
-  nonNegative(rS, "r_s");
-  nonNegative(zS, "z_s");
+  nonNegative(kinematics.ell, "ell");
+  nonNegative(body.zB, "z_b");
+  positive(body.hB, "h_b");
+  positive(body.rB, "r_b");
+  nonNegative(body.rS, "r_s");
+  nonNegative(body.zS, "z_s");
   nonNegative(footprintMargin, "footprint_margin");
   positive(heightTolerance, "height_tolerance");
   nonNegative(weights.steps, "weight_steps");
@@ -172,17 +198,17 @@ void PlannerParameters::validate(const std::string& source) const {
   positive(minClearance, "min_clearance");
   positive(singleSupportDuration, "t_ss");
   nonNegative(doubleSupportDuration, "t_ds");
-  need(astarWeight >= 1, "astar_weight", "must be >= 1", astarWeight);
-  positive(astarPositionBin, "astar_position_bin");
-  positive(astarYawBin, "astar_yaw_bin");
-  need(astarMaxNodes >= 1, "astar_max_nodes", "must be >= 1", astarMaxNodes);
+  need(astar.weight >= 1, "astar_weight", "must be >= 1", astar.weight);
+  positive(astar.positionBin, "astar_position_bin");
+  positive(astar.yawBin, "astar_yaw_bin");
+  need(astar.maxNodes >= 1, "astar_max_nodes", "must be >= 1", astar.maxNodes);
   if (catalogue.forSupport(Foot::Right).empty())
     throw InputError(source, "catalogue", "must hold at least one primitive");
 }
 
 void PlannerParameters::set(const std::string& key, const std::string& value,
                             const std::string& source) {
-  for (const Key& k : keys()) {
+  for (const ParameterKey& k : table()) {
     if (key != k.name) continue;
     std::size_t used = 0;
     double v = 0;
@@ -202,7 +228,23 @@ void PlannerParameters::set(const std::string& key, const std::string& value,
 std::vector<std::pair<std::string, double>> PlannerParameters::scalars() const {
   std::vector<std::pair<std::string, double>> out;
   PlannerParameters copy = *this;
-  for (const Key& k : keys()) out.emplace_back(k.name, k.ref(copy));
+  for (const ParameterKey& k : table()) out.emplace_back(k.name, k.ref(copy));
+  return out;
+}
+
+const std::vector<ParameterKey>& parameterKeys() {
+  return table();
+}
+
+std::string parameterTableMarkdown() {
+  PlannerParameters defaults;
+  std::string out = "| Group | Key | Default | Paper | Meaning |\n|---|---|---|---|---|\n";
+  for (const ParameterKey& k : table())
+    out += fmt::format("| {} | `{}` | {} | {} | {} |\n", k.group, k.name, k.ref(defaults), k.paper,
+                       k.meaning);
+  out +=
+      "| catalogue | `catalogue: {forward, lateral, yaw}` | paper's U | Sec. 3.2.4 | "
+      "right-support values; left support mirrored |\n";
   return out;
 }
 
@@ -210,7 +252,7 @@ PlannerParameters parsePlannerParameters(const std::string& yamlText, const std:
                                          PlannerParameters base) {
   const YAML::Node root = parseYaml(yamlText, source);
   YamlMap m(root, source, "");
-  for (const Key& k : keys())
+  for (const ParameterKey& k : table())
     if (m.has(k.name)) k.ref(base) = m.number(k.name);
   if (m.has("catalogue")) {
     YamlMap c = m.map("catalogue");
@@ -248,9 +290,11 @@ PlannerParameters scaledForRobot(const PlannerParameters& p, double lengthScale)
   if (lengthScale == 1.0) return p;
   PlannerParameters q = p;
   const double l = lengthScale, t = std::sqrt(lengthScale);
-  for (double* x : {&q.dxMinus, &q.dxPlus, &q.dyMinus, &q.dyPlus, &q.dzMinus, &q.dzPlus, &q.ell,
-                    &q.hMin, &q.hMax, &q.dh, &q.zB, &q.hB, &q.rB, &q.rS, &q.zS, &q.rNeigh,
-                    &q.pathBiasSigma, &q.astarPositionBin})
+  for (double* x :
+       {&q.kinematics.dxMinus, &q.kinematics.dxPlus, &q.kinematics.dyMinus, &q.kinematics.dyPlus,
+        &q.kinematics.dzMinus, &q.kinematics.dzPlus, &q.kinematics.ell, &q.swing.hMin,
+        &q.swing.hMax, &q.swing.dh, &q.body.zB, &q.body.hB, &q.body.rB, &q.body.rS, &q.body.zS,
+        &q.rrt.rNeigh, &q.rrt.pathBiasSigma, &q.astar.positionBin})
     *x *= l;
   q.singleSupportDuration *= t;
   q.doubleSupportDuration *= t;

@@ -141,9 +141,9 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
 
   // A step of one foot: |dxy| <= twice the reach of Eq. (1), |dz| <= twice max Delta_z (Eq. 2).
   const double reachR2 =
-      std::hypot(std::max(p.dxMinus, p.dxPlus), p.ell + std::max(p.dyMinus, p.dyPlus)) +
+      std::hypot(std::max(p.kinematics.dxMinus, p.kinematics.dxPlus), p.kinematics.ell + std::max(p.kinematics.dyMinus, p.kinematics.dyPlus)) +
       2 * kLimitEps;
-  const double stepDz = 2 * std::max(p.dzMinus, p.dzPlus) + 2 * kLimitEps;  // [m]
+  const double stepDz = 2 * std::max(p.kinematics.dzMinus, p.kinematics.dzPlus) + 2 * kLimitEps;  // [m]
   // Between the last cell of the start component and the first of the end component, the
   // centre's straight path crosses a digital line of 8-neighbours, one cell per column (or row),
   // each holding a point of the path: at most |dxy| / r + 1 moves.
@@ -153,7 +153,7 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
   };
   // The highest the sole gets on a step between components a and b (SwingTrajectory) [m].
   const auto ceilingOf = [&](std::size_t a, std::size_t b) {
-    return std::max(compHi[a], compHi[b]) + static_cast<float>(p.hMax);
+    return std::max(compHi[a], compHi[b]) + static_cast<float>(p.swing.hMax);
   };
 
   std::vector<std::uint8_t> reached(components_, 0);

@@ -181,7 +181,7 @@ PlannerStatus SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
     for (std::size_t i = 0; i < old.idCount(); ++i) consider(static_cast<VertexId>(i));
   }
   if (vRoot == kNoVertex) {
-    FootstepTree fresh(params_.kMu, params_.kGamma);
+    FootstepTree fresh(params_.rrt.kMu, params_.rrt.kGamma);
     fresh.reset(next);
     planner_.adopt(problem, std::move(fresh), checker);
   } else {

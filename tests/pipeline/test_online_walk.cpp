@@ -55,7 +55,7 @@ OnlineOptions testOptions() {
   // walks") stop earlier or never start (Corridor); these tests are about the loop.
   o.depthNoise = false;
   o.iterationsPerStep = 3000;  // deterministic budget per invocation
-  o.planner.rB = 0.32;         // the body cylinder of `wos walk` for this robot
+  o.planner.body.rB = 0.32;         // the body cylinder of `wos walk` for this robot
   o.maxSimTime = 70.0;
   o.stopPlanningCap = 20.0;
   return o;

@@ -140,7 +140,7 @@ TEST(WalkLoopSlow, ClimbsAStep) {
 // depends on the torso missing a wall the planner did not see.
 TEST(StoredWalkPlans, HoldTheBodyTheWalksPlanWith) {
   const planning::PlannerParameters params = walkPlannerParameters();
-  ASSERT_GT(params.rS, 0.0);
+  ASSERT_GT(params.body.rS, 0.0);
   int plans = 0;
   for (const char* scenario : {"rod", "ditch", "corridor", "maze", "spacious"})
     for (int seed = 1; seed <= 6; ++seed) {

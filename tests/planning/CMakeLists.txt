@@ -1,5 +1,7 @@
 wos_add_test(test_planning SOURCES test_planning.cpp plan_checker.cpp DEPS wos::planning
              wos_test_support)
+# PlannerParameters.DocsTableIsTheGeneratedOne reads docs/planner.md of this source tree.
+target_compile_definitions(test_planning PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Statistical runs on the scenario files: long, label "slow" (skipped by the sanitizer pass).
 # Not built by the sanitizer pass (scripts/test), which skips the "slow" label.

@@ -107,28 +107,28 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
     const Vec2 d = b.xy() - a.xy();
     const double lx = std::cos(a.theta) * d.x() + std::sin(a.theta) * d.y();
     double ly = -std::sin(a.theta) * d.x() + std::cos(a.theta) * d.y();
-    ly += (b.foot == Foot::Right) ? p.ell : -p.ell;
+    ly += (b.foot == Foot::Right) ? p.kinematics.ell : -p.kinematics.ell;
     const double dz = b.position.z() - a.position.z();
     const double dth = std::remainder(b.theta - a.theta, 2 * kPi);
     const double e = 1e-7;
-    if (lx < -p.dxMinus - e || lx > p.dxPlus + e || ly < -p.dyMinus - e || ly > p.dyPlus + e)
+    if (lx < -p.kinematics.dxMinus - e || lx > p.kinematics.dxPlus + e || ly < -p.kinematics.dyMinus - e || ly > p.kinematics.dyPlus + e)
       bad.push_back(at(j) + "R2: Eq. (1) violated");
-    if (dz < -p.dzMinus - e || dz > p.dzPlus + e) bad.push_back(at(j) + "R2: Eq. (2) violated");
-    if (dth < -p.dthetaMinus - e || dth > p.dthetaPlus + e)
+    if (dz < -p.kinematics.dzMinus - e || dz > p.kinematics.dzPlus + e) bad.push_back(at(j) + "R2: Eq. (2) violated");
+    if (dth < -p.kinematics.dthetaMinus - e || dth > p.kinematics.dthetaPlus + e)
       bad.push_back(at(j) + "R2: Eq. (3) violated");
     // R3 (ii): body cylinder B over the stance (f^(j-1), f^j).
     const Vec2 mid = 0.5 * (a.xy() + b.xy());
-    const double top = 0.5 * (a.position.z() + b.position.z()) + p.zB;
-    for (const CellIndex& c : cellsUnderDisc(map, mid, p.rB))
+    const double top = 0.5 * (a.position.z() + b.position.z()) + p.body.zB;
+    for (const CellIndex& c : cellsUnderDisc(map, mid, p.body.rB))
       if (!(heightOf(map, c) < top)) {
         bad.push_back(at(j) + "R3: body cylinder hits cell (" + std::to_string(c.ix) + "," +
                       std::to_string(c.iy) + ")");
         break;
       }
     // The support body disc (r_s) about the landing f^j.
-    if (p.rS > 0)
-      for (const CellIndex& c : cellsUnderDisc(map, b.xy(), p.rS))
-        if (!(heightOf(map, c) < b.position.z() + p.zS)) {
+    if (p.body.rS > 0)
+      for (const CellIndex& c : cellsUnderDisc(map, b.xy(), p.body.rS))
+        if (!(heightOf(map, c) < b.position.z() + p.body.zS)) {
           bad.push_back(at(j) + "R3: support body disc hits cell (" + std::to_string(c.ix) + "," +
                         std::to_string(c.iy) + ")");
           break;
@@ -137,7 +137,7 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
   // R3 (i): the sole clears every cell along each swing trajectory, sampled at 1/4 cell.
   for (std::size_t j = 0; j < plan.steps.size(); ++j) {
     const SwingTrajectory& s = plan.steps[j];
-    if (s.apexHeight < p.hMin - 1e-9 || s.apexHeight > p.hMax + 1e-9)
+    if (s.apexHeight < p.swing.hMin - 1e-9 || s.apexHeight > p.swing.hMax + 1e-9)
       bad.push_back("step " + std::to_string(j + 1) + ": apex outside [h_min, h_max]");
     const double travel = (s.to.xy() - s.from.xy()).norm() +
                           0.5 * std::hypot(foot.length + 2 * m, foot.width + 2 * m) *
@@ -163,7 +163,7 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
 }
 
 double planCost(const ElevationMap& map, const PlannerParameters& p, const FootstepPlan& plan) {
-  const Eigen::MatrixXf sigma = computeClearance(map, std::max(p.dzMinus, p.dzPlus));
+  const Eigen::MatrixXf sigma = computeClearance(map, std::max(p.kinematics.dzMinus, p.kinematics.dzPlus));
   double c = 0;
   for (std::size_t j = 0; j + 2 < plan.footsteps.size(); ++j) {
     const Footstep& a = plan.footsteps[j];

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -83,13 +84,13 @@ TEST(PlannerParameters, ScaledForARobotOfAnotherSize) {
   const PlannerParameters same = scaledForRobot(p, 1.0);
   EXPECT_EQ(same.scalars(), p.scalars());
   const PlannerParameters half = scaledForRobot(p, 0.5);
-  EXPECT_DOUBLE_EQ(half.dxPlus, 0.5 * p.dxPlus);
-  EXPECT_DOUBLE_EQ(half.dzMinus, 0.5 * p.dzMinus);
-  EXPECT_DOUBLE_EQ(half.ell, 0.5 * p.ell);
-  EXPECT_DOUBLE_EQ(half.rB, 0.5 * p.rB);
-  EXPECT_DOUBLE_EQ(half.hMax, 0.5 * p.hMax);
+  EXPECT_DOUBLE_EQ(half.kinematics.dxPlus, 0.5 * p.kinematics.dxPlus);
+  EXPECT_DOUBLE_EQ(half.kinematics.dzMinus, 0.5 * p.kinematics.dzMinus);
+  EXPECT_DOUBLE_EQ(half.kinematics.ell, 0.5 * p.kinematics.ell);
+  EXPECT_DOUBLE_EQ(half.body.rB, 0.5 * p.body.rB);
+  EXPECT_DOUBLE_EQ(half.swing.hMax, 0.5 * p.swing.hMax);
   EXPECT_DOUBLE_EQ(half.singleSupportDuration, std::sqrt(0.5) * p.singleSupportDuration);
-  EXPECT_DOUBLE_EQ(half.dthetaPlus, p.dthetaPlus);
+  EXPECT_DOUBLE_EQ(half.kinematics.dthetaPlus, p.kinematics.dthetaPlus);
   EXPECT_DOUBLE_EQ(half.footprintMargin, p.footprintMargin);
   EXPECT_DOUBLE_EQ(half.heightTolerance, p.heightTolerance);
   ASSERT_EQ(half.catalogue.forwardValues().size(), p.catalogue.forwardValues().size());
@@ -101,20 +102,54 @@ TEST(PlannerParameters, ScaledForARobotOfAnotherSize) {
   EXPECT_THROW(scaledForRobot(p, std::nan("")), std::invalid_argument);
 }
 
+TEST(PlannerParameters, DocsTableIsTheGeneratedOne) {
+  // docs/planner.md's key table is parameterTableMarkdown(), as `wos plan --list-parameters`
+  // prints it: a key added, renamed or re-defaulted in the code without the docs fails here.
+  std::ifstream in(std::string(WOS_SOURCE_DIR) + "/docs/planner.md");
+  ASSERT_TRUE(in.good());
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(docs.find(parameterTableMarkdown()), std::string::npos)
+      << "docs/planner.md's parameter table differs from `wos plan --list-parameters`";
+  // One row per key, each key once, in scalars()' order; every key settable by its name.
+  const auto& keys = parameterKeys();
+  const auto scalars = PlannerParameters{}.scalars();
+  ASSERT_EQ(keys.size(), scalars.size());
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    EXPECT_EQ(keys[i].name, scalars[i].first);
+    EXPECT_TRUE(names.insert(keys[i].name).second) << keys[i].name;
+    PlannerParameters p;
+    p.set(keys[i].name, "0.015625");
+    EXPECT_EQ(keys[i].ref(p), 0.015625) << keys[i].name;
+  }
+  // The groups are the struct's: setting a key moves its member there.
+  PlannerParameters p;
+  p.set("dx_plus", "0.3");
+  p.set("h_max", "0.2");
+  p.set("r_b", "0.2");
+  p.set("k_mu", "2");
+  p.set("astar_weight", "3");
+  EXPECT_EQ(p.kinematics.dxPlus, 0.3);
+  EXPECT_EQ(p.swing.hMax, 0.2);
+  EXPECT_EQ(p.body.rB, 0.2);
+  EXPECT_EQ(p.rrt.kMu, 2.0);
+  EXPECT_EQ(p.astar.weight, 3.0);
+}
+
 TEST(PlannerParameters, YamlSetAndErrors) {
   const PlannerParameters p = parsePlannerParameters(
       "k_mu: 0.5\nr_neigh: 0.3\ncatalogue: {forward: [0, 0.1], lateral: [0.25], yaw: [0]}\n",
       "p.yaml");
-  EXPECT_EQ(p.kMu, 0.5);
-  EXPECT_EQ(p.rNeigh, 0.3);
+  EXPECT_EQ(p.rrt.kMu, 0.5);
+  EXPECT_EQ(p.rrt.rNeigh, 0.3);
   EXPECT_EQ(p.catalogue.forSupport(Foot::Left).size(), 2u);
-  EXPECT_EQ(p.hMax, 0.24);  // untouched default
+  EXPECT_EQ(p.swing.hMax, 0.24);  // untouched default
   EXPECT_THROW(parsePlannerParameters("k_muu: 1\n", "p.yaml"), InputError);
   EXPECT_THROW(parsePlannerParameters("h_max: 0.01\n", "p.yaml"), InputError);  // < h_min
   EXPECT_THROW(parsePlannerParameters("dh: .nan\n", "p.yaml"), InputError);
   PlannerParameters q;
   q.set("z_b", "0.35");
-  EXPECT_EQ(q.zB, 0.35);
+  EXPECT_EQ(q.body.zB, 0.35);
   EXPECT_THROW(q.set("z_b", "abc"), InputError);
   EXPECT_THROW(q.set("nope", "1"), InputError);
   try {
@@ -229,7 +264,8 @@ TEST(Feasibility, BodyCylinderMatchesBruteForce) {
         b{Foot::Right, Vec3(u(rng), u(rng), 0.0), 0};
     const Vec2 m = 0.5 * (a.xy() + b.xy());
     bool ok = true;
-    for (const auto& c : ptest::cellsUnderDisc(*map, m, p.rB)) ok = ok && map->at(c) < p.zB;
+    for (const auto& c : ptest::cellsUnderDisc(*map, m, p.body.rB))
+      ok = ok && map->at(c) < p.body.zB;
     ASSERT_EQ(ck.bodyCollisionFree(a, b), ok) << m.transpose();
     free += ok;
   }
@@ -246,11 +282,12 @@ TEST(Feasibility, SupportBodyDiscCatchesAWallBesideTheLanding) {
     s.patches.push_back({Vec2(1.5, 1.06), Vec2(2.0, 0.2), 0.0, height, "wall"});
     auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
     PlannerParameters p;
-    p.rB = 0.32;
+    p.body.rB = 0.32;
     const Footstep a{Foot::Left, Vec3(1.5, 1.65, 0.0), 0}, b{Foot::Right, Vec3(1.5, 1.35, 0.0), 0};
     EXPECT_TRUE(FeasibilityChecker(map, p, s.foot).bodyCollisionFree(a, b)) << height;
-    p.rS = 0.22;
-    EXPECT_EQ(FeasibilityChecker(map, p, s.foot).bodyCollisionFree(a, b), height < p.zS) << height;
+    p.body.rS = 0.22;
+    EXPECT_EQ(FeasibilityChecker(map, p, s.foot).bodyCollisionFree(a, b), height < p.body.zS)
+        << height;
     // The disc is about the landing b only: a is the previous step's landing.
     EXPECT_TRUE(FeasibilityChecker(map, p, s.foot)
                     .bodyCollisionFree(Footstep{Foot::Right, Vec3(1.5, 1.45, 0.0), 0},
@@ -265,8 +302,8 @@ TEST(Feasibility, SupportBodyDiscMatchesBruteForce) {
     if (patch.height > 0.5) patch.height = 1.2;
   auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
   PlannerParameters p;
-  p.rB = 0.25;
-  p.rS = 0.22;
+  p.body.rB = 0.25;
+  p.body.rS = 0.22;
   const FeasibilityChecker ck(map, p, s.foot);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 3.0);
@@ -275,10 +312,10 @@ TEST(Feasibility, SupportBodyDiscMatchesBruteForce) {
     const Footstep a{Foot::Left, Vec3(u(rng), u(rng), 0.0), 0},
         b{Foot::Right, Vec3(u(rng), u(rng), 0.0), 0};
     bool mid = true, disc = true;
-    for (const auto& c : ptest::cellsUnderDisc(*map, 0.5 * (a.xy() + b.xy()), p.rB))
-      mid = mid && map->at(c) < p.zB;
-    for (const auto& c : ptest::cellsUnderDisc(*map, b.xy(), p.rS))
-      disc = disc && map->at(c) < p.zS;
+    for (const auto& c : ptest::cellsUnderDisc(*map, 0.5 * (a.xy() + b.xy()), p.body.rB))
+      mid = mid && map->at(c) < p.body.zB;
+    for (const auto& c : ptest::cellsUnderDisc(*map, b.xy(), p.body.rS))
+      disc = disc && map->at(c) < p.body.zS;
     ASSERT_EQ(ck.bodyCollisionFree(a, b), mid && disc) << b.xy().transpose();
     free += mid && disc;
     caughtByDisc += mid && !disc;
@@ -315,8 +352,8 @@ static std::optional<double> naiveApex(const ElevationMap& map, const PlannerPar
       H[k] = std::isnan(z) ? INFINITY : std::max(H[k], double(z));
     }
   }
-  for (int i = 0; p.hMin + i * p.dh <= p.hMax + 1e-9; ++i) {
-    t.apexHeight = p.hMin + i * p.dh;
+  for (int i = 0; p.swing.hMin + i * p.swing.dh <= p.swing.hMax + 1e-9; ++i) {
+    t.apexHeight = p.swing.hMin + i * p.swing.dh;
     bool ok = true;
     for (int k = 0; k < n && ok; ++k) {
       const double z0 = t.atPhase(double(k) / n).position.z(),
@@ -352,7 +389,7 @@ TEST(Feasibility, SwingEngineIsProcedure2) {
     if (h) {
       EXPECT_NEAR(*h, *hn, 1e-9);
       ++found;
-      raised += *h > p.hMin + 1e-9;
+      raised += *h > p.swing.hMin + 1e-9;
     }
   }
   EXPECT_GT(compared, 200);
@@ -362,7 +399,7 @@ TEST(Feasibility, SwingEngineIsProcedure2) {
   const Footstep ra{Foot::Left, Vec3(0.8, 0.6, 0), 0}, rb{Foot::Left, Vec3(1.2, 0.6, 0), 0};
   const auto rh = ck.swingApex(ra, rb);
   ASSERT_TRUE(rh);
-  EXPECT_GT(*rh, p.hMin);
+  EXPECT_GT(*rh, p.swing.hMin);
   EXPECT_EQ(rh, naiveApex(*map, p, s.foot, ra, rb));
 }
 
@@ -588,9 +625,9 @@ TEST(FootstepPlanner, PathBiasKeepsInvariantsAndCheckedPlans) {
     PlannerParameters paper;
     paper.setCriterion(crit);
     PlannerParameters p = paper;
-    p.pathBias = 0.6;
-    p.pathBiasSigma = 0.2;
-    p.rewireKeepsSubtrees = 1;
+    p.rrt.pathBias = 0.6;
+    p.rrt.pathBiasSigma = 0.2;
+    p.rrt.rewireKeepsSubtrees = 1;
     FootstepPlanner reference(paper, 7), planner(p, 7);
     ASSERT_EQ(reference.setup(prob), PlannerStatus::Ready);
     ASSERT_EQ(planner.setup(prob), PlannerStatus::Ready);
@@ -779,7 +816,7 @@ TEST(FootstepPlanner, SampleReachableKeepsInvariantsAndCheckedPlans) {
   const Scenario s = ptest::stairsScenario();
   const PlanningProblem prob = problemOf(s);
   PlannerParameters p;
-  p.sampleReachable = 1;
+  p.rrt.sampleReachable = 1;
   const auto run = [&](std::uint64_t seed, std::uint64_t its) {
     FootstepPlanner pl(p, seed);
     EXPECT_EQ(pl.setup(prob), PlannerStatus::Ready);
@@ -837,9 +874,9 @@ TEST(AStar, FindsTheKnownOptimumOnAnOpenMap) {
   const int best = bfsFewestSteps(prob.start, prob.goal, 5);
   ASSERT_GT(best, 2);
   PlannerParameters p;
-  p.astarWeight = 1.0;
-  p.astarPositionBin = 0.005;
-  p.astarYawBin = 0.01;
+  p.astar.weight = 1.0;
+  p.astar.positionBin = 0.005;
+  p.astar.yawBin = 0.01;
   AStarFootstepPlanner a(p);
   ASSERT_EQ(a.setup(prob), PlannerStatus::Ready);
   ASSERT_EQ(a.solve(timeBudget(60)), PlannerStatus::ExactSolution);
@@ -849,7 +886,7 @@ TEST(AStar, FindsTheKnownOptimumOnAnOpenMap) {
   EXPECT_EQ(a.statistics().bestCost, best);
   EXPECT_TRUE(ptest::checkPlan(*prob.map, p, prob.foot, *plan).empty());
   // A weight > 1 may only lengthen the plan.
-  p.astarWeight = 5.0;
+  p.astar.weight = 5.0;
   AStarFootstepPlanner w(p);
   w.setup(prob);
   ASSERT_EQ(w.solve(timeBudget(60)), PlannerStatus::ExactSolution);
@@ -916,8 +953,8 @@ TEST(Benchmark, TablesAggregateRunsPerCellAndParameterSet) {
   EXPECT_EQ(nonDefaultParameters(p), "");
   p.setCriterion(Criterion::Clearance);
   EXPECT_EQ(nonDefaultParameters(p), "");  // the criterion's weights are not listed
-  p.sampleReachable = 1;
-  p.pathBias = 0.6;
+  p.rrt.sampleReachable = 1;
+  p.rrt.pathBias = 0.6;
   EXPECT_EQ(nonDefaultParameters(p), "path_bias=0.6, sample_reachable=1");
 }
 

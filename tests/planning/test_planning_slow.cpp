@@ -111,7 +111,7 @@ TEST_P(RecommendedParameters, EveryRunSucceedsAndBeatsThePapersAverageAt25s) {
       loadPlannerParameters(std::string(std::getenv("WOS_DATA_DIR") ? std::getenv("WOS_DATA_DIR")
                                                                     : WOS_SOURCE_DIR "/data") +
                             "/planner/recommended.yaml");
-  ASSERT_EQ(p.sampleReachable, 1);
+  ASSERT_EQ(p.rrt.sampleReachable, 1);
   const Outcome o = runScenario(e.scenario, Criterion::Steps, 30000, 10, p);
   EXPECT_EQ(o.successes, 10);
   EXPECT_LT(o.averageCost, e.steps25);
@@ -124,7 +124,7 @@ TEST(Scenarios, WeightedAStarPlansPassTheChecker) {
     const Scenario sc = loadScenario(ptest::scenarioPath(name));
     const PlanningProblem prob = PlanningProblem::fromScenario(sc);
     PlannerParameters p;
-    p.astarWeight = 5.0;
+    p.astar.weight = 5.0;
     AStarFootstepPlanner a(p);
     a.setup(prob);
     ASSERT_EQ(a.solve(iterationBudget(200000)), PlannerStatus::ExactSolution) << name;

@@ -5,6 +5,7 @@
 /// (docs/planner.md lists the keys) and overridable key by key (`wos plan --set key=value`).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wos/planning/primitive_catalogue.hpp"
@@ -32,11 +33,50 @@ struct EdgeCostWeights {
   static EdgeCostWeights of(Criterion c);
 };
 
-/// All planner parameters; SI units. Defaults: the paper's values (Sec. 3.2.4) unless noted.
-struct PlannerParameters {
-  PrimitiveCatalogue catalogue;  ///< U (Sec. 3.2.4)
+/// R2, kinematic admissibility (Eqs. 1-3): the robot's reach from the swing foot to the next
+/// support footstep, in the swing foot's frame.
+struct KinematicLimits {
+  double dxMinus = 0.08;  ///< Delta_x^- [m]
+  double dxPlus = 0.24;   ///< Delta_x^+ [m]
+  double dyMinus = 0.07;  ///< Delta_y^- [m]
+  double dyPlus = 0.07;   ///< Delta_y^+ [m]
+  double dzMinus = 0.16;  ///< Delta_z^- [m]
+  double dzPlus = 0.16;   ///< Delta_z^+ [m]
+  /// Delta_theta^- [rad]. The paper lists 0.3, which contradicts its own catalogue's 0.4 rad
+  /// primitives ("all elements of U ... satisfy (1)-(3)"); 0.4 is the smallest consistent value.
+  double dthetaMinus = 0.4;
+  double dthetaPlus = 0.4;  ///< Delta_theta^+ [rad] (paper: 0.3, see dthetaMinus)
+  double ell = 0.25;        ///< ell: nominal lateral distance between the feet (Eq. 1) [m]
+};
 
-  // Selection and neighbours (Sec. 3.2.2-3.2.3).
+/// The swing trajectory engine (Procedure 2): apex heights tried, and the collision sampling.
+struct SwingEngineParameters {
+  double hMin = 0.02;  ///< h_min: first apex height tried [m]
+  double hMax = 0.24;  ///< h_max: last apex height tried [m]
+  double dh = 0.02;    ///< Delta h: apex height increment [m]
+  /// Largest travel of any point of the sole between two collision samples [cells] (not in the
+  /// paper; 1 cell: the check is then conservative, see docs/planner.md).
+  double sampleSpacing = 1.0;
+};
+
+/// R3 (ii): the body volume B about a stance, and the support body disc about a landing.
+struct BodyVolume {
+  double zB = 0.3;  ///< z_b: height of B's base above the stance midpoint [m]
+  double hB = 1.2;  ///< h_b: height of B (irrelevant in a world of stairs, kept for the record) [m]
+  double rB = 0.25;  ///< r_b: radius of B [m]
+  /// r_s: radius of the support body disc [m], an extension of R3 (ii) (0: off, the paper's):
+  /// every landing footstep also needs every cell within r_s of its centre lower than its own
+  /// height + z_s, since in single support the torso stands over the support foot, not over the
+  /// stance's midpoint (docs/planner.md, "The support body disc").
+  double rS = 0.0;
+  /// z_s: height of the support body disc's base above the landing [m]: the lowest point of the
+  /// shoulders and arms (the HRP-4-like robot's hands hang 0.6 m above its soles when walking).
+  double zS = 0.55;
+};
+
+/// Options of the RRT*-like planner (Algorithm 1): selection, neighbours, sampling, candidate
+/// generation and rewiring (Sec. 3.2.2-3.2.3; the paper's choices unless noted).
+struct RrtOptions {
   double kMu = 1.0;     ///< k_mu of the vertex-to-point metric mu [m/rad]
   double kGamma = 0.0;  ///< k_gamma of the footstep metric gamma (Eq. 4) [m/rad]
   /// r_neigh [m]; not given in the paper. Default: the radius enclosing the whole R2-admissible
@@ -65,42 +105,27 @@ struct PlannerParameters {
   /// foot can possibly reach from the start (ReachableRegion; off-line maps only), so no sample
   /// falls in a closed room or on a wall's far side, where it only pulls the tree against the wall.
   double sampleReachable = 0.0;
+};
 
-  // Swing trajectory engine (Procedure 2).
-  double hMin = 0.02;  ///< h_min: first apex height tried [m]
-  double hMax = 0.24;  ///< h_max: last apex height tried [m]
-  double dh = 0.02;    ///< Delta h: apex height increment [m]
-  /// Largest travel of any point of the sole between two collision samples [cells] (not in the
-  /// paper; 1 cell: the check is then conservative, see docs/planner.md).
-  double swingSampleSpacing = 1.0;
+/// Options of the weighted A* baseline (Sec. 5).
+struct AStarOptions {
+  double weight = 5.0;        ///< w of the heuristic (Table 4: 5)
+  double positionBin = 0.02;  ///< state discretisation for duplicate detection [m]
+  double yawBin = 0.05;       ///< state discretisation for duplicate detection [rad]
+  double maxNodes = 2e7;      ///< memory cap: the search stops after generating this many nodes
+};
 
-  // R2 kinematic admissibility (Eqs. 1-3).
-  double dxMinus = 0.08;  ///< Delta_x^- [m]
-  double dxPlus = 0.24;   ///< Delta_x^+ [m]
-  double dyMinus = 0.07;  ///< Delta_y^- [m]
-  double dyPlus = 0.07;   ///< Delta_y^+ [m]
-  double dzMinus = 0.16;  ///< Delta_z^- [m]
-  double dzPlus = 0.16;   ///< Delta_z^+ [m]
-  /// Delta_theta^- [rad]. The paper lists 0.3, which contradicts its own catalogue's 0.4 rad
-  /// primitives ("all elements of U ... satisfy (1)-(3)"); 0.4 is the smallest consistent value.
-  double dthetaMinus = 0.4;
-  double dthetaPlus = 0.4;  ///< Delta_theta^+ [rad] (paper: 0.3, see dthetaMinus)
-  double ell = 0.25;        ///< ell: nominal lateral distance between the feet (Eq. 1) [m]
+/// All planner parameters, in typed groups; SI units. Defaults: the paper's values (Sec. 3.2.4)
+/// unless noted. Every scalar has a YAML key (parameterKeys(), docs/planner.md's table).
+struct PlannerParameters {
+  PrimitiveCatalogue catalogue;  ///< U (Sec. 3.2.4)
+  KinematicLimits kinematics;    ///< R2 (Eqs. 1-3): the robot's reach
+  SwingEngineParameters swing;   ///< Procedure 2
+  BodyVolume body;               ///< R3 (ii)
+  RrtOptions rrt;                ///< Algorithm 1's options
+  AStarOptions astar;            ///< the weighted A*'s options
 
-  // R3 body volume B.
-  double zB = 0.3;  ///< z_b: height of B's base above the stance midpoint [m]
-  double hB = 1.2;  ///< h_b: height of B (irrelevant in a world of stairs, kept for the record) [m]
-  double rB = 0.25;  ///< r_b: radius of B [m]
-  /// r_s: radius of the support body disc [m], an extension of R3 (ii) (0: off, the paper's):
-  /// every landing footstep also needs every cell within r_s of its centre lower than its own
-  /// height + z_s, since in single support the torso stands over the support foot, not over the
-  /// stance's midpoint (docs/planner.md, "The support body disc").
-  double rS = 0.0;
-  /// z_s: height of the support body disc's base above the landing [m]: the lowest point of the
-  /// shoulders and arms (the HRP-4-like robot's hands hang 0.6 m above its soles when walking).
-  double zS = 0.55;
-
-  // R1.
+  // R1 and the map.
   double footprintMargin = 0.0;   ///< enlargement of the sole on every side for R1 and R3 [m]
   double heightTolerance = 1e-4;  ///< two cells are "at the same height" within this [m]
 
@@ -112,12 +137,6 @@ struct PlannerParameters {
   double singleSupportDuration = 0.6;  ///< T_ss [s]
   double doubleSupportDuration = 0.4;  ///< T_ds [s]
 
-  // Weighted A* (Sec. 5).
-  double astarWeight = 5.0;        ///< w of the heuristic (Table 4: 5)
-  double astarPositionBin = 0.02;  ///< state discretisation for duplicate detection [m]
-  double astarYawBin = 0.05;       ///< state discretisation for duplicate detection [rad]
-  double astarMaxNodes = 2e7;  ///< memory cap: the search stops after generating this many nodes
-
   /// Sets the criterion's weights.
   void setCriterion(Criterion c) { weights = EdgeCostWeights::of(c); }
   /// Checks ranges; throws InputError naming `source` and the key.
@@ -127,6 +146,24 @@ struct PlannerParameters {
   /// Every scalar key with its current value, in a fixed order (for JSON output and docs).
   std::vector<std::pair<std::string, double>> scalars() const;
 };
+
+/// One scalar parameter's YAML key, as the key table lists it.
+struct ParameterKey {
+  const char* group;                   ///< the PlannerParameters group: "rrt", "swing", ...
+  const char* name;                    ///< the YAML key (`--set name=value`)
+  double& (*ref)(PlannerParameters&);  ///< the member it sets
+  double max;                          ///< the largest value accepted (in the key's unit)
+  const char* paper;                   ///< the paper's value ("-" if it has none)
+  const char* meaning;                 ///< what it is, with its unit
+};
+
+/// Every scalar key, grouped as PlannerParameters is, in a fixed order (that of scalars()).
+const std::vector<ParameterKey>& parameterKeys();
+
+/// The Markdown table of every key (group, key, default, the paper's value, meaning), generated
+/// from parameterKeys() and the defaults; docs/planner.md holds it, and `wos plan
+/// --list-parameters` prints it.
+std::string parameterTableMarkdown();
 
 /// The parameters of `p` that differ from the defaults (the paper's), as "key=value, ..." in the
 /// order of scalars(); the criterion's weights are left out (a benchmark names its criterion), a
