@@ -55,7 +55,7 @@ OnlineOptions testOptions() {
   // walks") stop earlier or never start (Corridor); these tests are about the loop.
   o.depthNoise = false;
   o.iterationsPerStep = 3000;  // deterministic budget per invocation
-  o.planner.body.rB = 0.32;         // the body cylinder of `wos walk` for this robot
+  o.planner.body.rB = 0.32;    // the body cylinder of `wos walk` for this robot
   o.maxSimTime = 70.0;
   o.stopPlanningCap = 20.0;
   return o;
@@ -273,6 +273,9 @@ ScenarioWalk walkScenarioOnline(const std::string& name, const std::string& robo
   WalkSummary summary;
   fillSummary(loop, loop.plan(), w.scenario.goal, summary);
   EXPECT_TRUE(summary.quality.passed) << ::testing::PrintToString(summary.quality.failures);
+  // No joint at its torque limit at any time: the initial downward look is a quintic of the neck
+  // pitch, not a step of its set point (a step held NECK_P at its limit for 12 ms).
+  EXPECT_EQ(summary.quality.saturationTime, 0.0) << summary.quality.maxTorqueJoint;
   EXPECT_GT(summary.relocalizations, 0);
   EXPECT_LT(summary.maxTrueLandingError, 0.02);
   return w;
