@@ -58,18 +58,21 @@ struct PlanSlot {
 // The paper's scenarios, for the fresh plans.
 const std::vector<std::string> kFreshScenarios{"rod", "ditch", "corridor", "maze", "spacious"};
 
-// A fresh plan as `wos walk SCENARIO` makes one (its body radius and enlarged footprint), with the
-// recommended planner parameters and an iteration budget (deterministic).
-PlanSlot planFresh(const std::string& scenario, int seed, std::uint64_t iterations) {
+// A fresh plan as `wos walk SCENARIO --robot R` makes one (the robot's sole, body radii and
+// planner parameters, the enlarged footprint), with the recommended planner parameters and an
+// iteration budget (deterministic).
+PlanSlot planFresh(const std::string& scenario, int seed, std::uint64_t iterations,
+                   const sim::Robot& robot) {
   PlanSlot slot;
   slot.set = "fresh";
   slot.walk.scenario = scenario;
   slot.walk.seed = seed;
   slot.walk.scenarioFile = planning::resolveScenario(scenario);
   slot.walk.world = loadScenario(slot.walk.scenarioFile);
-  planning::PlannerParameters params =
-      planning::makeParameters(planning::Criterion::Steps, "recommended", {});
-  const pipeline::WalkRequest defaults;
+  const pipeline::WalkRequest defaults =
+      pipeline::forRobot(pipeline::WalkRequest{}, robot, slot.walk.world);
+  planning::PlannerParameters params = pipeline::withRobotParameters(
+      planning::makeParameters(planning::Criterion::Steps, "recommended", {}), robot);
   pipeline::applyBodyModel(defaults, params);
   params.footprintMargin = defaults.footprintMargin;
   planning::FootstepPlanner planner(params, static_cast<std::uint64_t>(seed));
@@ -298,6 +301,8 @@ int runRobustness(const Options& o) {
       freshNeeded[r.plan - limited.size()] = 1;
     }
   }
+  const sim::Robot robot = sim::readRobot(o.robot);  // named once, before any plan or walk
+  for (const std::string& w : robot.warnings) spdlog::warn("{}: {}", robot.profile.model, w);
   std::vector<std::size_t> toPlan;
   for (std::size_t k = 0; k < freshSpecs.size(); ++k)
     if (freshNeeded[k] != 0) toPlan.push_back(k);
@@ -305,13 +310,11 @@ int runRobustness(const Options& o) {
     const ParallelOutcome planned =
         runInParallel(toPlan.size(), o.jobs, "fresh plans", "found", [&](std::size_t k) {
           const auto& [scenario, seed] = freshSpecs[toPlan[k]];
-          freshSlots[toPlan[k]] = planFresh(scenario, seed, o.freshIterations);
+          freshSlots[toPlan[k]] = planFresh(scenario, seed, o.freshIterations, robot);
           return freshSlots[toPlan[k]].planned;
         });
     if (!planned.failure.empty()) throw std::runtime_error("planning failed: " + planned.failure);
   }
-  const sim::Robot robot = sim::readRobot(o.robot);  // named once, before any walk
-  for (const std::string& w : robot.warnings) spdlog::warn("{}: {}", robot.profile.model, w);
   std::vector<std::string> inputs{o.robot, robot.profile.model};
   for (const StoredPlan& p : stored) inputs.push_back(p.path);
   checkOutputs(dir, inputs);  // refused before the first walk, not after the campaign
@@ -400,7 +403,8 @@ std::function<int()> addBenchRobustness(CLI::App& bench) {
       ->capture_default_str();
   app->add_option("--fresh", o->fresh,
                   "Also plan K fresh plans per scenario (seeds 101..; recommended planner "
-                  "parameters) and run the friction sweep on them")
+                  "parameters, for --robot: its sole, body radii and planner keys) and run the "
+                  "friction sweep on them")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   app->add_option("--fresh-iterations", o->freshIterations,
