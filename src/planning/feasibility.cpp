@@ -109,7 +109,8 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
   }
   maxBody_ = squareMax(obstacle_, nx_, ny_, bodyHalf_);
   if (params_.weights.clearance != 0) {  // l_3 is used: no lazy computation on the hot path
-    clearance_ = flatten(computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
+    clearance_ = flatten(
+        computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
     clearanceReady_ = true;
     // landingTerm() is w3 / max(c, min_clearance) with c one of these floats, or 0 off the map.
     float cMax = 0.0f;
@@ -201,7 +202,8 @@ bool FeasibilityChecker::kinematicallyAdmissible(const Footstep& next,
   const Vec2 d = next.xy() - previous.xy();
   const double lx = c * d.x() + s * d.y();
   // Eq. (1): R^T (p^j - p^(j-1)) +- (0, ell); + when f^j is the right foot (it lies to the right).
-  const double ly = -s * d.x() + c * d.y() + (next.foot == Foot::Right ? p.kinematics.ell : -p.kinematics.ell);
+  const double ly =
+      -s * d.x() + c * d.y() + (next.foot == Foot::Right ? p.kinematics.ell : -p.kinematics.ell);
   if (lx < -p.kinematics.dxMinus - kLimitEps || lx > p.kinematics.dxPlus + kLimitEps) return false;
   if (ly < -p.kinematics.dyMinus - kLimitEps || ly > p.kinematics.dyPlus + kLimitEps) return false;
   const double dz = next.position.z() - previous.position.z();  // Eq. (2)
@@ -300,7 +302,9 @@ std::optional<double> FeasibilityChecker::swingApex(const Footstep& from,
     b0 = b1;
     base0 = base1;
   }
-  const int i = hReq <= p.swing.hMin ? 0 : static_cast<int>(std::ceil((hReq - p.swing.hMin) / p.swing.dh - 1e-9));
+  const int i = hReq <= p.swing.hMin
+                    ? 0
+                    : static_cast<int>(std::ceil((hReq - p.swing.hMin) / p.swing.dh - 1e-9));
   if (i > kMax) return std::nullopt;
   return p.swing.hMin + i * p.swing.dh;
 }
@@ -317,7 +321,8 @@ bool FeasibilityChecker::bodyCollisionFree(const Footstep& a, const Footstep& b)
   // The support body disc about the landing b (the torso over b in the next single support).
   const double topB = b.position.z() + params_.body.zS;
   const CellIndex cb = map_->index(b.xy());
-  if (params_.body.rS <= params_.body.rB && gridAt(maxBody_, cb.ix, cb.iy, kInfF) < topB) return true;
+  if (params_.body.rS <= params_.body.rB && gridAt(maxBody_, cb.ix, cb.iy, kInfF) < topB)
+    return true;
   return map_->forEachCellInDisc(b.xy(), params_.body.rS,
                                  [&](const CellIndex& c) { return obstacleZ(c.ix, c.iy) < topB; });
 }
@@ -336,7 +341,8 @@ SwingTrajectory FeasibilityChecker::trajectory(const Footstep& from, const Foots
 double FeasibilityChecker::clearance(const Vec2& p) const {
   if (!clearanceReady_)
     std::call_once(clearanceOnce_, [this]() {
-      clearance_ = flatten(computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
+      clearance_ = flatten(
+          computeClearance(*map_, std::max(params_.kinematics.dzMinus, params_.kinematics.dzPlus)));
     });
   const CellIndex c = map_->index(p);
   return gridAt(clearance_, c.ix, c.iy, 0.0f);

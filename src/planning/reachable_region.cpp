@@ -141,9 +141,11 @@ ReachableRegion::ReachableRegion(const FeasibilityChecker& checker, const Stance
 
   // A step of one foot: |dxy| <= twice the reach of Eq. (1), |dz| <= twice max Delta_z (Eq. 2).
   const double reachR2 =
-      std::hypot(std::max(p.kinematics.dxMinus, p.kinematics.dxPlus), p.kinematics.ell + std::max(p.kinematics.dyMinus, p.kinematics.dyPlus)) +
+      std::hypot(std::max(p.kinematics.dxMinus, p.kinematics.dxPlus),
+                 p.kinematics.ell + std::max(p.kinematics.dyMinus, p.kinematics.dyPlus)) +
       2 * kLimitEps;
-  const double stepDz = 2 * std::max(p.kinematics.dzMinus, p.kinematics.dzPlus) + 2 * kLimitEps;  // [m]
+  const double stepDz =
+      2 * std::max(p.kinematics.dzMinus, p.kinematics.dzPlus) + 2 * kLimitEps;  // [m]
   // Between the last cell of the start component and the first of the end component, the
   // centre's straight path crosses a digital line of 8-neighbours, one cell per column (or row),
   // each holding a point of the path: at most |dxy| / r + 1 moves.

@@ -111,9 +111,11 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
     const double dz = b.position.z() - a.position.z();
     const double dth = std::remainder(b.theta - a.theta, 2 * kPi);
     const double e = 1e-7;
-    if (lx < -p.kinematics.dxMinus - e || lx > p.kinematics.dxPlus + e || ly < -p.kinematics.dyMinus - e || ly > p.kinematics.dyPlus + e)
+    if (lx < -p.kinematics.dxMinus - e || lx > p.kinematics.dxPlus + e ||
+        ly < -p.kinematics.dyMinus - e || ly > p.kinematics.dyPlus + e)
       bad.push_back(at(j) + "R2: Eq. (1) violated");
-    if (dz < -p.kinematics.dzMinus - e || dz > p.kinematics.dzPlus + e) bad.push_back(at(j) + "R2: Eq. (2) violated");
+    if (dz < -p.kinematics.dzMinus - e || dz > p.kinematics.dzPlus + e)
+      bad.push_back(at(j) + "R2: Eq. (2) violated");
     if (dth < -p.kinematics.dthetaMinus - e || dth > p.kinematics.dthetaPlus + e)
       bad.push_back(at(j) + "R2: Eq. (3) violated");
     // R3 (ii): body cylinder B over the stance (f^(j-1), f^j).
@@ -163,7 +165,8 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
 }
 
 double planCost(const ElevationMap& map, const PlannerParameters& p, const FootstepPlan& plan) {
-  const Eigen::MatrixXf sigma = computeClearance(map, std::max(p.kinematics.dzMinus, p.kinematics.dzPlus));
+  const Eigen::MatrixXf sigma =
+      computeClearance(map, std::max(p.kinematics.dzMinus, p.kinematics.dzPlus));
   double c = 0;
   for (std::size_t j = 0; j + 2 < plan.footsteps.size(); ++j) {
     const Footstep& a = plan.footsteps[j];
