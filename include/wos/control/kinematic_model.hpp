@@ -16,24 +16,26 @@ namespace wos::control {
 
 /// A rigid-body pose in the world frame.
 struct Pose {
-  Vec3 position = Vec3::Zero();  ///< origin [m]
+  Vec3 position = Vec3::Zero();                            ///< origin [m]
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< columns: the frame's axes in world
 };
 
 /// The frames the controller's tasks refer to.
 enum class Frame {
-  LeftSole,  ///< centre of the left sole (the footstep representative point), axes of the foot
+  LeftSole,   ///< centre of the left sole (the footstep representative point), axes of the foot
   RightSole,  ///< centre of the right sole
-  Pelvis,  ///< the waist (floating base)
-  Torso,  ///< the chest, above the waist joints
-  Head,  ///< the head camera frame
+  Pelvis,     ///< the waist (floating base)
+  Torso,      ///< the chest, above the waist joints
+  Head,       ///< the head camera frame
 };
 
 /// Number of frames in Frame.
 inline constexpr int kFrameCount = 5;
 
 /// The sole frame of a foot.
-constexpr Frame soleFrame(Foot f) { return f == Foot::Left ? Frame::LeftSole : Frame::RightSole; }
+constexpr Frame soleFrame(Foot f) {
+  return f == Foot::Left ? Frame::LeftSole : Frame::RightSole;
+}
 
 /// Abstract forward kinematics of a floating-base humanoid: set a configuration, then query frame
 /// poses, the centre of mass and their Jacobians (with respect to v). Not thread-safe.

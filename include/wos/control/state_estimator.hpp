@@ -13,10 +13,10 @@ namespace wos::control {
 
 /// An estimate of the robot's state at one instant.
 struct RobotStateEstimate {
-  double time = 0.0;  ///< [s]
-  Eigen::VectorXd q;  ///< generalised coordinates (nq), see KinematicModel
-  Eigen::VectorXd v;  ///< generalised velocity (nv)
-  Vec3 com = Vec3::Zero();  ///< CoM position p_c_hat [m]
+  double time = 0.0;                ///< [s]
+  Eigen::VectorXd q;                ///< generalised coordinates (nq), see KinematicModel
+  Eigen::VectorXd v;                ///< generalised velocity (nv)
+  Vec3 com = Vec3::Zero();          ///< CoM position p_c_hat [m]
   Vec3 comVelocity = Vec3::Zero();  ///< CoM velocity [m/s]
 };
 
