@@ -12,11 +12,7 @@ namespace wos::planning {
 namespace {
 
 constexpr std::size_t kBuffer = 128;  // points scanned linearly before they go into a tree
-constexpr int kGrowthBits = 2;        // level i holds up to kBuffer 2^(kGrowthBits i) points
-std::size_t levelCapacity(std::size_t i) {
-  return kBuffer << (kGrowthBits * i);
-}
-constexpr std::int32_t kLeaf = 24;  // points per leaf
+constexpr std::int32_t kLeaf = 24;    // points per leaf
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // A bound is compared with the best mu found with this slack, so rounding cannot prune the
 // winner [m].
@@ -91,7 +87,7 @@ void SelectionIndex::flushBuffer() {
       if (alive(q.slot)) carry.push_back(q);
     l.points.clear();
     l.nodes.clear();
-    if (carry.size() <= levelCapacity(i)) break;
+    if (carry.size() <= (kBuffer << i)) break;
   }
   // Levels below i are now empty; level i takes the carry.
   Level& l = levels_[i];
@@ -249,7 +245,7 @@ std::string SelectionIndex::validate() const {
   for (std::size_t i = 0; i < levels_.size(); ++i) {
     const Level& l = levels_[i];
     const std::string at = "level " + std::to_string(i) + ": ";
-    if (l.points.size() > levelCapacity(i)) return at + "over capacity";
+    if (l.points.size() > (kBuffer << i)) return at + "over capacity";
     if (l.points.empty() != l.nodes.empty()) return at + "points without nodes or vice versa";
     for (const Point& q : l.points)
       if (auto e = count(q); !e.empty()) return at + e;

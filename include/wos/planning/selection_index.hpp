@@ -22,11 +22,9 @@
 /// error bound (both keep it a lower bound), so a node costs no libm call.
 ///
 /// Dynamic by the logarithmic method (Bentley-Saxe): a small buffer scanned linearly plus static
-/// trees of capacities B 4^i; a full buffer is merged with the occupied levels below the first
-/// level with room for them all, so insertion costs O(log^2 n) amortised and a query visits
-/// O(log_4 n) trees (with capacities B 2^i it visited twice as many, each covering the same
-/// region: nearest() took 16 % longer on 30,000 Spacious vertices, bench_planning
-/// NearestVertex). Removal is lazy (a flag per slot); merges drop removed points.
+/// trees of capacities B 2^i; a full buffer is merged with the occupied levels below the first
+/// free one, like a binary counter, so insertion costs O(log^2 n) amortised and a query visits
+/// O(log n) trees. Removal is lazy (a flag per slot); merges drop removed points.
 /// validate() checks every invariant (boxes contain their points, children inside parents, every
 /// live slot present once, level sizes within capacity).
 
@@ -99,7 +97,7 @@ class SelectionIndex {
 
   double kMu_;
   std::vector<Point> buffer_;
-  std::vector<Level> levels_;        // levels_[i]: empty or at most kBuffer 4^i points
+  std::vector<Level> levels_;        // levels_[i]: empty or at most kBuffer 2^i points
   std::vector<std::uint8_t> alive_;  // per slot: 0 unused, kLive, kRemoved
   std::size_t live_ = 0;
   struct StackEntry {
