@@ -123,10 +123,11 @@ OnlineWalk::OnlineWalk(const Scenario& scenario, const sim::Robot& robot, Online
   captureFrame();
   nextFrameTime_ = 1.0 / options_.cameraRate;
   // The robot stands and looks down at the ground ahead for initialLook seconds: the neck pitch
-  // goes there along a quintic (at rest at both ends) over the first half of it, not as a step
+  // goes there along a quintic (at rest at both ends) over initialLookRamp of it, not as a step
   // of its set point (which held NECK_P at its torque limit for 12 ms at the start of each
   // on-line walk).
-  const double pitchFrom = neckPitch_, lookRamp = 0.5 * options_.initialLook;
+  const double pitchFrom = neckPitch_,
+               lookRamp = std::clamp(options_.initialLookRamp, 0.0, 1.0) * options_.initialLook;
   const auto lookPitch = [&](double t) {
     const double s = lookRamp > 0.0 ? std::clamp(t / lookRamp, 0.0, 1.0) : 1.0;
     return pitchFrom + (neckPitchHigh_ - pitchFrom) * s * s * s * (10.0 + s * (6.0 * s - 15.0));

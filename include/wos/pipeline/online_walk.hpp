@@ -71,6 +71,10 @@ struct OnlineOptions {
   /// Before the initial invocation the robot stands this long with the neck pitched down
   /// (the camera's view "at its initial pose", Sec. 4.1) [s].
   double initialLook = 1.0;
+  /// The neck pitch goes to its downward look along a quintic over this fraction of initialLook
+  /// (0: a step of its set point, as before 2026-12-25, which held NECK_P at its torque limit for
+  /// 12 ms) [-].
+  double initialLookRamp = 0.5;
   bool progress = false;  ///< one line on stderr per planner invocation
   WalkLoopOptions loop;   ///< the closed loop's settings
 
