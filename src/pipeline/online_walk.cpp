@@ -379,7 +379,7 @@ void OnlineWalk::stopAtSubgoal() {
     if (secondsSince(t0) > options_.stopPlanningCap) {
       report_.stopPlanningSeconds += secondsSince(t0);
       haltReason_ = o == planning::PlannerStatus::NoPlan
-                        ? std::string("no_plan")
+                        ? planning::toString(o)
                         : fmt::format("no new subgoal within {:.0f} s of planning at a stop",
                                       options_.stopPlanningCap);
       return;
