@@ -7,3 +7,4 @@ primitive_attempts: 3     # ... and try up to 3 primitives until one passes R1-R
 path_bias: 0.6            # once a plan exists, 60 % of p_rand about the best plan
 path_bias_sigma: 0.2      # [m] standard deviation of those samples per axis
 rewire_keeps_subtrees: 1  # a rewire that would break a child's step is skipped (no removal)
+foothold_adjust: 1        # a footstep failing R1 with most of its sole on one level is moved onto it (docs/planner.md)

@@ -74,7 +74,8 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
   for (int iy = 0; iy < m.cellsY(); ++iy)
     for (int ix = 0; ix < m.cellsX(); ++ix)
       maxClearance = std::max(maxClearance, checker_->clearance(m.center({ix, iy})));
-  stepCostLowerBound_ = params_.weights.steps + params_.weights.clearance / maxClearance;
+  stepCostLowerBound_ = params_.weights.steps + params_.weights.clearance / maxClearance +
+                        params_.weights.margin / std::max(params_.maxMargin, params_.minMargin);
   rootSwing_ = problem.start.swing;
   nodes_.push_back({problem.start.support, 0.0, 0.0f, -1, false});
   index_.emplace(keyOf(problem.start.swing, problem.start.support), 0);

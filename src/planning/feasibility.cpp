@@ -118,6 +118,9 @@ FeasibilityChecker::FeasibilityChecker(std::shared_ptr<const ElevationMap> map,
     minLandingTerm_ =
         params_.weights.clearance / std::max(static_cast<double>(cMax), params_.minClearance);
   }
+  // l_4 >= 1 / max(max_margin, min_margin): footholdMargin() never exceeds max_margin.
+  if (params_.weights.margin != 0)
+    minLandingTerm_ += params_.weights.margin / std::max(params_.maxMargin, params_.minMargin);
   // Column range maxima (transposed: iy + ny * ix) over runs of 1, 2, 4, 8 cells; unknown cells
   // (NaN) count as +inf, as they collide.
   colMax_[0].resize(obstacle_.size());
@@ -156,6 +159,169 @@ std::optional<double> FeasibilityChecker::footstepHeight(const Vec2& xy, double 
   });
   if (!ok) return std::nullopt;
   return z0;
+}
+
+FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double yaw, float z0,
+                                                          int stopAt) const {
+  // The cells whose centres lie in the footprint grown by the target margin and by half a cell's
+  // extent on the footprint's axes (so that every cell the grown footprint overlaps with
+  // positive area is seen). A cell counts as under the sole if its square and the footprint
+  // overlap on the footprint's own axes (a separating-axis test on those two axes only: it may
+  // count a corner cell the sole misses, never the reverse). The cells are visited over the
+  // grown footprint's bounding box with a centre test, not with forEachCellIn's exact strips:
+  // this is a heuristic's objective, and the verdict is always the exact R1.
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double reach = 0.5 * res_ * (std::abs(c) + std::abs(s));
+  const double hx = 0.5 * footLength_ + reach, hy = 0.5 * footWidth_ + reach;
+  const double m = params_.adjustment.targetMargin;
+  const double gx = hx + m, gy = hy + m;
+  const double ex = std::abs(c) * gx + std::abs(s) * gy, ey = std::abs(s) * gx + std::abs(c) * gy;
+  const double tol = params_.heightTolerance;
+  // Cells under the sole that no shift along one axis within the window can clear must be
+  // cleared along the other: the shifts they need, by direction (ahead, behind, left, right).
+  const double window = params_.adjustment.maxShift;
+  double needBack = 0, needAhead = 0, needRight = 0, needLeft = 0;
+  const int ix0 = static_cast<int>(std::floor((xy.x() - ex - origin_.x()) / res_));
+  const int ix1 = static_cast<int>(std::floor((xy.x() + ex - origin_.x()) / res_));
+  const int iy0 = static_cast<int>(std::floor((xy.y() - ey - origin_.y()) / res_));
+  const int iy1 = static_cast<int>(std::floor((xy.y() + ey - origin_.y()) / res_));
+  OffLevel o;
+  for (int ix = ix0; ix <= ix1; ++ix) {
+    const double dx = origin_.x() + (ix + 0.5) * res_ - xy.x();
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const double dy = origin_.y() + (iy + 0.5) * res_ - xy.y();
+      const double u = c * dx + s * dy, v = -s * dx + c * dy;
+      if (std::abs(u) >= gx || std::abs(v) >= gy) continue;
+      const float z = cellZ(ix, iy);
+      if (ElevationMap::isGround(z) && std::abs(z - z0) <= tol) continue;
+      const bool under = std::abs(u) < hx && std::abs(v) < hy;
+      const int w = under ? 1024 : 1;
+      if (under) {
+        if (hy - std::abs(v) > window)  // only a shift along u clears it
+          (u > 0 ? needBack : needAhead) = std::max(u > 0 ? needBack : needAhead, hx - std::abs(u));
+        if (hx - std::abs(u) > window)  // only a shift along v clears it
+          (v > 0 ? needRight : needLeft) = std::max(v > 0 ? needRight : needLeft, hy - std::abs(v));
+      }
+      o.score += w;
+      o.pushU -= u > 0 ? w : -w;  // away from the cell, along the sole's axes
+      o.pushV -= v > 0 ? w : -w;
+      if (o.score >= stopAt) return o;
+    }
+  }
+  // No shift within the window clears them all: one needs more than the window, or cells on
+  // both sides need shifts in opposite directions.
+  o.fixed = needBack > window || needAhead > window || needRight > window || needLeft > window ||
+            (needBack > 0 && needAhead > 0) || (needRight > 0 && needLeft > 0);
+  return o;
+}
+
+std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nominal,
+                                                           const Footstep& previous) const {
+  const FootholdAdjustment& a = params_.adjustment;
+  // z0: the level most of the footprint's cells are on (at most kLevels levels are told apart;
+  // a footprint over more is not "near a standable area").
+  constexpr int kLevels = 6;
+  std::array<float, kLevels> level{};
+  std::array<int, kLevels> count{};
+  int levels = 0, cells = 0;
+  const double tol = params_.heightTolerance;
+  bool few = true;
+  {  // the cells under the sole, with offLevel's test
+    const double c = std::cos(nominal.theta), s = std::sin(nominal.theta);
+    const double reach = 0.5 * res_ * (std::abs(c) + std::abs(s));
+    const double hx = 0.5 * footLength_ + reach, hy = 0.5 * footWidth_ + reach;
+    const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
+    const Vec2 xy = nominal.xy();
+    const int ix0 = static_cast<int>(std::floor((xy.x() - ex - origin_.x()) / res_));
+    const int ix1 = static_cast<int>(std::floor((xy.x() + ex - origin_.x()) / res_));
+    const int iy0 = static_cast<int>(std::floor((xy.y() - ey - origin_.y()) / res_));
+    const int iy1 = static_cast<int>(std::floor((xy.y() + ey - origin_.y()) / res_));
+    for (int ix = ix0; ix <= ix1 && few; ++ix) {
+      const double dx = origin_.x() + (ix + 0.5) * res_ - xy.x();
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        const double dy = origin_.y() + (iy + 0.5) * res_ - xy.y();
+        if (std::abs(c * dx + s * dy) >= hx || std::abs(-s * dx + c * dy) >= hy) continue;
+        ++cells;
+        const float z = cellZ(ix, iy);
+        if (!ElevationMap::isGround(z)) continue;
+        int k = 0;
+        while (k < levels && std::abs(z - level[static_cast<std::size_t>(k)]) > tol) ++k;
+        if (k == kLevels) {
+          few = false;
+          break;
+        }
+        if (k == levels) level[static_cast<std::size_t>(levels++)] = z;
+        ++count[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  if (!few || levels == 0) return std::nullopt;
+  const auto top = static_cast<std::size_t>(
+      std::max_element(count.begin(), count.begin() + levels) - count.begin());
+  if (5 * count[top] < 3 * cells) return std::nullopt;  // under 60 % of the sole on z0
+  const float z0 = level[top];
+  // A cell under the sole above B's base (z_b over z0, a wall): a sole moved beside it by a few
+  // centimetres leaves it within r_b of the stance almost always, so the search is not worth it.
+  for (int k = 0; k < levels; ++k)
+    if (level[static_cast<std::size_t>(k)] > z0 + params_.body.zB) return std::nullopt;
+
+  // The wiggle: from a start pose, move the sole along each of its own axes away from the side
+  // with more (weighted) off-level cells, by `step`, while the score falls; halve the step when
+  // it does not, down to a quarter cell. First from the nominal yaw, then (if R1 still fails)
+  // from the nominal pose turned by +-min(0.05 rad, foothold_max_rotation).
+  const double cn = std::cos(nominal.theta), sn = std::sin(nominal.theta);
+  const auto inWindow = [&](const Footstep& g) {
+    const Vec2 d = g.xy() - nominal.xy();  // in the nominal footstep's frame
+    return std::abs(cn * d.x() + sn * d.y()) <= a.maxShift + kLimitEps &&
+           std::abs(-sn * d.x() + cn * d.y()) <= a.maxShift + kLimitEps &&
+           std::abs(angleDiff(g.theta, nominal.theta)) <= a.maxRotation + kLimitEps;
+  };
+  int residual = 0;  // cells under the sole still off z0 where the last wiggle stopped
+  const auto wiggle = [&](double dtheta) -> std::optional<Footstep> {
+    Footstep f = nominal;
+    f.position.z() = z0;
+    f.theta = wrapAngle(nominal.theta + dtheta);
+    if (dtheta != 0 && (!inWindow(f) || !kinematicallyAdmissible(f, previous))) return std::nullopt;
+    OffLevel o = offLevel(f.xy(), f.theta, z0, std::numeric_limits<int>::max());
+    if (o.fixed) {  // a wall or a rod under the middle of the sole: no shift clears it
+      residual = std::numeric_limits<int>::max();
+      return std::nullopt;
+    }
+    double step = res_;
+    for (int k = 0; k < 10 && o.score > 0; ++k) {
+      const double du = o.pushU > 0 ? step : (o.pushU < 0 ? -step : 0.0);
+      const double dv = o.pushV > 0 ? step : (o.pushV < 0 ? -step : 0.0);
+      if (du == 0 && dv == 0) break;
+      const double c = std::cos(f.theta), s = std::sin(f.theta);
+      Footstep g = f;
+      g.position.x() += c * du - s * dv;
+      g.position.y() += s * du + c * dv;
+      const OffLevel og = (inWindow(g) && kinematicallyAdmissible(g, previous))
+                              ? offLevel(g.xy(), g.theta, z0, o.score)
+                              : OffLevel{std::numeric_limits<int>::max(), 0, 0, false};
+      if (og.score < o.score) {
+        f = g;
+        o = og;
+      } else if (step > 0.3 * res_) {
+        step *= 0.5;
+      } else {
+        break;
+      }
+    }
+    if (o.score >= 1024) return std::nullopt;        // cells under the sole still off z0
+    const auto z = footstepHeight(f.xy(), f.theta);  // the exact R1
+    if (!z || std::abs(*z - z0) > tol) return std::nullopt;
+    f.position.z() = *z;
+    return f;
+  };
+  if (auto f = wiggle(0.0)) return f;
+  // Turning helps a sole that the shifts left within a few cells of fitting (a corner over an
+  // edge); a larger remainder is not worth two more wiggles.
+  const double turn = std::min(a.maxRotation, 0.05);
+  if (turn <= 0 || residual > 4) return std::nullopt;
+  for (double dtheta : {turn, -turn})
+    if (auto f = wiggle(dtheta)) return f;
+  return std::nullopt;
 }
 
 FootprintSurvey FeasibilityChecker::surveyFootprint(const Vec2& xy, double yaw) const {
@@ -348,9 +514,28 @@ double FeasibilityChecker::clearance(const Vec2& p) const {
   return gridAt(clearance_, c.ix, c.iy, 0.0f);
 }
 
+double FeasibilityChecker::footholdMargin(const Footstep& f) const {
+  const double z0 = f.position.z(), tol = params_.heightTolerance;
+  const auto flat = [&](double extra) {
+    return map_->forEachCellIn(footprint(f.xy(), f.theta, extra), [&](const CellIndex& c) {
+      const float z = cellZ(c.ix, c.iy);
+      return ElevationMap::isGround(z) && std::abs(z - z0) <= tol;
+    });
+  };
+  if (!flat(0.0)) return 0.0;
+  const int most = static_cast<int>(std::floor(params_.maxMargin / res_ + 1e-9));
+  int k = 0;
+  while (k < most && flat((k + 1) * res_)) ++k;
+  return k * res_;
+}
+
 double FeasibilityChecker::landingTerm(const Footstep& landing) const {
-  const double w3 = params_.weights.clearance;
-  return w3 != 0 ? w3 / std::max(clearance(landing.xy()), params_.minClearance) : 0.0;  // Eq. (7)
+  const EdgeCostWeights& w = params_.weights;
+  double t = 0.0;
+  if (w.clearance != 0)
+    t += w.clearance / std::max(clearance(landing.xy()), params_.minClearance);  // Eq. (7)
+  if (w.margin != 0) t += w.margin / std::max(footholdMargin(landing), params_.minMargin);
+  return t;
 }
 
 double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& landing,
@@ -359,7 +544,7 @@ double FeasibilityChecker::edgeCost(const Footstep& swingFrom, const Footstep& l
   double l = w.steps;  // Eq. (5)
   if (w.height != 0)
     l += w.height * std::abs(landing.position.z() - swingFrom.position.z());  // Eq. (6)
-  if (w.clearance != 0) l += landingTerm;                                     // Eq. (7)
+  if (w.usesLandingTerm()) l += landingTerm;                                  // Eq. (7) and l_4
   return l;
 }
 

@@ -326,6 +326,7 @@ std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Ve
                      [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
   }
   candKnown = true;
+  const bool adjust = params_.adjustment.enabled != 0 && !sensed_;  // off-line maps only
   std::optional<double> hNear;
   for (std::size_t j = 0; j < attempts && !hNear; ++j) {
     if (!greedy) {  // partial Fisher-Yates: order_[j] uniform among the untried ones
@@ -336,8 +337,21 @@ std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Ve
     }
     cand = PrimitiveCatalogue::apply(supNear, prims[order_[j]]);
     if (!landingHeight(cand, supNear, candKnown)) {  // R1 (on-line: DetermineFootstepHeight)
-      ++stats_.rejectedR1;
-      continue;
+      // Off-line, with foothold_adjust: the footstep moved onto the level under most of its sole.
+      const std::optional<Footstep> moved =
+          adjust ? ck.adjustFoothold(cand, supNear) : std::nullopt;
+      if (!moved) {
+        ++stats_.rejectedR1;
+        continue;
+      }
+      cand = *moved;
+      ++stats_.adjusted;
+      // B first for an adjusted footstep (R2 holds by construction; many are beside a wall's
+      // foot, where B fails): the verdict of the checks below, without Procedure 2's sweep.
+      if (!ck.bodyCollisionFree(supNear, cand)) {
+        ++stats_.rejectedBody;
+        continue;
+      }
     }
     if (!ck.kinematicallyAdmissible(cand, supNear)) {  // R2 (Eq. 2 is the one U cannot ensure)
       ++stats_.rejectedR2;
@@ -431,7 +445,7 @@ void FootstepPlanner::reWire(VertexId vNew, const Footstep& cand) {
   rewireCandidates_.clear();
   // Every vertex of N is alive before the first rewire; with the steps criterion alone l is
   // min l for every v and (off-line) every height is known: the compact costs decide.
-  const bool stepsOnly = params_.weights.height == 0 && params_.weights.clearance == 0 &&
+  const bool stepsOnly = params_.weights.height == 0 && !params_.weights.usesLandingTerm() &&
                          tree_.unknownHeightCount() == 0;
   for (VertexId v : neighbours_)
     if (stepsOnly ? v != tree_.root() && cNewLow < tree_.costOf(v) : passesCost(v))

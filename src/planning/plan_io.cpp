@@ -103,6 +103,7 @@ nlohmann::json planToJson(const PlannerBase& planner, PlannerStatus status, cons
                          {"yaw", info.parameters.catalogue.yawValues()}};
   j["parameters"] = params;
   j["statistics"] = {{"rejected_r1", s.rejectedR1},
+                     {"adjusted", s.adjusted},
                      {"rejected_r2", s.rejectedR2},
                      {"rejected_swing", s.rejectedSwing},
                      {"rejected_body", s.rejectedBody},

@@ -75,6 +75,16 @@ const std::vector<ParameterKey>& table() {
        "sole enlargement per side for R1 and R3 [m]; `wos walk` plans with 0.01 (the paper's "
        "\"enlarged footprint\", see below)"},
       {"footholds", "height_tolerance", WOS_KEY(heightTolerance), 1, "-", "\"same height\" [m]"},
+      {"footholds", "foothold_adjust", WOS_KEY(adjustment.enabled), 1, "- (0)",
+       "1: a footstep failing R1 with most of its sole on one level is moved (within R2, "
+       "`foothold_max_shift`, `foothold_max_rotation`) to the pose of largest margin on it "
+       "(recommended: 1; off-line maps)"},
+      {"footholds", "foothold_max_shift", WOS_KEY(adjustment.maxShift), 0.5, "-",
+       "largest displacement per axis of an adjusted footstep [m]"},
+      {"footholds", "foothold_max_rotation", WOS_KEY(adjustment.maxRotation), 1, "-",
+       "largest rotation of an adjusted footstep [rad]"},
+      {"footholds", "foothold_target_margin", WOS_KEY(adjustment.targetMargin), 0.2, "-",
+       "margin to the level's edges an adjusted footstep seeks beyond R1 [m]"},
       {"cost", "weight_steps", WOS_KEY(weights.steps), 1e6, "-",
        "weight of l_1 (set by `--criterion`)"},
       {"cost", "weight_height", WOS_KEY(weights.height), 1e6, "-",
@@ -82,6 +92,12 @@ const std::vector<ParameterKey>& table() {
       {"cost", "weight_clearance", WOS_KEY(weights.clearance), 1e6, "-",
        "weight of l_3 (set by `--criterion`) [m]"},
       {"cost", "min_clearance", WOS_KEY(minClearance), 10, "-", "sigma floor in l_3 [m]"},
+      {"cost", "weight_margin", WOS_KEY(weights.margin), 1e6, "- (0)",
+       "weight of l_4 = 1 / max(foothold margin, `min_margin`), the landing's margin to its "
+       "level's edges (see \"Foothold adjustment\") [m]"},
+      {"cost", "min_margin", WOS_KEY(minMargin), 1, "-", "foothold margin floor in l_4 [m]"},
+      {"cost", "max_margin", WOS_KEY(maxMargin), 1, "-",
+       "the foothold margin is measured up to this, in whole cells [m]"},
       {"timing", "t_ss", WOS_KEY(singleSupportDuration), 10, "Sec. 3.3",
        "single support duration written into the plan [s]"},
       {"timing", "t_ds", WOS_KEY(doubleSupportDuration), 10, "Sec. 3.3",
@@ -188,11 +204,19 @@ void PlannerParameters::validate(const std::string& source) const {
   nonNegative(body.rS, "r_s");
   nonNegative(body.zS, "z_s");
   nonNegative(footprintMargin, "footprint_margin");
+  need(adjustment.enabled == 0 || adjustment.enabled == 1, "foothold_adjust", "must be 0 or 1",
+       adjustment.enabled);
+  nonNegative(adjustment.maxShift, "foothold_max_shift");
+  nonNegative(adjustment.maxRotation, "foothold_max_rotation");
+  nonNegative(adjustment.targetMargin, "foothold_target_margin");
   positive(heightTolerance, "height_tolerance");
   nonNegative(weights.steps, "weight_steps");
   nonNegative(weights.height, "weight_height");
   nonNegative(weights.clearance, "weight_clearance");
-  need(weights.steps + weights.height + weights.clearance > 0, "weight_steps",
+  nonNegative(weights.margin, "weight_margin");
+  positive(minMargin, "min_margin");
+  nonNegative(maxMargin, "max_margin");
+  need(weights.steps + weights.height + weights.clearance + weights.margin > 0, "weight_steps",
        "at least one cost weight must be > 0", weights.steps);
   positive(minClearance, "min_clearance");
   positive(singleSupportDuration, "t_ss");
@@ -293,7 +317,7 @@ PlannerParameters scaledForRobot(const PlannerParameters& p, double lengthScale)
        {&q.kinematics.dxMinus, &q.kinematics.dxPlus, &q.kinematics.dyMinus, &q.kinematics.dyPlus,
         &q.kinematics.dzMinus, &q.kinematics.dzPlus, &q.kinematics.ell, &q.swing.hMin,
         &q.swing.hMax, &q.swing.dh, &q.body.zB, &q.body.hB, &q.body.rB, &q.body.rS, &q.body.zS,
-        &q.rrt.rNeigh, &q.rrt.pathBiasSigma, &q.astar.positionBin})
+        &q.rrt.rNeigh, &q.rrt.pathBiasSigma, &q.astar.positionBin, &q.adjustment.maxShift})
     *x *= l;
   q.singleSupportDuration *= t;
   q.doubleSupportDuration *= t;

@@ -137,7 +137,8 @@ PlannerStatus SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   const double sigmaBound =
       0.5 * std::min(mb.max.x() - mb.min.x(), mb.max.y() - mb.min.y()) + map->resolution();
   stepCostLowerBound_ = params_.weights.steps +
-                        params_.weights.clearance / std::max(sigmaBound, params_.minClearance);
+                        params_.weights.clearance / std::max(sigmaBound, params_.minClearance) +
+                        params_.weights.margin / std::max(params_.maxMargin, params_.minMargin);
 
   auto checker = std::make_shared<FeasibilityChecker>(map, params_, foot, UnknownCells::Ignored,
                                                       settings_.heightTolerance);

@@ -165,6 +165,11 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
 }
 
 double planCost(const ElevationMap& map, const PlannerParameters& p, const FootstepPlan& plan) {
+  return planCost(map, p, FootGeometry{}, plan);
+}
+
+double planCost(const ElevationMap& map, const PlannerParameters& p, const FootGeometry& foot,
+                const FootstepPlan& plan) {
   const Eigen::MatrixXf sigma =
       computeClearance(map, std::max(p.kinematics.dzMinus, p.kinematics.dzPlus));
   double c = 0;
@@ -176,6 +181,22 @@ double planCost(const ElevationMap& map, const PlannerParameters& p, const Foots
     if (p.weights.clearance != 0) {
       const CellIndex ci = map.index(b.xy());
       c += p.weights.clearance / std::max(static_cast<double>(sigma(ci.ix, ci.iy)), p.minClearance);
+    }
+    if (p.weights.margin != 0) {  // l_4: the sole grown cell by cell while its cells stay level
+      const auto level = [&](double extra) {
+        const OrientedRect r{b.xy(), b.theta, foot.length + 2 * (p.footprintMargin + extra),
+                             foot.width + 2 * (p.footprintMargin + extra)};
+        for (const CellIndex& ci : cellsUnderRect(map, r)) {
+          const float z = map.at(ci);
+          if (!std::isfinite(z) || std::abs(z - b.position.z()) > p.heightTolerance) return false;
+        }
+        return true;
+      };
+      double m = 0;
+      if (level(0))
+        while (m + map.resolution() <= p.maxMargin + 1e-9 && level(m + map.resolution()))
+          m += map.resolution();
+      c += p.weights.margin / std::max(m, p.minMargin);
     }
   }
   return c;

@@ -19,6 +19,9 @@ std::vector<std::string> checkPlan(const ElevationMap& map, const PlannerParamet
                                    const FootGeometry& foot, const FootstepPlan& plan);
 /// The plan's cost under `weights` recomputed from its footsteps (Eqs. 5-7).
 double planCost(const ElevationMap& map, const PlannerParameters& params, const FootstepPlan& plan);
+/// The same for a sole other than the default one (l_4 depends on the footprint).
+double planCost(const ElevationMap& map, const PlannerParameters& params, const FootGeometry& foot,
+                const FootstepPlan& plan);
 
 /// Cells whose square overlaps the rectangle with positive area, by brute force.
 std::vector<CellIndex> cellsUnderRect(const ElevationMap& map, const OrientedRect& r);

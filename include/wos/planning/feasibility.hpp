@@ -72,6 +72,14 @@ class FeasibilityChecker {
   /// R1: the height of a footstep at (xy, yaw) if every cell overlapping the (enlarged) footprint
   /// is ground at one height (within height_tolerance) [m]; nullopt otherwise.
   std::optional<double> footstepHeight(const Vec2& xy, double yaw) const;
+  /// Continuous foothold adjustment (PlannerParameters::adjustment; docs/planner.md, "Foothold
+  /// adjustment"): for a footstep `nominal` that fails R1, the level z0 on which most of its
+  /// (enlarged) footprint lies, and a pose within foothold_max_shift per axis and
+  /// foothold_max_rotation of it, R2-admissible from `previous`, whose footprint passes R1 on z0,
+  /// found by pushing the sole away from its cells off z0 (then from those within
+  /// foothold_target_margin of it). The adjusted footstep (z = z0), or nullopt if there is no such
+  /// level (under 60 % of the sole's cells on it, or a wall under it) or the wiggle finds no pose.
+  std::optional<Footstep> adjustFoothold(const Footstep& nominal, const Footstep& previous) const;
   /// The cells under the (enlarged) footprint at (xy, yaw): n_k, n_u, holes, mean height.
   FootprintSurvey surveyFootprint(const Vec2& xy, double yaw) const;
   /// The on-line R1 (Sec. 4.3) of a footstep at (xy, yaw): surveyFootprint then
@@ -100,7 +108,12 @@ class FeasibilityChecker {
   /// The edge cost l(v^a, v^b) = w1 l_1 + w2 l_2 + w3 l_3 (Eqs. 5-7) of the step moving the swing
   /// foot of v^a (`swingFrom`) to the support foot of v^b (`landing`).
   double edgeCost(const Footstep& swingFrom, const Footstep& landing) const;
-  /// The part of edgeCost() that depends on the landing only: w3 l_3 of `landing` (0 if w3 = 0).
+  /// The foothold margin m(f) of a footstep on its level: the largest k r (k = 0, 1, ..., r the
+  /// resolution, k r <= max_margin) for which the (enlarged) footprint grown by k r per side is
+  /// still ground at f's height (within height_tolerance) [m]; 0 if R1 fails.
+  double footholdMargin(const Footstep& f) const;
+  /// The part of edgeCost() that depends on the landing only: w3 l_3 + w4 l_4 of `landing` (0 if
+  /// w3 = w4 = 0).
   double landingTerm(const Footstep& landing) const;
   /// edgeCost(swingFrom, landing) given landingTerm(landing) (the same value, bit for bit).
   double edgeCost(const Footstep& swingFrom, const Footstep& landing, double landingTerm) const;
@@ -108,11 +121,11 @@ class FeasibilityChecker {
   /// A lower bound of edgeCost(swingFrom, landing, landingTerm) over every swingFrom: the cost
   /// without its height term (exact in floating point: the dropped term is non-negative).
   double edgeCostLowerBound(double landingTerm) const {
-    return params_.weights.clearance != 0 ? params_.weights.steps + landingTerm
-                                          : params_.weights.steps;
+    return params_.weights.usesLandingTerm() ? params_.weights.steps + landingTerm
+                                             : params_.weights.steps;
   }
   /// A lower bound of edgeCost() over every step of this map: w1 + w3 / max(max sigma,
-  /// min_clearance) (w1 if w3 = 0).
+  /// min_clearance) + w4 / max(max_margin, min_margin).
   double minEdgeCost() const { return edgeCostLowerBound(minLandingTerm_); }
 
   /// The (enlarged) footprint rectangle used by R1 and R3 at (xy, yaw), grown by `extra` per side.
@@ -144,6 +157,16 @@ class FeasibilityChecker {
   float gridAt(const std::vector<float>& g, int ix, int iy, float outside) const {
     return (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_) ? g[ix + nx_ * iy] : outside;
   }
+  /// The cells off level z0 about a footprint, for the foothold adjustment.
+  struct OffLevel {
+    int score = 0;       ///< 1024 per cell under the sole off z0 + 1 per cell of the margin ring
+    double pushU = 0;    ///< weighted cells behind minus ahead (along the sole's length)
+    double pushV = 0;    ///< weighted cells to the right minus to the left
+    bool fixed = false;  ///< a cell under the sole farther inside than any shift can clear
+  };
+  /// The adjustment's objective at (xy, yaw) on level z0 (cells under the footprint grown by
+  /// foothold_target_margin); stops counting once the score reaches `stopAt`.
+  OffLevel offLevel(const Vec2& xy, double yaw, float z0, int stopAt) const;
   /// Highest cell overlapping the rectangle (+inf if any is unknown), stopping as soon as it
   /// exceeds `stopAbove`.
   double maxHeightIn(const OrientedRect& r, double stopAbove) const;

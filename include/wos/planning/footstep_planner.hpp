@@ -28,11 +28,13 @@ namespace wos::planning {
 
 /// Counters of one planner run.
 struct PlannerStatistics {
-  std::uint64_t iterations = 0;     ///< iterations of ExpandTree (A*: expansions)
-  std::size_t treeSize = 0;         ///< vertices in T (A*: nodes generated)
-  double planningSeconds = 0.0;     ///< wall time of solve() calls [s]
-  double precomputeSeconds = 0.0;   ///< wall time of the map precomputation [s]
-  std::uint64_t rejectedR1 = 0;     ///< candidates rejected by R1
+  std::uint64_t iterations = 0;    ///< iterations of ExpandTree (A*: expansions)
+  std::size_t treeSize = 0;        ///< vertices in T (A*: nodes generated)
+  double planningSeconds = 0.0;    ///< wall time of solve() calls [s]
+  double precomputeSeconds = 0.0;  ///< wall time of the map precomputation [s]
+  std::uint64_t rejectedR1 = 0;    ///< candidates rejected by R1
+  /// candidates that failed R1 and were moved onto a level (foothold_adjust; then R2-R3 follow)
+  std::uint64_t adjusted = 0;
   std::uint64_t rejectedR2 = 0;     ///< candidates rejected by R2
   std::uint64_t rejectedSwing = 0;  ///< candidates rejected by R3 (swing trajectory)
   std::uint64_t rejectedBody = 0;   ///< candidates rejected by R3 (body volume B)

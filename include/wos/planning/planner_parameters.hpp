@@ -29,6 +29,11 @@ struct EdgeCostWeights {
   double steps = 1.0;      ///< w1 on l_1 = 1 (Eq. 5) [1/step]
   double height = 0.0;     ///< w2 on l_2 = |z_sup^b - z_swg^a| (Eq. 6) [1/m]
   double clearance = 0.0;  ///< w3 on l_3 = 1 / sigma(f_sup^b) (Eq. 7) [m]
+  /// w4 on l_4 = 1 / max(m(f_sup^b), min_margin), m the footprint's margin to the edges of its
+  /// level (not in the paper; FeasibilityChecker::footholdMargin) [m]
+  double margin = 0.0;
+  /// True if the edge cost has a term of the landing alone (l_3 or l_4).
+  bool usesLandingTerm() const { return clearance != 0 || margin != 0; }
   /// The weights that select one criterion alone.
   static EdgeCostWeights of(Criterion c);
 };
@@ -115,15 +120,28 @@ struct AStarOptions {
   double maxNodes = 2e7;      ///< memory cap: the search stops after generating this many nodes
 };
 
+/// Continuous foothold adjustment (issue 15; not in the paper, in the spirit of IHMC's "snap and
+/// wiggle"): when a primitive's footstep fails R1 but most of its footprint lies on one level, a
+/// small neighbourhood of its pose (x, y, theta), inside the R2 limits, is searched for the pose
+/// whose footprint is all on that level with the largest margin to the level's edges, and that
+/// pose is the candidate (docs/planner.md, "Foothold adjustment"). Off-line maps only.
+struct FootholdAdjustment {
+  double enabled = 0.0;        ///< 1: adjust footsteps that fail R1 (the paper: 0)
+  double maxShift = 0.06;      ///< largest displacement of the footstep per axis [m]
+  double maxRotation = 0.1;    ///< largest rotation of the footstep [rad]
+  double targetMargin = 0.02;  ///< margin to the level's edges sought beyond R1 [m]
+};
+
 /// All planner parameters, in typed groups; SI units. Defaults: the paper's values (Sec. 3.2.4)
 /// unless noted. Every scalar has a YAML key (parameterKeys(), docs/planner.md's table).
 struct PlannerParameters {
-  PrimitiveCatalogue catalogue;  ///< U (Sec. 3.2.4)
-  KinematicLimits kinematics;    ///< R2 (Eqs. 1-3): the robot's reach
-  SwingEngineParameters swing;   ///< Procedure 2
-  BodyVolume body;               ///< R3 (ii)
-  RrtOptions rrt;                ///< Algorithm 1's options
-  AStarOptions astar;            ///< the weighted A*'s options
+  PrimitiveCatalogue catalogue;   ///< U (Sec. 3.2.4)
+  KinematicLimits kinematics;     ///< R2 (Eqs. 1-3): the robot's reach
+  SwingEngineParameters swing;    ///< Procedure 2
+  BodyVolume body;                ///< R3 (ii)
+  RrtOptions rrt;                 ///< Algorithm 1's options
+  AStarOptions astar;             ///< the weighted A*'s options
+  FootholdAdjustment adjustment;  ///< continuous foothold adjustment (not in the paper)
 
   // R1 and the map.
   double footprintMargin = 0.0;   ///< enlargement of the sole on every side for R1 and R3 [m]
@@ -132,6 +150,8 @@ struct PlannerParameters {
   // Cost.
   EdgeCostWeights weights;     ///< edge cost weights (default: steps)
   double minClearance = 0.01;  ///< sigma is clamped to at least this in l_3 [m]
+  double minMargin = 0.01;     ///< the foothold margin is clamped to at least this in l_4 [m]
+  double maxMargin = 0.1;      ///< the foothold margin is measured up to this [m]
 
   // Timing written into the plan (Sec. 3.3 defaults).
   double singleSupportDuration = 0.6;  ///< T_ss [s]
@@ -174,9 +194,10 @@ std::string nonDefaultParameters(const PlannerParameters& p);
 /// "Planner and gait for another robot"): every length of the robot's reach, swing and body
 /// (the R2 limits dx, dy, dz, ell; h_min, h_max, dh; B's z_b, h_b, r_b and the disc's r_s, z_s;
 /// the catalogue's forward and lateral primitives; r_neigh, path_bias_sigma,
-/// astar_position_bin) times lengthScale, the step durations t_ss, t_ds times its square root
-/// (Froude similarity); angles, the map's tolerances, the footprint margin (positioning error)
-/// and every weight unchanged. Throws std::invalid_argument unless lengthScale > 0.
+/// astar_position_bin, foothold_max_shift) times lengthScale, the step durations t_ss, t_ds times
+/// its square root (Froude similarity); angles, the map's tolerances, the footprint margin
+/// (positioning error) and every weight unchanged. Throws std::invalid_argument unless lengthScale
+/// > 0.
 PlannerParameters scaledForRobot(const PlannerParameters& p, double lengthScale);
 
 /// Reads parameters from YAML text: a mapping of the keys of PlannerParameters::scalars() plus
