@@ -4,7 +4,8 @@ project(wos VERSION 0.1.0 LANGUAGES CXX)
 # wos: humanoid motion generation in a world of stairs (Cipriano et al., RAS 2023).
 # Modules (dependencies point one way):
 #   core <- terrain <- planning ; core <- qp <- gait ; core <- control ;
-#   sim (the only module that links MuJoCo) ; perception ; viz ; pipeline wires them ; apps/wos.
+#   sim (the only module that links MuJoCo) ; perception ; terrain, perception <- import ; viz ;
+#   pipeline wires them ; apps/wos.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,9 +35,13 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(mujoco REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# Terrain import (src/import): height-map PNGs, GeoTIFF, meshes.
+find_package(PNG REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(assimp REQUIRED)
 
 # Every module that exists is built; a module is src/<name>/CMakeLists.txt.
-set(WOS_MODULES core terrain planning qp gait control sim perception viz pipeline)
+set(WOS_MODULES core terrain planning qp gait control sim perception import viz pipeline)
 if(WOS_FUZZ)
   # The readers of user files only, instrumented for libFuzzer, ASan and UBSan.
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
