@@ -152,11 +152,26 @@ inline void writePly(const std::filesystem::path& path, const std::vector<Eigen:
   }
 }
 
-/// The stairs world seen by the project's depth camera model (perception::renderDepth with
-/// structured-light noise, then depthToPointCloud) from `frames` poses walking up to the stairs:
-/// camera 1.4 m high, pitched down 0.7 rad, yaw 0, x from 0.2 m in 0.05 m steps, y swaying
-/// +-0.3 m; fixed seed.
-inline std::vector<Eigen::Vector3f> stairsCloud(int frames = 12, std::uint64_t seed = 7) {
+/// The camera poses of stairsCloud(), a survey of the stairs from both ends (a down step hides
+/// the ground just behind it from a camera on the near side): 1.4 m high, pitched down 0.7 rad;
+/// `frames` poses walking from x = -0.6 m towards the stairs in 0.1 m steps, then as many from
+/// x = 4.6 m back towards them (yaw pi), the head swaying (y 1.5 +- 0.5 m, yaw +- 0.35 rad).
+inline std::vector<perception::CameraPose> stairsCameraPoses(int frames = 8) {
+  std::vector<perception::CameraPose> poses;
+  for (int side = 0; side < 2; ++side)
+    for (int k = 0; k < frames; ++k) {
+      const double x = side == 0 ? -0.6 + 0.1 * k : 4.6 - 0.1 * k;
+      const double yaw = (side == 0 ? 0.0 : M_PI) + 0.35 * std::sin(0.7 * k + 0.5);
+      poses.push_back(
+          perception::lookingPose(Vec3(x, 1.5 + 0.5 * std::sin(1.3 * k), 1.4), yaw, 0.7));
+    }
+  return poses;
+}
+
+/// The stairs world seen by the project's depth camera model from stairsCameraPoses():
+/// perception::renderDepth of the true map with the default structured-light noise (fixed seed),
+/// then depthToPointCloud; all frames' points together.
+inline std::vector<Eigen::Vector3f> stairsCloud(int frames = 8, std::uint64_t seed = 7) {
   const ElevationMap truth = buildElevationMap(stairsWorld());
   const auto K = perception::CameraIntrinsics::fromVerticalFov(160, 120, 0.785);
   const perception::StructuredLightNoise noise;
@@ -164,9 +179,7 @@ inline std::vector<Eigen::Vector3f> stairsCloud(int frames = 12, std::uint64_t s
   perception::DepthImage img;
   perception::PointCloud cloud;
   std::vector<Eigen::Vector3f> all;
-  for (int k = 0; k < frames; ++k) {
-    const auto pose =
-        perception::lookingPose(Vec3(0.2 + 0.05 * k, 1.5 + 0.3 * std::sin(1.3 * k), 1.4), 0.0, 0.7);
+  for (const auto& pose : stairsCameraPoses(frames)) {
     perception::renderDepth(truth, K, pose, img, &noise, &rng);
     perception::depthToPointCloud(img, K, pose, noise, cloud);
     all.insert(all.end(), cloud.points.begin(), cloud.points.end());
