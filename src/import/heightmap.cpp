@@ -147,8 +147,9 @@ GrayImage decodeGrayPng(const std::string& bytes, const std::string& source) {
     case 5:
       throw InputError(source, "interlace", "interlaced PNGs are not supported", "Adam7");
     default:
-      throw InputError(source, st.truncated ? "data" : "png",
-                       st.truncated ? "truncated file" : "cannot decode", st.message);
+      if (st.truncated)
+        throw InputError(source, "data", "truncated file", fmt::format("{} bytes", bytes.size()));
+      throw InputError(source, "png", "cannot decode", st.message);
   }
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);

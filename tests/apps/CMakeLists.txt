@@ -42,3 +42,9 @@ if(NOT WOS_SANITIZE)
   gtest_discover_tests(test_view DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 600
                        ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endif()
+# `wos import`: the test worlds of tests/import/import_worlds.hpp through the command line.
+wos_add_test(test_cli_import SOURCES test_cli_import.cpp
+             DEPS wos::perception wos::viz wos_test_support PNG::PNG)
+target_include_directories(test_cli_import PRIVATE ${PROJECT_SOURCE_DIR}/tests/import)
+add_dependencies(test_cli_import wos)
+target_compile_definitions(test_cli_import PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
