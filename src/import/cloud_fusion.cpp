@@ -26,6 +26,8 @@ ElevationMap fuseCloud(const std::vector<Eigen::Vector3f>& points, const CloudFu
                      "sigma^2 above the mapper's maxVariance (no cell would be kept)",
                      fmt::format("{}", o.sigma));
   if (points.empty()) throw InputError(source, "points", "the cloud has no (finite) point");
+  if (points.size() >= (std::uint64_t{1} << 32))
+    throw InputError(source, "points", "more than 4 billion points", std::to_string(points.size()));
   const double r = o.geometry.resolution.value_or(0.02);
   Bounds b;
   if (o.geometry.bounds) {

@@ -15,3 +15,14 @@ target_include_directories(fuzz_robot_model PRIVATE ${PROJECT_SOURCE_DIR}/includ
 target_link_libraries(fuzz_robot_model PRIVATE wos::core tinyxml2::tinyxml2 wos_warnings)
 target_compile_options(fuzz_robot_model PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_robot_model PRIVATE -fsanitize=fuzzer)
+# The point-cloud and height-map readers of src/import (`wos import`): their sources need core,
+# terrain and libpng only (not GDAL, assimp or the perception module), so they are compiled into
+# the target directly.
+add_executable(fuzz_point_cloud fuzz_point_cloud.cpp ${PROJECT_SOURCE_DIR}/src/import/cloud_io.cpp
+                                ${PROJECT_SOURCE_DIR}/src/import/heightmap.cpp
+                                ${PROJECT_SOURCE_DIR}/src/import/raster.cpp)
+target_include_directories(fuzz_point_cloud PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(fuzz_point_cloud PRIVATE wos::terrain wos::core PNG::PNG fmt::fmt yaml-cpp
+                                               wos_warnings)
+target_compile_options(fuzz_point_cloud PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_point_cloud PRIVATE -fsanitize=fuzzer)
