@@ -33,7 +33,7 @@ struct ImportOptions {
   std::string kind;              ///< heightmap, geotiff, cloud or mesh
   std::string input;             ///< the file to import
   std::string output;            ///< OUT.json
-  std::string png;               ///< picture (default OUT.png)
+  std::string png;               ///< picture (default OUT.elevation.png)
   double resolution = 0.0;       ///< 0: the input's own (rasters) or 0.02 m
   std::vector<double> bounds;    ///< XMIN YMIN XMAX YMAX [m]
   double sigma = 0.01;           ///< cloud: per-point height sigma [m]
@@ -97,7 +97,7 @@ int run(const ImportOptions& o) {
   std::string ext = fs::path(o.output).extension().string();
   if (ext != ".json") throw InputError(o.output, "-o", "the map header must end in .json", ext);
   const std::string png =
-      o.png.empty() ? fs::path(o.output).replace_extension(".png").string() : o.png;
+      o.png.empty() ? fs::path(o.output).replace_extension(".elevation.png").string() : o.png;
   viz::pictureFormatOf(png);
   const std::string elevationNpy =
       (fs::path(o.output).parent_path() / (fs::path(o.output).stem().string() + ".elevation.npy"))
@@ -176,7 +176,8 @@ std::function<int()> setupImport(CLI::App& app) {
   auto o = std::make_shared<ImportOptions>();
   app.description(
       "Import terrain into a wos elevation map (OUT.json + OUT.elevation.npy, docs/terrain.md)\n"
-      "and draw it (OUT.png). Prints a JSON summary (cells, known fraction, height range).\n"
+      "and draw it (OUT.elevation.png). Prints a JSON summary (cells, known fraction, height "
+      "range).\n"
       "Unknown cells stay unknown (NaN): the planners treat them as infeasible.");
   app.footer(
       "\nKinds:\n"
@@ -207,7 +208,7 @@ std::function<int()> setupImport(CLI::App& app) {
   app.add_option("input", o->input, "The file to import")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", o->output, "The map to write: OUT.json (layers beside it)")
       ->required();
-  app.add_option("--png", o->png, "The picture of the map (PNG or SVG; default OUT.png)");
+  app.add_option("--png", o->png, "The picture of the map (PNG or SVG; default OUT.elevation.png)");
   app.add_option("--resolution", o->resolution,
                  "Cell side [m] (default: the pixel size of rasters, 0.02 m otherwise)")
       ->check(CLI::Range(0.005, 0.2));

@@ -36,14 +36,16 @@ TEST(CliImport, HeightmapWritesTheMapAndItsPicture) {
   const fs::path yaml = itest::writeStairsHeightmap(dir());
   const fs::path out = dir() / "stairs-map.json";
   fs::remove(out);
-  fs::remove(dir() / "stairs-map.png");
+  fs::remove(dir() / "stairs-map.elevation.png");
+  // -o beside the image with its name: the default picture (OUT.elevation.png) is not the image.
+  ASSERT_EQ(test::runWos("import heightmap " + q(yaml) + " -o " + q(dir() / "stairs.json")), 0);
   ASSERT_EQ(test::runWos("import heightmap " + q(yaml) + " -o " + q(out)), 0);
   const ElevationMap m = loadElevationMap(out.string());
   const ElevationMap truth = buildElevationMap(itest::stairsWorld());
   ASSERT_EQ(m.cellsX(), truth.cellsX());
   EXPECT_NEAR(m.elevation(Vec2(2.2, 1.5)), 0.16, 1e-6);
   EXPECT_TRUE(ElevationMap::isUnknown(m.elevation(Vec2(3.9, 0.1))));  // nodata corner
-  const auto [w, h] = test::pngSize(dir() / "stairs-map.png");
+  const auto [w, h] = test::pngSize(dir() / "stairs-map.elevation.png");
   EXPECT_GT(w, 400);
   EXPECT_GT(h, 300);
   // The PNG given instead of its sidecar; a coarser resolution.

@@ -195,6 +195,24 @@ TEST(Heightmap, BadInputIsAnInputErrorNamingTheField) {
     EXPECT_EQ(e.value(), "RGB");
     EXPECT_NE(std::string(e.what()).find("rgb.png"), std::string::npos);
   }
+  // Headers claiming absurd dimensions (16 bytes of pixel data follow): refused before allocating.
+  const auto headerOnly = [&](const char* name, png_uint_32 w, png_uint_32 h) {
+    FILE* f = std::fopen((dir() / name).c_str(), "wb");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, f);
+    png_set_IHDR(png, info, w, h, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    // One small IDAT chunk, so that the header is read completely (png_read_info stops there).
+    const png_byte idat[5] = {'I', 'D', 'A', 'T', 0}, zeros[16] = {};
+    png_write_chunk(png, idat, zeros, sizeof zeros);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    return (dir() / name).string();
+  };
+  EXPECT_EQ(errorField([&] { readGrayPng(headerOnly("huge.png", 100000, 100000)); }), "dimensions");
+  EXPECT_EQ(errorField([&] { readGrayPng(headerOnly("big.png", 6000, 6000)); }), "png");
   itest::writeGrayPng(dir() / "eight.png", 2, 2, 8, {1, 2, 3, 4});
   writeText(dir() / "eight.yaml",
             "resolution: 0.1\norigin: [0, 0]\nheight_scale: 1\nnodata: 300\n");
