@@ -15,8 +15,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string rest(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
     switch (data[0] % 3) {
-      case 0: (void)wos::importer::parsePly(rest, "fuzz.ply"); break;
-      case 1: (void)wos::importer::parsePcd(rest, "fuzz.pcd"); break;
+      case 0:
+        (void)wos::importer::parsePly(rest, "fuzz.ply");
+        break;
+      case 1:
+        (void)wos::importer::parsePcd(rest, "fuzz.pcd");
+        break;
       default: {
         const wos::importer::GrayImage img = wos::importer::decodeGrayPng(rest, "fuzz.png");
         wos::importer::HeightmapSpec spec;
