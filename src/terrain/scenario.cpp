@@ -4,10 +4,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include "wos/core/yaml_reader.hpp"
+#include "wos/terrain/map_io.hpp"
 
 namespace wos {
 namespace {
@@ -86,12 +89,12 @@ FootPose readFootPose(YamlMap& m, const std::string& key) {
 
 // Describes why a footprint is not on one patch, for error messages.
 std::string footprintProblem(const ElevationMap& map, const OrientedRect& fp) {
-  bool hole = false, unknown = false;
+  bool hole = false, unknown = false, outside = false;
   std::set<float> heights;
   map.forEachCellIn(fp, [&](const CellIndex& c) {
     const float z = map.at(c);
     if (!map.contains(c))
-      unknown = true;
+      outside = true;
     else if (ElevationMap::isHole(z))
       hole = true;
     else if (ElevationMap::isUnknown(z))
@@ -100,7 +103,8 @@ std::string footprintProblem(const ElevationMap& map, const OrientedRect& fp) {
       heights.insert(z);
     return true;
   });
-  if (unknown) return "the foot's footprint leaves the map";
+  if (outside) return "the foot's footprint leaves the map";
+  if (unknown) return "the foot's footprint covers unknown cells of the terrain map";
   if (hole) return "the foot's footprint covers a hole (no ground)";
   std::string hs;
   for (float z : heights) hs += (hs.empty() ? "" : ", ") + fmtNum(z);
@@ -155,6 +159,7 @@ namespace {
 ElevationMap rasterize(const Scenario& s, const std::vector<Patch>& patches) {
   ElevationMap map(s.bounds, s.resolution,
                    s.ground ? static_cast<float>(*s.ground) : ElevationMap::kHole);
+  if (s.terrain) map.elevationLayer() = s.terrain->map->elevationLayer();
   for (const Patch& p : patches) {
     const float top = static_cast<float>(p.height);
     map.forEachMapCellIn(p.section(), [&](const CellIndex& c) {
@@ -184,6 +189,59 @@ Stance initialStance(const Scenario& s, const ElevationMap& map) {
   return s.startSwing == Foot::Left ? Stance{left, right} : Stance{right, left};
 }
 
+namespace {
+
+// The largest map header read for terrain.map [bytes]: a real one is a few hundred bytes.
+constexpr std::uintmax_t kMaxMapHeaderBytes = 1 << 20;
+
+// The scenario's `terrain` field: {map: PATH}, PATH relative to the scenario file's folder or
+// absolute. Only a regular file named *.json of at most 1 MiB is opened (never a device, a fifo or
+// a folder: a fuzzed path cannot hang the reader); map_io checks the rest.
+TerrainMap readTerrain(YamlMap& t, const std::string& source) {
+  namespace fs = std::filesystem;
+  const std::string given = t.string("map");
+  t.finish();
+  if (given.empty()) t.fail("map", "must name a wos-elevation-map .json file", "\"\"");
+  fs::path file(given);
+  std::error_code ec;
+  if (file.is_relative()) file = fs::absolute(fs::path(source), ec).parent_path() / file;
+  file = file.lexically_normal();
+  const std::string shown = "'" + given + "'";
+  if (file.extension() != ".json") t.fail("map", "must name a wos-elevation-map .json file", shown);
+  if (!fs::is_regular_file(file, ec))
+    t.fail("map", "no such map file (" + file.string() + ")", shown);
+  const auto size = fs::file_size(file, ec);
+  if (ec || size > kMaxMapHeaderBytes)
+    t.fail("map", "not a map header (larger than 1 MiB): " + file.string(), shown);
+  const ElevationMap loaded = loadElevationMap(file.string());
+  if (!(loaded.resolution() >= kMinResolution && loaded.resolution() <= kMaxResolution))
+    t.fail("map",
+           fmt::format("the map's resolution must lie in [{:g}, {:g}] m", kMinResolution,
+                       kMaxResolution),
+           fmtNum(loaded.resolution()));
+  const Vec2 far = loaded.bounds().min.cwiseAbs().cwiseMax(loaded.bounds().max.cwiseAbs());
+  if (far.maxCoeff() > kMaxCoordinate)
+    t.fail("map", "the map must lie within 10 km (1e4 m) of the origin", file.string());
+  for (Eigen::Index i = 0; i < loaded.elevationLayer().size(); ++i) {
+    const float z = loaded.elevationLayer().data()[i];
+    if (ElevationMap::isGround(z) && std::abs(z) > kMaxHeight)
+      t.fail("map", "a height outside [-100, 100] m in " + file.string(), fmtNum(z));
+  }
+  // Only the elevation layer: a saved on-line map's variance or clearance means nothing here.
+  auto map = std::make_shared<ElevationMap>(loaded.bounds(), loaded.resolution());
+  if (map->cellsX() != loaded.cellsX() || map->cellsY() != loaded.cellsY())
+    t.fail("map", "the map's grid cannot be rebuilt from its bounds", file.string());
+  map->elevationLayer() = loaded.elevationLayer();
+  return {file.string(), std::move(map)};
+}
+
+std::string fmtBounds(const Bounds& b) {
+  return fmt::format("{{x: [{:g}, {:g}], y: [{:g}, {:g}]}}", b.min.x(), b.max.x(), b.min.y(),
+                     b.max.y());
+}
+
+}  // namespace
+
 Scenario parseScenario(const std::string& text, const std::string& source) {
   const YAML::Node root = parseYaml(text, source);
   if (!root || root.IsNull()) throw InputError(source, "", "the scenario file is empty");
@@ -193,42 +251,74 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   s.name = m.string("name");
   if (s.name.empty()) m.fail("name", "must not be empty");
   s.description = m.string("description", "");
-  s.resolution = m.number("resolution", 0.02);
-  if (s.resolution < kMinResolution || s.resolution > kMaxResolution)
-    m.fail("resolution", fmt::format("must lie in [{:g}, {:g}] m", kMinResolution, kMaxResolution),
-           fmtNum(s.resolution));
-  {
-    YamlMap b = m.map("bounds");
-    const auto x = b.numbers("x", 2), y = b.numbers("y", 2);
-    if (!(x[0] < x[1]))
-      b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
-    if (!(y[0] < y[1]))
-      b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
-    for (const auto& [k, v] : {std::pair{"x", x}, std::pair{"y", y}})
-      if (std::abs(v[0]) > kMaxCoordinate || std::abs(v[1]) > kMaxCoordinate)
-        b.fail(k, "must lie within 10 km (1e4 m) of the origin",
-               fmt::format("[{:g}, {:g}]", v[0], v[1]));
-    b.finish();
-    s.bounds = {Vec2(x[0], y[0]), Vec2(x[1], y[1])};
-    const Vec2 n = ElevationMap::cellCounts(s.bounds, s.resolution);
-    const double cells = n.x() * n.y();
-    if (!(cells <= ElevationMap::kMaxCells))
-      m.fail("bounds", "the map would have more than 40 million cells at this resolution",
-             fmtNum(cells));
+  if (m.has("terrain")) {
+    YamlMap t = m.map("terrain");
+    s.terrain = readTerrain(t, source);
   }
-  s.ground = m.optionalNumber("ground");
-  if (s.ground && std::abs(*s.ground) > kMaxHeight)
-    m.fail("ground", "must lie in [-100, 100] m", fmtNum(*s.ground));
+  if (s.terrain) {
+    // The map's grid is the scenario's; resolution and bounds, if given, must agree with it.
+    s.resolution = s.terrain->map->resolution();
+    s.bounds = s.terrain->map->bounds();
+    if (const auto r = m.optionalNumber("resolution"); r && std::abs(*r - s.resolution) > 1e-9)
+      m.fail("resolution",
+             fmt::format("disagrees with terrain.map's resolution ({:g} m)", s.resolution),
+             fmtNum(*r));
+    if (m.has("bounds")) {
+      YamlMap b = m.map("bounds");
+      const auto x = b.numbers("x", 2), y = b.numbers("y", 2);
+      b.finish();
+      const Bounds given{Vec2(x[0], y[0]), Vec2(x[1], y[1])};
+      if ((given.min - s.bounds.min).cwiseAbs().maxCoeff() > 1e-6 ||
+          (given.max - s.bounds.max).cwiseAbs().maxCoeff() > 1e-6)
+        m.fail("bounds",
+               "disagrees with terrain.map's bounds " + fmtBounds(s.bounds) +
+                   " (leave it out: the map gives it)",
+               fmtBounds(given));
+    }
+    if (m.has("ground"))
+      m.fail("ground",
+             "meaningless with terrain.map: the map gives the ground of every cell (leave it out)",
+             fmtNum(m.number("ground")));
+  } else {
+    s.resolution = m.number("resolution", 0.02);
+    if (s.resolution < kMinResolution || s.resolution > kMaxResolution)
+      m.fail("resolution",
+             fmt::format("must lie in [{:g}, {:g}] m", kMinResolution, kMaxResolution),
+             fmtNum(s.resolution));
+    {
+      YamlMap b = m.map("bounds");
+      const auto x = b.numbers("x", 2), y = b.numbers("y", 2);
+      if (!(x[0] < x[1]))
+        b.fail("x", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", x[0], x[1]));
+      if (!(y[0] < y[1]))
+        b.fail("y", "expected [min, max] with min < max", fmt::format("[{:g}, {:g}]", y[0], y[1]));
+      for (const auto& [k, v] : {std::pair{"x", x}, std::pair{"y", y}})
+        if (std::abs(v[0]) > kMaxCoordinate || std::abs(v[1]) > kMaxCoordinate)
+          b.fail(k, "must lie within 10 km (1e4 m) of the origin",
+                 fmt::format("[{:g}, {:g}]", v[0], v[1]));
+      b.finish();
+      s.bounds = {Vec2(x[0], y[0]), Vec2(x[1], y[1])};
+      const Vec2 n = ElevationMap::cellCounts(s.bounds, s.resolution);
+      const double cells = n.x() * n.y();
+      if (!(cells <= ElevationMap::kMaxCells))
+        m.fail("bounds", "the map would have more than 40 million cells at this resolution",
+               fmtNum(cells));
+    }
+    s.ground = m.optionalNumber("ground");
+    if (s.ground && std::abs(*s.ground) > kMaxHeight)
+      m.fail("ground", "must lie in [-100, 100] m", fmtNum(*s.ground));
+  }
   s.friction = m.optionalNumber("friction");
   if (s.friction && !(*s.friction > 0.0 && *s.friction <= 5.0))
     m.fail("friction", "must lie in (0, 5]", fmtNum(*s.friction));
-  m.sequence(
-      "patches",
-      [&](const YAML::Node& n, const std::string& path) {
-        YamlMap p(n, source, path);
-        s.patches.push_back(readPatch(p));
-      },
-      /*allowEmpty=*/s.ground.has_value());
+  if (!s.terrain || m.has("patches"))
+    m.sequence(
+        "patches",
+        [&](const YAML::Node& n, const std::string& path) {
+          YamlMap p(n, source, path);
+          s.patches.push_back(readPatch(p));
+        },
+        /*allowEmpty=*/s.ground.has_value() || s.terrain.has_value());
   if (s.patches.size() > kMaxPatches)
     m.fail("patches", "more than 100,000 patches", std::to_string(s.patches.size()));
   {
@@ -348,6 +438,9 @@ std::string toYaml(const Scenario& s) {
   e << YAML::Key << "y" << YAML::Value;
   seq({s.bounds.min.y(), s.bounds.max.y()});
   e << YAML::EndMap;
+  if (s.terrain)
+    e << YAML::Key << "terrain" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "map"
+      << YAML::Value << s.terrain->file << YAML::EndMap;
   if (s.ground) e << YAML::Key << "ground" << YAML::Value << *s.ground;
   if (s.friction) e << YAML::Key << "friction" << YAML::Value << *s.friction;
   e << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "wos/core/error.hpp"
+#include "wos/terrain/map_io.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos_test_temp.hpp"
 
@@ -224,4 +226,179 @@ start:)");
             "s.yaml: moving_obstacles[0].speed: unknown field");
   EXPECT_EQ(errorOf(replace(y, "size: [0.3, 0.3]", "size: [0.3, .nan]")),
             "s.yaml: moving_obstacles[0].patch.size[1]: NaN is not allowed (got '.nan')");
+}
+
+namespace {
+
+// A 2 m x 1 m map at 0.02 m: ground 0 on x < 1, a 0.1 m step beyond, a band of unknown cells
+// (NaN) across y in 1.5 <= x < 1.6 and a hole (-inf) at 0.6 <= x < 0.7, y >= 0.3.
+ElevationMap sampleMap() {
+  ElevationMap m(Bounds{Vec2(-0.5, -0.5), Vec2(1.5, 0.5)}, 0.02, 0.0f);
+  for (int ix = 0; ix < m.cellsX(); ++ix)
+    for (int iy = 0; iy < m.cellsY(); ++iy) {
+      const Vec2 c = m.center({ix, iy});
+      if (c.x() >= 1.0) m.set({ix, iy}, 0.1f);
+      if (c.x() >= 1.3 && c.x() < 1.4) m.set({ix, iy}, ElevationMap::kUnknown);
+      if (c.x() >= 0.6 && c.x() < 0.7 && c.y() >= 0.3) m.set({ix, iy}, ElevationMap::kHole);
+    }
+  return m;
+}
+
+const char* kMapScenario = R"(name: mapped
+terrain: {map: world/map.json}
+start: {left: [0.0, 0.1, 0.0], right: [0.0, -0.1, 0.0]}
+goal: {center: [1.2, 0.0], radius: 0.2}
+)";
+
+// The folder of a map scenario: SCENARIO_DIR/world/map.json (+ .npy) and the scenario's path.
+std::filesystem::path mapScenarioDir() {
+  const auto dir = test::tempDir("wos_test_scenario_map");
+  std::filesystem::create_directories(dir / "world");
+  saveElevationMap(sampleMap(), (dir / "world" / "map.json").string());
+  return dir;
+}
+
+std::string mapErrorOf(const std::string& yaml) {
+  try {
+    parseScenario(yaml, (mapScenarioDir() / "s.yaml").string());
+  } catch (const InputError& e) {
+    std::string what = e.what();
+    const std::string dir = mapScenarioDir().string() + "/";
+    for (auto at = what.find(dir); at != std::string::npos; at = what.find(dir))
+      what.replace(at, dir.size(), "DIR/");
+    return what;
+  }
+  return "<no error>";
+}
+
+}  // namespace
+
+TEST(ScenarioTerrainMap, TheMapIsTheWorldWithItsUnknownCellsAndHoles) {
+  const auto dir = mapScenarioDir();
+  const Scenario s = parseScenario(kMapScenario, (dir / "s.yaml").string());
+  ASSERT_TRUE(s.terrain);
+  EXPECT_EQ(s.terrain->file, (dir / "world" / "map.json").string());
+  EXPECT_DOUBLE_EQ(s.resolution, 0.02);
+  EXPECT_NEAR(s.bounds.min.x(), -0.5, 1e-12);
+  EXPECT_NEAR(s.bounds.max.y(), 0.5, 1e-12);
+  EXPECT_TRUE(s.patches.empty());
+  EXPECT_FALSE(s.ground);
+  const ElevationMap m = buildElevationMap(s);
+  const ElevationMap truth = sampleMap();
+  ASSERT_EQ(m.cellsX(), truth.cellsX());
+  ASSERT_EQ(m.cellsY(), truth.cellsY());
+  EXPECT_TRUE(m.origin().isApprox(truth.origin()));
+  int unknown = 0, holes = 0;
+  for (int ix = 0; ix < m.cellsX(); ++ix)
+    for (int iy = 0; iy < m.cellsY(); ++iy) {
+      const float a = m.at({ix, iy}), b = truth.at({ix, iy});
+      if (ElevationMap::isUnknown(b)) {
+        EXPECT_TRUE(ElevationMap::isUnknown(a));
+        ++unknown;
+      } else if (ElevationMap::isHole(b)) {
+        EXPECT_TRUE(ElevationMap::isHole(a));
+        ++holes;
+      } else {
+        EXPECT_EQ(a, b);
+      }
+    }
+  EXPECT_EQ(unknown, 5 * 50);
+  EXPECT_EQ(holes, 5 * 10);
+  EXPECT_TRUE(m.layerNames().empty());
+  EXPECT_DOUBLE_EQ(initialStance(s, m).support.position.z(), 0.0);
+}
+
+TEST(ScenarioTerrainMap, PatchesAreDrawnOnTopAndTheHighestWins) {
+  const auto dir = mapScenarioDir();
+  const std::string y = replace(kMapScenario, "start:", R"(patches:
+  - {center: [0.5, 0.0], size: [0.2, 0.2], height: 0.3}
+  - {center: [1.35, 0.0], size: [0.2, 0.2], height: 0.05}
+  - {center: [1.2, -0.3], size: [0.2, 0.2], height: 0.05}
+start:)");
+  const Scenario s = parseScenario(y, (dir / "s.yaml").string());
+  ASSERT_EQ(s.patches.size(), 3u);
+  const ElevationMap m = buildElevationMap(s);
+  EXPECT_FLOAT_EQ(m.elevation(Vec2(0.5, 0.0)), 0.3f);    // above the map's 0
+  EXPECT_FLOAT_EQ(m.elevation(Vec2(1.35, 0.0)), 0.05f);  // over unknown cells: known now
+  EXPECT_FLOAT_EQ(m.elevation(Vec2(1.2, -0.3)), 0.1f);   // below the map's 0.1 step: the map's
+  EXPECT_TRUE(ElevationMap::isUnknown(m.elevation(Vec2(1.35, 0.3))));
+}
+
+TEST(ScenarioTerrainMap, RoundTripsThroughYamlFromAnywhere) {
+  const auto dir = mapScenarioDir();
+  const Scenario a = parseScenario(kMapScenario, (dir / "s.yaml").string());
+  const std::string text = toYaml(a);
+  EXPECT_NE(text.find("terrain: {map: " + a.terrain->file + "}"), std::string::npos) << text;
+  // The written path is absolute: the YAML reads the same map wherever it is parsed.
+  const Scenario b = test::fromAnotherDirectory([&] { return parseScenario(text, "rt.yaml"); });
+  ASSERT_TRUE(b.terrain);
+  EXPECT_EQ(b.terrain->file, a.terrain->file);
+  EXPECT_EQ(b.resolution, a.resolution);
+  EXPECT_EQ(b.bounds.min, a.bounds.min);
+  EXPECT_EQ(b.bounds.max, a.bounds.max);
+  EXPECT_EQ(toYaml(b), text);
+  const ElevationMap ma = buildElevationMap(a), mb = buildElevationMap(b);
+  // NaN != NaN: compare the bit patterns.
+  ASSERT_EQ(ma.elevationLayer().size(), mb.elevationLayer().size());
+  EXPECT_EQ(std::memcmp(ma.elevationLayer().data(), mb.elevationLayer().data(),
+                        sizeof(float) * static_cast<std::size_t>(ma.elevationLayer().size())),
+            0);
+}
+
+TEST(ScenarioTerrainMap, AgreeingResolutionAndBoundsAreAccepted) {
+  const auto dir = mapScenarioDir();
+  const std::string y = replace(
+      kMapScenario, "start:", "resolution: 0.02\nbounds: {x: [-0.5, 1.5], y: [-0.5, 0.5]}\nstart:");
+  EXPECT_NO_THROW(parseScenario(y, (dir / "s.yaml").string()));
+}
+
+TEST(ScenarioTerrainMap, ErrorsNameFileFieldAndValue) {
+  const std::string base = kMapScenario;
+  EXPECT_EQ(mapErrorOf(replace(base, "world/map.json", "world/none.json")),
+            "DIR/s.yaml: terrain.map: no such map file (DIR/world/none.json) (got "
+            "'world/none.json')");
+  EXPECT_EQ(mapErrorOf(replace(base, "world/map.json", "world/map.elevation.npy")),
+            "DIR/s.yaml: terrain.map: must name a wos-elevation-map .json file (got "
+            "'world/map.elevation.npy')");
+  EXPECT_EQ(mapErrorOf(replace(base, "world/map.json", "/dev/zero")),
+            "DIR/s.yaml: terrain.map: must name a wos-elevation-map .json file (got '/dev/zero')");
+  EXPECT_EQ(mapErrorOf(replace(base, "{map: world/map.json}", "{map: world/map.json, z: 1}")),
+            "DIR/s.yaml: terrain.z: unknown field");
+  EXPECT_EQ(mapErrorOf(replace(base, "start:", "resolution: 0.04\nstart:")),
+            "DIR/s.yaml: resolution: disagrees with terrain.map's resolution (0.02 m) (got 0.04)");
+  EXPECT_EQ(mapErrorOf(replace(base, "start:", "bounds: {x: [-1, 1.5], y: [-0.5, 0.5]}\nstart:")),
+            "DIR/s.yaml: bounds: disagrees with terrain.map's bounds {x: [-0.5, 1.5], y: [-0.5, "
+            "0.5]} (leave it out: the map gives it) (got {x: [-1, 1.5], y: [-0.5, 0.5]})");
+  EXPECT_EQ(mapErrorOf(replace(base, "start:", "ground: 0\nstart:")),
+            "DIR/s.yaml: ground: meaningless with terrain.map: the map gives the ground of every "
+            "cell (leave it out) (got 0)");
+  // The start stance must stand on known ground of one height.
+  EXPECT_EQ(mapErrorOf(replace(base, "left: [0.0, 0.1, 0.0]", "left: [1.33, 0.1, 0.0]")),
+            "DIR/s.yaml: start.left: the foot's footprint covers unknown cells of the terrain map "
+            "(got [1.33, 0.1, 0])");
+  EXPECT_EQ(mapErrorOf(replace(base, "left: [0.0, 0.1, 0.0]", "left: [0.65, 0.35, 0.0]")),
+            "DIR/s.yaml: start.left: the foot's footprint covers a hole (no ground) (got [0.65, "
+            "0.35, 0])");
+  EXPECT_EQ(mapErrorOf(replace(base, "left: [0.0, 0.1, 0.0]", "left: [1.0, 0.1, 0.0]")),
+            "DIR/s.yaml: start.left: the foot is not fully on one patch: its footprint covers "
+            "heights 0, 0.1 m (got [1, 0.1, 0])");
+  EXPECT_EQ(mapErrorOf(replace(base, "center: [1.2, 0.0]", "center: [2.2, 0.0]")),
+            "DIR/s.yaml: goal.center: the goal lies outside the map bounds (got [2.2, 0])");
+}
+
+TEST(ScenarioTerrainMap, AMalformedMapIsAnInputErrorNamingTheMapFile) {
+  const auto dir = mapScenarioDir();
+  const auto bad = dir / "world" / "bad.json";
+  std::ofstream(bad) << R"({"format": "wos-elevation-map", "version": 2})";
+  EXPECT_EQ(mapErrorOf(replace(kMapScenario, "world/map.json", "world/bad.json")),
+            "DIR/world/bad.json: version: unsupported version (got 2)");
+  std::filesystem::create_directories(dir / "world" / "folder.json");
+  EXPECT_EQ(mapErrorOf(replace(kMapScenario, "world/map.json", "world/folder.json")),
+            "DIR/s.yaml: terrain.map: no such map file (DIR/world/folder.json) (got "
+            "'world/folder.json')");
+  // A map at a resolution the planner does not take.
+  ElevationMap fine(Bounds{Vec2(-0.5, -0.5), Vec2(0.5, 0.5)}, 0.004, 0.0f);
+  saveElevationMap(fine, (dir / "world" / "fine.json").string());
+  EXPECT_EQ(mapErrorOf(replace(kMapScenario, "world/map.json", "world/fine.json")),
+            "DIR/s.yaml: terrain.map: the map's resolution must lie in [0.005, 0.2] m (got 0.004)");
 }

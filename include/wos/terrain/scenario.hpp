@@ -5,6 +5,7 @@
 /// (YAML) is documented in docs/scenario-format.md.
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,14 +62,22 @@ struct FootPose {
   double yaw = 0.0;        ///< [rad]
 };
 
+/// A world given as an elevation map file (scenario field `terrain.map`, docs/scenario-format.md):
+/// its cells are the ground (NaN cells stay unknown, -inf cells are holes).
+struct TerrainMap {
+  std::string file;  ///< the map's JSON header, an absolute path (as written back by toYaml)
+  std::shared_ptr<const ElevationMap> map;  ///< its elevation layer (other layers dropped)
+};
+
 /// Everything a scenario file holds.
 struct Scenario {
-  std::string name;              ///< scenario name
-  std::string description;       ///< free text
-  std::string source;            ///< file it was read from ("" if built in code)
-  double resolution = 0.02;      ///< map cell size [m]
-  Bounds bounds;                 ///< map extent [m]
-  std::vector<Patch> patches;    ///< the patches
+  std::string name;                   ///< scenario name
+  std::string description;            ///< free text
+  std::string source;                 ///< file it was read from ("" if built in code)
+  double resolution = 0.02;           ///< map cell size [m] (a terrain map's, if there is one)
+  Bounds bounds;                      ///< map extent [m] (a terrain map's, if there is one)
+  std::optional<TerrainMap> terrain;  ///< the world's ground as a map (patches drawn on top)
+  std::vector<Patch> patches;         ///< the patches
   std::optional<double> ground;  ///< height of the ground outside the patches; none: a hole [m]
   /// Coulomb friction coefficient of the ground for the simulation; none: the simulator's
   /// default (0.7) [-].
@@ -97,7 +106,8 @@ Scenario parseScenario(const std::string& yamlText, const std::string& source);
 std::string toYaml(const Scenario& s);
 
 /// Rasterises the patches into an elevation map: each cell gets the highest top among the patches
-/// overlapping it with positive area (conservative at patch borders), else the ground, else kHole.
+/// overlapping it with positive area (conservative at patch borders) and the terrain map's height
+/// there; without either, the terrain map's value (unknown or hole), else the ground, else kHole.
 ElevationMap buildElevationMap(const Scenario& s);
 /// The elevation map of the world as it is at time t [s] (moving obstacles included).
 ElevationMap buildElevationMap(const Scenario& s, double t);
