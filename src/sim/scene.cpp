@@ -9,20 +9,31 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "wos/core/error.hpp"
 
 namespace wos::sim {
 
 namespace {
 
+// The lowest top of the world [m]: of the patches, the ground and the terrain map's cells (0 if
+// there is none).
 double lowestLevel(const Scenario& s) {
-  double lowest = s.ground.value_or(0.0);
-  if (!s.ground && !s.patches.empty()) lowest = s.patches.front().height;
+  double lowest = std::numeric_limits<double>::infinity();
+  if (s.ground) lowest = *s.ground;
   for (const Patch& p : s.patches) lowest = std::min(lowest, p.height);
-  return lowest;
+  if (s.terrain) {
+    const Eigen::MatrixXf& z = s.terrain->map->elevationLayer();
+    for (Eigen::Index i = 0; i < z.size(); ++i)
+      if (ElevationMap::isGround(z.data()[i])) lowest = std::min(lowest, double{z.data()[i]});
+  }
+  return std::isfinite(lowest) ? lowest : 0.0;
 }
 
 // A colour for a top height: low levels grey-blue, higher ones warmer; tall walls dark grey.
@@ -44,6 +55,41 @@ std::string commentSafe(const std::string& text) {
 }
 
 }  // namespace
+
+std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit) {
+  const int nx = map.cellsX(), ny = map.cellsY();
+  const Eigen::MatrixXf& z = map.elevationLayer();
+  // taken(ix, iy): the cell is in a box already.
+  std::vector<char> taken(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), 0);
+  const auto isTaken = [&](int ix, int iy) -> char& {
+    return taken[static_cast<std::size_t>(ix) * static_cast<std::size_t>(ny) +
+                 static_cast<std::size_t>(iy)];
+  };
+  std::vector<TerrainBox> boxes;
+  for (int ix = 0; ix < nx; ++ix) {
+    for (int iy = 0; iy < ny; ++iy) {
+      const float h = z(ix, iy);
+      if (isTaken(ix, iy) || !ElevationMap::isGround(h)) continue;
+      if (boxes.size() == limit) {
+        boxes.push_back({ix, iy, ix + 1, iy + 1, h});
+        return boxes;
+      }
+      // The run along y, then as many columns along x as hold the same run.
+      int iy1 = iy + 1;
+      while (iy1 < ny && !isTaken(ix, iy1) && z(ix, iy1) == h) ++iy1;
+      int ix1 = ix + 1;
+      for (; ix1 < nx; ++ix1) {
+        bool same = true;
+        for (int j = iy; j < iy1 && same; ++j) same = !isTaken(ix1, j) && z(ix1, j) == h;
+        if (!same) break;
+      }
+      for (int i = ix; i < ix1; ++i)
+        for (int j = iy; j < iy1; ++j) isTaken(i, j) = 1;
+      boxes.push_back({ix, iy, ix1, iy1, h});
+    }
+  }
+  return boxes;
+}
 
 double sceneBottom(const Scenario& s, const SceneOptions& options) {
   return lowestLevel(s) - options.depthBelowLowest;
@@ -132,6 +178,36 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
          {"rgba", colourFor(p.height, lowest)},
          {"group", "0"},
          {"friction", friction}}));
+  }
+  // The terrain map's ground: a box per rectangle of cells of one height, from its top down to the
+  // bottom, with the patches' colours and contact parameters; holes and unknown cells stay empty
+  // (the robot falls there, as into a scenario's holes).
+  if (s.terrain) {
+    const ElevationMap& map = *s.terrain->map;
+    const std::vector<TerrainBox> boxes = terrainBoxes(map, options.maxTerrainBoxes);
+    if (boxes.size() > options.maxTerrainBoxes)
+      throw InputError(s.terrain->file, "",
+                       fmt::format("the simulated world would take more than {} boxes (one per "
+                                   "rectangle of cells of one height): too many distinct heights",
+                                   options.maxTerrainBoxes));
+    const double r = map.resolution();
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const TerrainBox& b = boxes[i];
+      const double top = b.height;
+      const double halfHeight = std::max(0.5 * (top - bottom), 1e-3);
+      const Vec2 lo = map.origin() + r * Vec2(b.ix0, b.iy0);
+      const Vec2 hi = map.origin() + r * Vec2(b.ix1, b.iy1);
+      world.push_back(element(doc, "geom",
+                              {{"name", fmt::format("terrain_{}", i)},
+                               {"type", "box"},
+                               {"pos", fmt::format("{} {} {}", 0.5 * (lo.x() + hi.x()),
+                                                   0.5 * (lo.y() + hi.y()), top - halfHeight)},
+                               {"size", fmt::format("{} {} {}", 0.5 * (hi.x() - lo.x()),
+                                                    0.5 * (hi.y() - lo.y()), halfHeight)},
+                               {"rgba", colourFor(top, lowest)},
+                               {"group", "0"},
+                               {"friction", friction}}));
+    }
   }
   // Moving obstacles (the dynamic Maze, Sec. 4.5): mocap boxes of the same prism as a patch,
   // placed as at t = 0 (far below the world while absent); Simulation::updateMovingObstacles

@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <memory>
+#include <random>
+#include <vector>
 
 #include "sim_test_util.hpp"
+#include "wos/core/error.hpp"
 #include "wos/sim/scene.hpp"
 #include "wos/sim/simulation.hpp"
 
@@ -144,6 +150,172 @@ TEST(Scene, LoadsEveryShippedScenario) {
     }
   }
   if (loaded == 0) GTEST_SKIP() << "no scenario files in " << dir;
+}
+
+// The world of `s` as a terrain-map scenario: its rasterised map with unknown cells over
+// `unknown` and holes over `hole`, no patches, no ground.
+Scenario asTerrainMap(const Scenario& s, const OrientedRect& unknown, const OrientedRect& hole) {
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  map->forEachMapCellIn(unknown, [&](const CellIndex& c) {
+    map->set(c, ElevationMap::kUnknown);
+    return true;
+  });
+  map->forEachMapCellIn(hole, [&](const CellIndex& c) {
+    map->set(c, ElevationMap::kHole);
+    return true;
+  });
+  Scenario t = s;
+  t.patches.clear();
+  t.ground.reset();
+  t.terrain = TerrainMap{"in-memory.json", map};
+  return t;
+}
+
+TEST(TerrainBoxes, CoverEveryGroundCellOnceAtItsHeightAndNothingElse) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> level(0, 5);
+  for (int trial = 0; trial < 20; ++trial) {
+    ElevationMap map(Bounds{Vec2(-0.3, -0.2), Vec2(0.5, 0.4)}, 0.02);
+    for (int ix = 0; ix < map.cellsX(); ++ix)
+      for (int iy = 0; iy < map.cellsY(); ++iy) {
+        // Blocks of 3 x 2 cells of one random level (so that boxes merge), some unknown or holes.
+        std::seed_seq seed{trial, ix / 3, iy / 2};
+        std::mt19937 cell(seed);
+        const int l = level(cell);
+        map.set({ix, iy}, l == 0   ? ElevationMap::kUnknown
+                          : l == 1 ? ElevationMap::kHole
+                                   : 0.04f * static_cast<float>(l));
+      }
+    const std::vector<TerrainBox> boxes = terrainBoxes(map, 1000000);
+    Eigen::MatrixXi cover = Eigen::MatrixXi::Zero(map.cellsX(), map.cellsY());
+    for (const TerrainBox& b : boxes) {
+      ASSERT_LT(b.ix0, b.ix1);
+      ASSERT_LT(b.iy0, b.iy1);
+      for (int ix = b.ix0; ix < b.ix1; ++ix)
+        for (int iy = b.iy0; iy < b.iy1; ++iy) {
+          ++cover(ix, iy);
+          EXPECT_EQ(map.at({ix, iy}), b.height);
+        }
+    }
+    int ground = 0;
+    for (int ix = 0; ix < map.cellsX(); ++ix)
+      for (int iy = 0; iy < map.cellsY(); ++iy) {
+        const bool isGround = ElevationMap::isGround(map.at({ix, iy}));
+        EXPECT_EQ(cover(ix, iy), isGround ? 1 : 0) << ix << " " << iy;
+        ground += isGround;
+      }
+    // Merged: fewer boxes than blocks of ground.
+    EXPECT_LT(boxes.size(), static_cast<std::size_t>(ground) / 6 + 1);
+    // The limit: one box more than allowed says "too many".
+    EXPECT_EQ(terrainBoxes(map, 3).size(), 4u);
+  }
+}
+
+TEST(Scene, ATerrainMapIsBoxesWhoseTopsAreItsCells) {
+  // The flat world's floor at 0.1 m and its 0.08 m step, a strip of unknown cells and a hole.
+  const Scenario box = testing::flatScenario(0.1);
+  const Scenario s = asTerrainMap(box, OrientedRect{Vec2(-1.0, 1.0), 0.0, 0.4, 0.4},
+                                  OrientedRect{Vec2(-1.0, -1.0), 0.0, 0.4, 0.6});
+  const ElevationMap& map = *s.terrain->map;
+  EXPECT_NEAR(sceneBottom(s), 0.1 - 0.5, 1e-6);  // the map holds float heights
+  const Simulation sim(s, testing::robotXml());
+  const Simulation boxWorld(box, testing::robotXml());
+  const int patch = mj_name2id(boxWorld.model(), mjOBJ_GEOM, "patch_0");
+  ASSERT_GE(patch, 0);
+  const mjModel* m = sim.model();
+  int terrain = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+    if (name == nullptr || std::string(name).rfind("terrain_", 0) != 0) continue;
+    ++terrain;
+    EXPECT_EQ(m->geom_type[g], mjGEOM_BOX);
+    EXPECT_EQ(m->geom_group[g], 0);
+    EXPECT_NEAR(m->geom_pos[3 * g + 2] - m->geom_size[3 * g + 2], sceneBottom(s), 1e-9);
+    // The contact parameters of a patch box of the box world.
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(m->geom_friction[3 * g + k], boxWorld.model()->geom_friction[3 * patch + k]);
+    for (int k = 0; k < mjNREF; ++k)
+      EXPECT_EQ(m->geom_solref[mjNREF * g + k], boxWorld.model()->geom_solref[mjNREF * patch + k]);
+    for (int k = 0; k < mjNIMP; ++k)
+      EXPECT_EQ(m->geom_solimp[mjNIMP * g + k], boxWorld.model()->geom_solimp[mjNIMP * patch + k]);
+  }
+  EXPECT_GT(terrain, 0);
+  EXPECT_LT(terrain, 12);  // a handful of rectangles, not one per cell
+  // A ray down onto every cell, near its centre and near each of its corners, meets the map's
+  // height (risers are vertical at the cell borders); none meets anything over holes and unknown
+  // cells.
+  const mjtNum down[3] = {0, 0, -1};
+  const mjtByte world[mjNGROUP] = {1, 0, 0, 0, 0, 0};
+  const double r = map.resolution();
+  int holes = 0, unknown = 0;
+  for (int ix = 0; ix < map.cellsX(); ++ix)
+    for (int iy = 0; iy < map.cellsY(); ++iy) {
+      const float z = map.at({ix, iy});
+      holes += ElevationMap::isHole(z);
+      unknown += ElevationMap::isUnknown(z);
+      for (const Vec2& offset : {Vec2(0, 0), Vec2(-0.49, -0.49), Vec2(0.49, 0.49)}) {
+        const Vec2 p = map.center({ix, iy}) + r * offset;
+        const mjtNum from[3] = {p.x(), p.y(), 3.0};
+        int geom = -1;
+        const double d = mj_ray(m, sim.data(), from, down, world, 1, -1, &geom);
+        if (ElevationMap::isGround(z)) {
+          ASSERT_GE(d, 0.0) << p.transpose();
+          EXPECT_NEAR(3.0 - d, z, 1e-6) << p.transpose();
+        } else {
+          EXPECT_EQ(geom, -1) << p.transpose();
+        }
+      }
+    }
+  EXPECT_GT(holes, 0);
+  EXPECT_GT(unknown, 0);
+}
+
+TEST(Scene, ATerrainMapOfTooManyBoxesIsAnInputErrorNamingIt) {
+  Scenario s = asTerrainMap(testing::flatScenario(0.0), {}, {});
+  auto map = std::make_shared<ElevationMap>(*s.terrain->map);
+  for (int ix = 0; ix < map->cellsX(); ++ix)  // a chequerboard of two heights
+    for (int iy = 0; iy < map->cellsY(); ++iy) map->set({ix, iy}, 0.01f * ((ix + iy) % 2));
+  s.terrain->map = map;
+  SceneOptions o;
+  o.maxTerrainBoxes = 1000;
+  try {
+    (void)sceneXml(s, testing::robotXml(), o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "in-memory.json");
+    EXPECT_NE(std::string(e.what()).find("more than 1000 boxes"), std::string::npos) << e.what();
+  }
+}
+
+// Why the terrain map is boxes and not a MuJoCo height field (docs/simulation.md "Worlds from
+// maps"): MuJoCo 2.2's convex-hfield collision keeps the first 50 contacts (mjMAXCONPAIR) in its
+// scan of the grid, row by row along y, so a sole over a fine grid gets them all along one edge
+// and rolls over. A 0.25 x 0.13 m box of 19 kg (the sole, half the robot) dropped flat onto a
+// flat hfield of 0.02 m vertex spacing ends up on its side; on terrain boxes it lies flat. If a
+// MuJoCo update makes this test fail, the height field may be reconsidered.
+TEST(Scene, AMujocoHeightFieldRollsASoleOverWhereABoxDoesNot) {
+  const auto drop = [](bool hfield) {
+    const std::string ground =
+        hfield ? R"(<asset><hfield name="hf" nrow="101" ncol="101" size="1 1 0.5 0.5"/></asset>
+                   <worldbody><geom type="hfield" hfield="hf"/>)"
+               : R"(<worldbody><geom type="box" size="1 1 0.25" pos="0 0 -0.15"/>)";
+    const std::string xml = "<mujoco><option timestep=\"0.001\"/>" + ground +
+                            R"(<body pos="0.013 0.007 0.2"><freejoint/>
+                               <geom type="box" size="0.125 0.065 0.025" mass="19"/></body>
+                               </worldbody></mujoco>)";
+    const ModelPtr m = loadModelFromXml(xml);
+    for (int i = 0; i < m->nhfielddata; ++i) m->hfield_data[i] = 0.2f;  // the top at z = 0.1
+    DataPtr d = makeData(m.get());
+    for (int k = 0; k < 2000; ++k) mj_step(m.get(), d.get());
+    // The box's z axis (third column of its rotation) against the world's.
+    return std::pair{d->ncon, d->xmat[9 * 1 + 8]};
+  };
+  const auto [boxContacts, boxUp] = drop(false);
+  EXPECT_GT(boxContacts, 0);
+  EXPECT_GT(boxUp, 0.999);  // flat
+  const auto [hfieldContacts, hfieldUp] = drop(true);
+  EXPECT_EQ(hfieldContacts, 50);  // mjMAXCONPAIR: truncated
+  EXPECT_LT(hfieldUp, 0.9);       // tilted by more than 25 degrees
 }
 
 }  // namespace

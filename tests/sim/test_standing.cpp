@@ -4,11 +4,13 @@
 #include <cmath>
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "sim_test_util.hpp"
 #include "wos/sim/mujoco_kinematic_model.hpp"
+#include "wos/sim/scene.hpp"
 #include "wos/sim/simulation.hpp"
 #include "wos/sim/standing.hpp"
 
@@ -75,6 +77,53 @@ TEST(Standing, RobotStandsStillForTwoSecondsUnderJointPd) {
   EXPECT_GT(last.footForce[0].z(), 0.3 * weight);
   EXPECT_GT(last.footForce[1].z(), 0.3 * weight);
   EXPECT_LT(maxRatio, 0.05);
+}
+
+TEST(Standing, RobotStandsOnATerrainMapAcrossTheSeamsOfItsBoxes) {
+  // The flat world at 0.05 m with a crate ahead on the left whose column splits the floor into
+  // boxes with seams at x = -0.06 and 0.06, under both soles; as a terrain map.
+  Scenario box = testing::flatScenario(0.05);
+  box.patches.push_back({Vec2(0.0, 1.5), Vec2(0.12, 0.12), 0.0, 0.6, "crate"});
+  Scenario s = box;
+  s.patches.clear();
+  s.terrain = TerrainMap{"in-memory.json", std::make_shared<ElevationMap>(buildElevationMap(box))};
+  int seams = 0;
+  for (const TerrainBox& b : terrainBoxes(*s.terrain->map, 100)) {
+    const double x0 = s.terrain->map->origin().x() + b.ix0 * s.terrain->map->resolution();
+    const double y1 = s.terrain->map->origin().y() + b.iy1 * s.terrain->map->resolution();
+    if (std::abs(x0) < 0.125 && y1 > 0.1) ++seams;  // a box edge across the soles
+  }
+  ASSERT_GE(seams, 2);
+
+  Simulation sim(s, testing::robotXml());
+  MujocoKinematicModel kin(sim.model(), sim.layout());
+  const Stance stance = initialStance(s, buildElevationMap(s));
+  ASSERT_NEAR(stance.support.position.z(), 0.05, 1e-6);
+  const Vec3 target = stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6));
+  const StandingResult r = standingConfiguration(kin, stance, target, RobotProfile{});
+  ASSERT_TRUE(r.converged);
+  sim.setState(r.q, Eigen::VectorXd::Zero(sim.model()->nv));
+  const Eigen::VectorXd qCmd = r.q.tail(sim.layout().jointCount);
+  const Eigen::VectorXd qdCmd = Eigen::VectorXd::Zero(sim.layout().jointCount);
+  const double base0 = sim.baseHeight();
+  ContactReport last;
+  double maxRiser = 0.0;
+  while (sim.time() < 1.0) {
+    sim.stepServo(qCmd, qdCmd);
+    last = sim.contacts();
+    EXPECT_FALSE(last.nonFootContact);
+    maxRiser = std::max(maxRiser, last.riserForce);
+  }
+  // The seams are flush: no contact pushes sideways.
+  EXPECT_EQ(maxRiser, 0.0);
+  EXPECT_NEAR(sim.baseHeight(), base0, 0.01);
+  Eigen::VectorXd q, v;
+  sim.getState(q, v);
+  EXPECT_LT(v.norm(), 0.01);
+  const double weight = kin.totalMass() * 9.81;
+  EXPECT_NEAR(last.footForce[0].z() + last.footForce[1].z(), weight, 0.02 * weight);
+  EXPECT_GT(last.footForce[0].z(), 0.3 * weight);
+  EXPECT_GT(last.footForce[1].z(), 0.3 * weight);
 }
 
 // The arms of a standing robot commanded `offset` [rad] away at once; returns the peak applied

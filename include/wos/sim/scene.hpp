@@ -16,9 +16,25 @@ namespace wos::sim {
 struct SceneOptions {
   double depthBelowLowest = 0.5;  ///< how far boxes reach below the lowest top [m]
   double groundMargin = 1.0;      ///< the ground box extends this far beyond the map bounds [m]
+  std::size_t maxTerrainBoxes = 20000;  ///< the most boxes a terrain map may become
 };
 
-/// The lowest z of the generated world's boxes [m] (below it there is nothing but holes).
+/// A box of the world built from a terrain map: the cells [ix0, ix1) x [iy0, iy1), all of ground
+/// at one height.
+struct TerrainBox {
+  int ix0 = 0, iy0 = 0;  ///< first cell (inclusive)
+  int ix1 = 0, iy1 = 0;  ///< last cell + 1 (exclusive)
+  float height = 0.0f;   ///< the cells' height: the box's top [m]
+};
+
+/// The ground cells of `map` as disjoint rectangles of one height each, covering every cell of
+/// ground exactly once and no hole or unknown cell: greedy maximal rectangles (from the lowest
+/// unassigned cell, as far along y as the height stays, then as far along x as that whole run
+/// does). Stops after `limit` boxes (the result then has limit + 1 entries: too many).
+std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit);
+
+/// The lowest z of the generated world's boxes [m] (below it there is nothing but holes): the
+/// lowest top (patch, ground or terrain map cell) minus depthBelowLowest.
 double sceneBottom(const Scenario& s, const SceneOptions& options = {});
 
 /// The z [m] of an absent moving obstacle's centre: 100 m below sceneBottom, out of every ray's
@@ -30,7 +46,8 @@ std::string movingObstacleBodyName(std::size_t i);
 
 /// The MJCF of the scene: `robotXml` (a complete <mujoco> document whose <worldbody> holds the
 /// robot) with the scenario's geometry, materials and lights inserted. Throws std::runtime_error
-/// if the robot XML has no <worldbody>.
+/// if the robot XML has no <worldbody>, InputError naming the terrain map if it would take more
+/// than options.maxTerrainBoxes boxes.
 std::string sceneXml(const Scenario& s, const std::string& robotXml,
                      const SceneOptions& options = {});
 
