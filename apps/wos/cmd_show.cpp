@@ -7,6 +7,7 @@
 #include "wos/core/error.hpp"
 #include "wos/core/output_file.hpp"
 #include "wos/planning/planner_factory.hpp"
+#include "wos/terrain/map_io.hpp"
 #include "wos/terrain/scenario.hpp"
 #include "wos/viz/map_painter.hpp"
 
@@ -21,6 +22,7 @@ struct ShowOptions {
   double clearanceThreshold = 0.16;  ///< [m]
   double pixelsPerMetre = 0.0;       ///< 0: automatic
   double time = 0.0;                 ///< the world as it is at this time [s]
+  std::string mapOutput;             ///< also write the map drawn as a map file (NAME.json)
 };
 
 std::function<int()> setupShow(CLI::App& app) {
@@ -39,7 +41,8 @@ std::function<int()> setupShow(CLI::App& app) {
       "  wos show data/scenarios/rod.yaml -o rod.png\n"
       "  wos show data/scenarios/corridor.yaml -o corridor.svg --clearance\n"
       "  wos show data/scenarios/maze.yaml -o maze.png --ppm 200\n"
-      "  wos show data/scenarios/maze_dynamic.yaml -o maze-45s.png --time 45");
+      "  wos show data/scenarios/maze_dynamic.yaml -o maze-45s.png --time 45\n"
+      "  wos show data/scenarios/rod.yaml -o rod.png --map-out maps/rod.json");
   app.add_option("scenario", opt->scenario, "Scenario file (YAML, see docs/scenario-format.md)")
       ->required();
   app.add_option("-o,--output", opt->output,
@@ -61,11 +64,19 @@ std::function<int()> setupShow(CLI::App& app) {
       ->check(finite())
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
+  app.add_option("--map-out", opt->mapOutput,
+                 "Also write the elevation map drawn as a map file NAME.json (+ NAME.elevation.npy "
+                 "beside it, docs/terrain.md), e.g. for a scenario's terrain.map");
   return [opt]() {
     const std::string path = planning::resolveScenario(opt->scenario);
     viz::pictureFormatOf(opt->output);
-    checkOutputPaths({{"-o", opt->output}}, {path});
+    if (!opt->mapOutput.empty() && !opt->mapOutput.ends_with(".json"))
+      throw InputError("command line", "--map-out", "must end in .json",
+                       "'" + opt->mapOutput + "'");
+    checkOutputPaths({{"-o", opt->output}, {"--map-out", opt->mapOutput}}, {path});
     const Scenario s = loadScenario(path);
+    if (s.terrain && !opt->mapOutput.empty())
+      checkOutputPaths({{"--map-out", opt->mapOutput}}, {s.terrain->file});
     const ElevationMap map = buildElevationMap(s, opt->time);
     viz::ScenarioPictureOptions po;
     po.clearance = opt->clearance;
@@ -73,6 +84,10 @@ std::function<int()> setupShow(CLI::App& app) {
     po.layout.pixelsPerMetre = opt->pixelsPerMetre;
     const viz::MapPainter painter = viz::paintScenario(s, map, po);
     painter.save(opt->output);
+    if (!opt->mapOutput.empty()) {
+      saveElevationMap(map, opt->mapOutput);
+      spdlog::info("wrote {} ({} x {} cells)", opt->mapOutput, map.cellsX(), map.cellsY());
+    }
     spdlog::info("wrote {} ({} x {} px, {:.0f} px/m)", opt->output, painter.width(),
                  painter.height(), painter.pixelsPerMetre());
     return static_cast<int>(kOk);

@@ -1,11 +1,15 @@
 // Whole walks in MuJoCo (label "slow"): turning on the spot, side steps with turns, a step up
 // planned once by the RRT* planner (stored), and complete scenarios (Rod, Spacious) from stored
 // plans.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,8 +19,11 @@
 #include "wos/core/angles.hpp"
 #include "wos/pipeline/walk.hpp"
 #include "wos/pipeline/walk_loop.hpp"
+#include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/plan_io.hpp"
 #include "wos/sim/mujoco_handles.hpp"
+#include "wos/terrain/map_io.hpp"
+#include "wos_test_temp.hpp"
 
 namespace wos::pipeline {
 namespace {
@@ -320,6 +327,69 @@ TEST(WalkScenario, LocalizationFixesKeepTheLegOdometrysDriftOutOfTheLandings) {
 TEST(WalkScenario, CorridorFromAStoredPlanReachesTheGoal) {
   // Corridor: 39 steps along the walls and over its treads. (Seed 2 strikes a riser edge once.)
   walksStoredPlanToTheGoal("corridor", "corridor_seed4.json");
+}
+
+// A world imported as an elevation map (scenario field terrain.map): Rod's rasterised map saved
+// with saveElevationMap, a scenario naming it with Rod's start and goal. The planner sees the same
+// map as on Rod (the same seed and iterations give the same plan), the simulator boxes of its
+// cells, and the plan is walked to the goal as a good walk at the default friction.
+TEST(WalkScenario, RodImportedAsAnElevationMapIsPlannedAndWalked) {
+  const Scenario rod = loadScenario(std::string(WOS_SOURCE_DIR) + "/data/scenarios/rod.yaml");
+  const std::filesystem::path dir = test::tempDir("wos_test_terrain_map_walk");
+  const ElevationMap rodMap = buildElevationMap(rod);
+  saveElevationMap(rodMap, (dir / "rod.json").string());
+  const auto pose = [](const FootPose& p) {
+    return fmt::format("[{}, {}, {}]", p.xy.x(), p.xy.y(), p.yaw);
+  };
+  const std::string yaml = fmt::format(
+      "name: rod_map\nterrain: {{map: rod.json}}\nstart: {{left: {}, right: {}, swing: {}}}\n"
+      "goal: {{center: [{}, {}], radius: {}}}\n",
+      pose(rod.startLeft), pose(rod.startRight), rod.startSwing == Foot::Left ? "left" : "right",
+      rod.goal.center.x(), rod.goal.center.y(), rod.goal.radius);
+  { std::ofstream(dir / "rod_map.yaml") << yaml; }
+  const Scenario s = loadScenario((dir / "rod_map.yaml").string());
+  ASSERT_TRUE(s.terrain);
+  ASSERT_TRUE(s.patches.empty());
+  const ElevationMap map = buildElevationMap(s);
+  ASSERT_EQ(map.elevationLayer().size(), rodMap.elevationLayer().size());
+  ASSERT_EQ(std::memcmp(map.elevationLayer().data(), rodMap.elevationLayer().data(),
+                        sizeof(float) * static_cast<std::size_t>(map.elevationLayer().size())),
+            0);
+
+  // Planned as `wos walk` plans (its body model and footprint margin, the steps criterion), with
+  // an iteration budget so that the outcome does not depend on the machine.
+  planning::PlannerParameters params = walkPlannerParameters();
+  params.setCriterion(planning::Criterion::Steps);
+  const auto planOn = [&](const Scenario& world) {
+    planning::FootstepPlanner planner(params, 1);
+    EXPECT_EQ(planner.setup(planning::PlanningProblem::fromScenario(world)),
+              planning::PlannerStatus::Ready);
+    EXPECT_EQ(planner.solve(planning::iterationBudget(20000)),
+              planning::PlannerStatus::ExactSolution);
+    return planner.bestPlan();
+  };
+  const auto plan = planOn(s);
+  ASSERT_TRUE(plan);
+  const auto boxPlan = planOn(rod);
+  ASSERT_TRUE(boxPlan);
+  ASSERT_EQ(plan->footsteps.size(), boxPlan->footsteps.size());
+  for (std::size_t i = 0; i < plan->footsteps.size(); ++i)
+    EXPECT_EQ(plan->footsteps[i].position, boxPlan->footsteps[i].position) << i;
+  const std::vector<std::string> violations =
+      planning::ptest::checkPlan(map, walkPlannerParameters(), s.foot, *plan);
+  ASSERT_TRUE(violations.empty()) << violations.front();
+
+  const WalkSummary w = walkPlan(s, robot(), *plan, WalkLoopOptions{});
+  std::cout << "rod_map: " << w.stepsTaken << " steps, median slip " << w.quality.medianSlip
+            << " m, max slip " << w.quality.maxSlip << " m, peak normal force "
+            << w.quality.peakNormalForce << " x weight, max riser force " << w.quality.maxRiserForce
+            << " N\n";
+  EXPECT_FALSE(w.fell) << w.fallReason;
+  EXPECT_TRUE(w.reachedGoal);
+  EXPECT_EQ(w.stepsTaken, w.stepsPlanned);
+  EXPECT_DOUBLE_EQ(w.friction, 0.7);
+  EXPECT_DOUBLE_EQ(w.quality.riserTime, 0.0) << w.quality.maxRiserForce;
+  EXPECT_TRUE(w.success) << (w.quality.failures.empty() ? "" : w.quality.failures.front());
 }
 
 TEST(WalkScenario, MotorsStayWithinTheirLimitsAtHalfTheArmature) {
