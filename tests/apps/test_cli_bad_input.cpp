@@ -156,6 +156,47 @@ TEST(CliBadInput, OutputsNeverOverwriteInputsOrDevices) {
     EXPECT_EQ(e.path().filename().string().rfind(".wos-tmp-", 0), std::string::npos) << e.path();
 }
 
+// A scenario whose world is a map file (terrain.map): a missing or malformed map is named, and
+// `wos show --map-out` overwrites neither the map it read nor writes a non-.json header.
+TEST(CliBadInput, TerrainMapScenarios) {
+  const std::string rodMap = kData + "/scenarios/rod_map.yaml";
+  std::string err;
+  ASSERT_EQ(runWos("show '" + rodMap + "' -o s.png --map-out copy/rod.json", err), 1) << err;
+  fs::create_directories(dir() / "copy");
+  ASSERT_EQ(runWos("show '" + rodMap + "' -o s.png --map-out copy/rod.json", err), 0) << err;
+  put(dir() / "mine.yaml",
+      "name: mine\nterrain: {map: copy/rod.json}\n"
+      "start: {left: [-0.3, 0.1, 0], right: [-0.3, -0.1, 0]}\n"
+      "goal: {center: [3.3, 0], radius: 0.5}\n");
+  put(dir() / "bad.json", R"({"format": "wos-elevation-map", "version": 1, "resolution": 0.02,
+    "origin": [0, 0], "cells": [10, 10], "layers": {"elevation": "../rod.elevation.npy"}})");
+  put(dir() / "badmap.yaml",
+      "name: b\nterrain: {map: bad.json}\n"
+      "start: {left: [0.1, 0.1, 0], right: [0.1, -0.1, 0]}\n"
+      "goal: {center: [0.1, 0.1], radius: 0.1}\n");
+  for (const Case& c : std::vector<Case>{
+           {"no such map",
+            "show " + rodWith("n.yaml", "patches:", "terrain: {map: none.json}\npatches:") +
+                " -o s.png",
+            {"n.yaml", "terrain.map", "no such map file"}},
+           {"bounds not the map's",
+            "show " +
+                rodWith("b.yaml", "bounds: {x: [-1.2, 4.6], y: [-2.2, 2.2]}",
+                        "terrain: {map: copy/rod.json}\nbounds: {x: [-1, 4.6], y: [-2.2, 2.2]}") +
+                " -o s.png",
+            {"b.yaml", "bounds", "disagrees with terrain.map's bounds"}},
+           {"layer outside the folder", "plan badmap.yaml -o p.json", {"bad.json", "layers"}},
+           {"map-out onto its own map",
+            "show mine.yaml -o s.png --map-out copy/rod.json",
+            {"--map-out", "input"}},
+           {"map-out not json", "show mine.yaml -o s.png --map-out m.npy", {"--map-out", ".json"}},
+       })
+    expectRefused(c, {"copy/rod.json", "copy/rod.elevation.npy", "mine.yaml"});
+  // The copy is a world: planned on with no new flag.
+  EXPECT_EQ(runWos("plan mine.yaml -o p.json --iterations 20000 --budget 30 --seed 1", err), 0)
+      << err;
+}
+
 TEST(CliBadInput, ScenarioLimitsAndKeys) {
   const std::string floor = "size: [5.4, 4], height: 0, name: floor";
   for (const Case& c : std::vector<Case>{
