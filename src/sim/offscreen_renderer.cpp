@@ -8,6 +8,7 @@
 #include <EGL/eglext.h>
 #include <cairo.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -66,7 +67,9 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model)
   mjv_defaultCamera(&impl_->camera);
   mjv_defaultOption(&impl_->option);
   mjr_defaultContext(&impl_->rcontext);
-  mjv_makeScene(model, &impl_->scene, 2000);
+  // Room for every geom of the model (a world from a terrain map may have thousands of boxes)
+  // plus the decorations.
+  mjv_makeScene(model, &impl_->scene, std::max(2000, model->ngeom + 1000));
   mjr_makeContext(model, &impl_->rcontext, mjFONTSCALE_100);
   impl_->mujocoReady = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->rcontext);

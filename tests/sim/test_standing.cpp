@@ -126,6 +126,44 @@ TEST(Standing, RobotStandsOnATerrainMapAcrossTheSeamsOfItsBoxes) {
   EXPECT_GT(last.footForce[1].z(), 0.3 * weight);
 }
 
+// The peak riser force [N] over 0.3 s of the robot standing with both toes `into` [m] past the
+// riser of the 0.08 m step at x = 0.8 of `s` (the soles on the floor below it).
+double riserForceAgainstTheStep(const Scenario& s, double into) {
+  Simulation sim(s, testing::robotXml());
+  MujocoKinematicModel kin(sim.model(), sim.layout());
+  const double x = 0.8 - 0.5 * s.foot.length + into;
+  const Stance stance{Footstep{Foot::Right, Vec3(x, -0.1, 0.0), 0.0},
+                      Footstep{Foot::Left, Vec3(x, 0.1, 0.0), 0.0}};
+  const Vec3 target = stance.midpoint() + Vec3(0, 0, comHeightForEta(3.6));
+  const StandingResult r = standingConfiguration(kin, stance, target, RobotProfile{});
+  EXPECT_TRUE(r.converged);
+  sim.setState(r.q, Eigen::VectorXd::Zero(sim.model()->nv));
+  const Eigen::VectorXd qCmd = r.q.tail(sim.layout().jointCount);
+  const Eigen::VectorXd qdCmd = Eigen::VectorXd::Zero(sim.layout().jointCount);
+  double peak = 0.0;
+  while (sim.time() < 0.3) {
+    sim.stepServo(qCmd, qdCmd);
+    peak = std::max(peak, sim.contacts().riserForce);
+  }
+  return peak;
+}
+
+TEST(Standing, ATerrainMapsRiserTouchedByTheToesIsRiserContactAsAPatchsIs) {
+  const Scenario box = testing::flatScenario(0.0);
+  Scenario map = box;
+  map.patches.clear();
+  map.terrain =
+      TerrainMap{"in-memory.json", std::make_shared<ElevationMap>(buildElevationMap(box))};
+  // Clear of the riser by 5 mm: none; 3 mm into it: riser contact, on boxes of the map as on
+  // the step patch.
+  EXPECT_EQ(riserForceAgainstTheStep(map, -0.005), 0.0);
+  const double onMap = riserForceAgainstTheStep(map, 0.003);
+  const double onPatch = riserForceAgainstTheStep(box, 0.003);
+  EXPECT_GT(onMap, 20.0);
+  EXPECT_GT(onPatch, 20.0);
+  EXPECT_NEAR(onMap, onPatch, 0.2 * onPatch);
+}
+
 // The arms of a standing robot commanded `offset` [rad] away at once; returns the peak applied
 // torque over limit (all joints) and the peak arm joint speed over its limit.
 std::pair<double, double> armStep(double offset, double speedDerating, long* saturations,

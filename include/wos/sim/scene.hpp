@@ -16,7 +16,7 @@ namespace wos::sim {
 struct SceneOptions {
   double depthBelowLowest = 0.5;  ///< how far boxes reach below the lowest top [m]
   double groundMargin = 1.0;      ///< the ground box extends this far beyond the map bounds [m]
-  std::size_t maxTerrainBoxes = 20000;  ///< the most boxes a terrain map may become
+  std::size_t maxTerrainBoxes = 10000;  ///< the most boxes a terrain map may become
 };
 
 /// A box of the world built from a terrain map: the cells [ix0, ix1) x [iy0, iy1), all of ground
