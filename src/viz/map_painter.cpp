@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -600,9 +601,16 @@ MapPainter paintScenario(const Scenario& s, const ElevationMap& map,
   if (options.showStart) p.drawStance(initialStance(s, map), s.foot);
   p.setTitle(s.name.empty() ? std::string("scenario") : s.name);
   const Bounds b = map.bounds();
+  // A world from a terrain map names its map file (and the patches drawn on top, if any).
+  const std::string world =
+      s.terrain
+          ? fmt::format(
+                "map {}{}", std::filesystem::path(s.terrain->file).filename().string(),
+                s.patches.empty() ? std::string{} : fmt::format(" + {} patches", s.patches.size()))
+          : fmt::format("{} patches", s.patches.size());
   p.setSubtitle(fmt::format(
-      "{:.1f} m x {:.1f} m, {} patches, cells of {:.2f} m{}", b.max.x() - b.min.x(),
-      b.max.y() - b.min.y(), s.patches.size(), map.resolution(),
+      "{:.1f} m x {:.1f} m, {}, cells of {:.2f} m{}", b.max.x() - b.min.x(), b.max.y() - b.min.y(),
+      world, map.resolution(),
       options.clearance ? fmt::format(", clearance threshold {:.2f} m", options.clearanceThreshold)
                         : std::string{}));
   return p;

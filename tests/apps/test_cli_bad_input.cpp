@@ -161,6 +161,7 @@ TEST(CliBadInput, OutputsNeverOverwriteInputsOrDevices) {
 TEST(CliBadInput, TerrainMapScenarios) {
   const std::string rodMap = kData + "/scenarios/rod_map.yaml";
   std::string err;
+  fs::remove_all(dir() / "copy");  // from an earlier run
   ASSERT_EQ(runWos("show '" + rodMap + "' -o s.png --map-out copy/rod.json", err), 1) << err;
   fs::create_directories(dir() / "copy");
   ASSERT_EQ(runWos("show '" + rodMap + "' -o s.png --map-out copy/rod.json", err), 0) << err;
