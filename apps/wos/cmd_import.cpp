@@ -21,6 +21,7 @@
 #include "wos/import/mesh.hpp"
 #include "wos/import/point_cloud.hpp"
 #include "wos/terrain/map_io.hpp"
+#include "wos/terrain/scenario.hpp"
 #include "wos/viz/map_painter.hpp"
 
 namespace wos::cli {
@@ -44,6 +45,10 @@ struct ImportOptions {
   std::string miss = "unknown";  ///< mesh: cells no ray hits
   std::string up = "z";          ///< mesh: up axis
   double scale = 1.0;            ///< mesh: metres per unit
+  std::string scenarioOut;       ///< S.yaml: a scenario on the map (terrain.map), or ""
+  std::vector<double> start;     ///< LX LY LYAW RX RY RYAW [m, rad] of --scenario-out
+  std::string swing = "R";       ///< the first swing foot of --scenario-out
+  std::vector<double> goal;      ///< X Y [RADIUS] [m] of --scenario-out
 };
 
 // The sidecar YAML of a height map given as the image or as the YAML itself.
@@ -108,7 +113,15 @@ int run(const ImportOptions& o) {
   std::string sidecar = o.kind == "heightmap" ? heightmapSpec(o.input) : "";
   std::string image;
   if (!sidecar.empty()) image = importer::loadHeightmapSpec(sidecar).image;
-  checkOutputPaths({{"-o", o.output}, {"--png", png}, {"-o", elevationNpy}, {"-o", varianceNpy}},
+  if (!o.scenarioOut.empty() && (o.start.empty() || o.goal.empty()))
+    throw InputError(o.scenarioOut, "--scenario-out", "needs --start and --goal", o.scenarioOut);
+  if (o.scenarioOut.empty() && (!o.start.empty() || !o.goal.empty()))
+    throw InputError("", o.start.empty() ? "--goal" : "--start", "needs --scenario-out", "");
+  checkOutputPaths({{"-o", o.output},
+                    {"--png", png},
+                    {"-o", elevationNpy},
+                    {"-o", varianceNpy},
+                    {"--scenario-out", o.scenarioOut}},
                    {o.input, sidecar, image});
 
   importer::MapGeometry geometry;
@@ -151,6 +164,26 @@ int run(const ImportOptions& o) {
     extra["triangles"] = tris.size();
   }
   saveElevationMap(map, o.output);
+  if (!o.scenarioOut.empty()) {
+    // A scenario on the imported map: its ground is the map (terrain.map, an absolute path), the
+    // start stance and the goal given; parsed back before it is written, so a start off the
+    // map's known ground is refused here, naming the scenario file.
+    Scenario sc;
+    sc.name = fs::path(o.scenarioOut).stem().string();
+    sc.description = fmt::format("imported by wos import {} from {}", o.kind, o.input);
+    sc.terrain = TerrainMap{fs::absolute(o.output).lexically_normal().string(),
+                            std::make_shared<const ElevationMap>(map)};
+    sc.resolution = map.resolution();
+    sc.bounds = map.bounds();
+    sc.startLeft = {Vec2(o.start[0], o.start[1]), o.start[2]};
+    sc.startRight = {Vec2(o.start[3], o.start[4]), o.start[5]};
+    sc.startSwing = o.swing == "L" ? Foot::Left : Foot::Right;
+    sc.goal.center = Vec2(o.goal[0], o.goal[1]);
+    if (o.goal.size() == 3) sc.goal.radius = o.goal[2];
+    const std::string text = toYaml(sc);
+    parseScenario(text, o.scenarioOut);
+    writeTextFile(o.scenarioOut, text, "--scenario-out", {o.input, sidecar, image});
+  }
 
   viz::MapPainter painter(map.bounds());
   painter.drawElevation(map);
@@ -166,6 +199,7 @@ int run(const ImportOptions& o) {
   j["input"] = o.input;
   j["map"] = o.output;
   j["picture"] = png;
+  if (!o.scenarioOut.empty()) j["scenario"] = o.scenarioOut;
   for (const auto& [k, v] : s.items()) j[k] = v;
   for (const auto& [k, v] : extra.items()) j[k] = v;
   std::cout << j.dump(1) << "\n";
@@ -201,7 +235,10 @@ std::function<int()> setupImport(CLI::App& app) {
       "  wos import geotiff dem.tif -o dem.json --bounds 500000 4600000 500010 4600008\n"
       "  wos import cloud scan.ply -o scan.json --snap-levels\n"
       "  wos import mesh spacious.stl -o spacious.json\n"
-      "  wos plan SCENARIO --map stairs.json --start 0.5 1.6 0 0.5 1.4 0 -o plan.json");
+      "  wos plan SCENARIO --map stairs.json --start 0.5 1.6 0 0.5 1.4 0 -o plan.json\n"
+      "  wos import mesh spacious.stl -o spacious.json --scenario-out spacious-mesh.yaml \\\n"
+      "      --start 0 7.4 -1.5708 -0.2 7.4 -1.5708 --goal -0.4 0.9 && wos walk "
+      "spacious-mesh.yaml");
   app.add_option("kind", o->kind, "What INPUT is: heightmap, geotiff, cloud or mesh")
       ->required()
       ->check(CLI::IsMember({"heightmap", "geotiff", "cloud", "mesh"}));
@@ -240,6 +277,20 @@ std::function<int()> setupImport(CLI::App& app) {
   app.add_option("--scale", o->scale, "mesh: metres per mesh unit (0.001 for millimetres)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--scenario-out", o->scenarioOut,
+                 "Also write a scenario on the map (terrain: {map: OUT.json}) for wos plan / "
+                 "wos walk; needs --start and --goal");
+  app.add_option("--start", o->start,
+                 "--scenario-out's start stance: LX LY LYAW RX RY RYAW [m, rad] (on known "
+                 "ground of the map)")
+      ->expected(6)
+      ->check(finite());
+  app.add_option("--swing", o->swing, "--scenario-out's first swing foot")
+      ->check(CLI::IsMember({"L", "R"}))
+      ->capture_default_str();
+  app.add_option("--goal", o->goal, "--scenario-out's goal region: X Y [RADIUS] [m] (0.5 m)")
+      ->expected(2, 3)
+      ->check(finite());
   return [o]() { return run(*o); };
 }
 

@@ -48,3 +48,16 @@ wos_add_test(test_cli_import SOURCES test_cli_import.cpp
 target_include_directories(test_cli_import PRIVATE ${PROJECT_SOURCE_DIR}/tests/import)
 add_dependencies(test_cli_import wos)
 target_compile_definitions(test_cli_import PRIVATE WOS_BINARY="$<TARGET_FILE:wos>")
+# The imported worlds walked in MuJoCo by `wos walk` (label "slow": not in the sanitizer pass).
+if(NOT WOS_SANITIZE)
+  add_executable(test_cli_import_walk test_cli_import_walk.cpp)
+  target_link_libraries(test_cli_import_walk PRIVATE wos::perception wos::viz wos_test_support
+                                                     nlohmann_json::nlohmann_json PNG::PNG
+                                                     GTest::gtest GTest::gtest_main wos_warnings)
+  target_include_directories(test_cli_import_walk PRIVATE ${PROJECT_SOURCE_DIR}/tests/import)
+  target_compile_definitions(test_cli_import_walk PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                          WOS_BINARY="$<TARGET_FILE:wos>")
+  add_dependencies(test_cli_import_walk wos)
+  gtest_discover_tests(test_cli_import_walk DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow
+                       TIMEOUT 900 ENVIRONMENT "WOS_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
