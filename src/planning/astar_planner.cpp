@@ -35,25 +35,57 @@ AStarFootstepPlanner::AStarFootstepPlanner(PlannerParameters params) : params_(s
 
 AStarFootstepPlanner::Key AStarFootstepPlanner::keyOf(const Footstep& swing,
                                                       const Footstep& support) const {
+  // A bin of 0: exact states, coordinates rounded to the nearest 1e-6 (two sums of the same
+  // primitives in another order differ by ~1e-16, so they round alike unless they straddle a
+  // half-quantum, which only costs a duplicate node).
+  constexpr double kExact = 1e-6;
+  const double pb = params_.astar.positionBin, yb = params_.astar.yawBin;
   const auto qp = [&](double v) {
-    return static_cast<std::int32_t>(std::floor(v / params_.astar.positionBin));
+    return static_cast<std::int32_t>(pb > 0 ? std::floor(v / pb) : std::round(v / kExact));
   };
   const auto qa = [&](double a) {
-    return static_cast<std::int32_t>(std::floor((wrapAngle(a) + kPi) / params_.astar.yawBin));
+    const double t = wrapAngle(a) + kPi;
+    return static_cast<std::int32_t>(yb > 0 ? std::floor(t / yb) : std::round(t / kExact));
   };
   return {{qp(swing.position.x()), qp(swing.position.y()), qa(swing.theta),
            qp(support.position.x()), qp(support.position.y()), qa(support.theta)}};
 }
 
-double AStarFootstepPlanner::heuristic(const Footstep& support) const {
+double AStarFootstepPlanner::heuristic(const Footstep& swing, const Footstep& support,
+                                       bool swingByStep) const {
+  if (bound_.valid()) return bound_.steps(swing, support, swingByStep) * stepCostLowerBound_;
   const double d =
       std::max(0.0, (support.xy() - problem_.goal.center).norm() - problem_.goal.radius);
   return d / params_.catalogue.longestPrimitive() * stepCostLowerBound_;
 }
 
+double AStarFootstepPlanner::costLowerBound() const {
+  if (goal_ >= 0 && params_.astar.weight == 1 && exactStates())
+    return nodes_[static_cast<std::size_t>(goal_)].g;
+  if (!exactStates() || params_.astar.weight != 1) return rootBound_;
+  if (exhausted_) return std::numeric_limits<double>::infinity();
+  // Some stance of an optimal plan is on the open list with its optimal g (the states are exact,
+  // h is admissible, and a stance whose g improves is expanded again): its f <= the optimum. The
+  // heap's top is at most every entry's f, stale ones included.
+  return open_.empty() ? rootBound_ : std::max(rootBound_, open_.front().f);
+}
+
+double AStarFootstepPlanner::kinematicLowerBound() const {
+  if (!ready_) return 0.0;
+  const ReachableRegion region(*checker_, problem_.start);
+  const StepLowerBound b(*checker_, region, problem_.goal,
+                         StepReach::ofKinematics(params_.kinematics));
+  return b.steps(problem_.start.swing, problem_.start.support, false) * stepCostLowerBound_;
+}
+
 void AStarFootstepPlanner::push(std::int32_t n) {
-  const Node& x = nodes_[static_cast<std::size_t>(n)];
-  const double h = heuristic(x.support);
+  Node& x = nodes_[static_cast<std::size_t>(n)];
+  const double h = heuristic(swingOf(n), x.support, x.parent >= 0);
+  if (!std::isfinite(h)) {  // no plan from this stance: it is never expanded
+    x.closed = x.dead = true;
+    ++deadEnds_;
+    return;
+  }
   open_.push_back({x.g + params_.astar.weight * h, h, pushes_++, n});
   std::push_heap(open_.begin(), open_.end(),
                  [](const auto& a, const auto& b) { return worse(a, b); });
@@ -66,6 +98,10 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
   index_.clear();
   open_.clear();
   goal_ = -1;
+  bound_ = StepLowerBound();
+  rootBound_ = 0.0;
+  deadEnds_ = 0;
+  exhausted_ = false;
   const PlannerStatus st = checkProblem(problem, *checker_);
   if (st != PlannerStatus::Ready) return st;
   // The cheapest possible step: l_1 always, l_3 at least 1 / (largest clearance) (Eq. 7).
@@ -75,8 +111,15 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
     for (int ix = 0; ix < m.cellsX(); ++ix)
       maxClearance = std::max(maxClearance, checker_->clearance(m.center({ix, iy})));
   stepCostLowerBound_ = params_.weights.steps + params_.weights.clearance / maxClearance;
+  if (params_.astar.heuristic == 1) {
+    const ReachableRegion region(*checker_, problem.start);
+    bound_ =
+        StepLowerBound(*checker_, region, problem.goal, StepReach::ofCatalogue(params_.catalogue));
+    stats_.precomputeSeconds += region.seconds() + bound_.seconds();
+  }
   rootSwing_ = problem.start.swing;
-  nodes_.push_back({problem.start.support, 0.0, 0.0f, -1, false});
+  rootBound_ = heuristic(problem.start.swing, problem.start.support, false);
+  nodes_.push_back({problem.start.support, 0.0, 0.0f, -1, false, false});
   index_.emplace(keyOf(problem.start.swing, problem.start.support), 0);
   push(0);
   ready_ = true;
@@ -94,6 +137,7 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
   };
   const std::uint64_t start = stats_.iterations;
   const auto cmp = [](const auto& a, const auto& b) { return worse(a, b); };
+  const bool reopen = exactStates() && params_.astar.weight == 1;
   PlannerStatus status = PlannerStatus::Timeout;
   while (goal_ < 0) {
     progress.iterations = stats_.iterations - start;
@@ -102,6 +146,7 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
     if (ptc(progress)) break;
     if (open_.empty()) {
       status = PlannerStatus::Exhausted;
+      exhausted_ = true;
       break;
     }
     if (static_cast<double>(nodes_.size()) >= params_.astar.maxNodes) {
@@ -139,7 +184,11 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
       const auto it = index_.find(key);
       if (it != index_.end()) {
         const Node& old = nodes_[static_cast<std::size_t>(it->second)];
-        if (old.closed || old.g <= g2) continue;  // no re-expansion (weighted A*)
+        // No re-expansion (weighted A*), but for exact states at w = 1: a consistent h never
+        // improves a closed stance, and with an h only admissible (the 1e-6 merging can make
+        // two summation orders read h on either side of a cell edge) re-expanding keeps the
+        // optimum and the open list's bound.
+        if (old.dead || old.g <= g2 || (old.closed && !reopen)) continue;
       }
       const auto h = ck.swingApex(swg, cand);
       if (!h) {
@@ -156,10 +205,11 @@ PlannerStatus AStarFootstepPlanner::solve(const PlannerTerminationCondition& ptc
         old.g = g2;
         old.apex = static_cast<float>(*h);
         old.parent = e.node;
+        old.closed = false;
         push(it->second);
       } else {
         const auto id = static_cast<std::int32_t>(nodes_.size());
-        nodes_.push_back({cand, g2, static_cast<float>(*h), e.node, false});
+        nodes_.push_back({cand, g2, static_cast<float>(*h), e.node, false, false});
         index_.emplace(key, id);
         push(id);
         ++stats_.added;

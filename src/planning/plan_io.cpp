@@ -7,6 +7,7 @@
 #include "wos/core/error.hpp"
 #include "wos/core/json_file.hpp"
 #include "wos/core/yaml_reader.hpp"
+#include "wos/planning/astar_planner.hpp"
 
 namespace wos::planning {
 namespace {
@@ -115,6 +116,11 @@ nlohmann::json planToJson(const PlannerBase& planner, PlannerStatus status, cons
                      {"tree_bytes", s.memory.vertexBytes + s.memory.indexBytes}};
   j["footsteps"] = plan ? footstepsToJson(*plan) : nlohmann::json::array();
   j["steps"] = plan ? stepsToJson(*plan, info.samplesPerStep) : nlohmann::json::array();
+  if (const auto* astar = dynamic_cast<const AStarFootstepPlanner*>(&planner))
+    j["astar"] = {{"cost_lower_bound", finiteOrNull(astar->costLowerBound())},
+                  {"kinematic_lower_bound", finiteOrNull(astar->kinematicLowerBound())},
+                  {"exact_states", astar->exactStates()},
+                  {"dead_ends", astar->deadEnds()}};
   if (withTree)
     if (const auto* rrt = dynamic_cast<const FootstepPlanner*>(&planner))
       j["tree"] = treeToJson(rrt->tree());

@@ -88,10 +88,13 @@ const std::vector<ParameterKey>& table() {
        "double support duration written into the plan [s]"},
       {"astar", "astar_weight", WOS_KEY(astar.weight), 1e6, "5", "w of the heuristic"},
       {"astar", "astar_position_bin", WOS_KEY(astar.positionBin), 10, "-",
-       "A* duplicate detection: position bin [m]"},
+       "A* duplicate detection: position bin [m]; 0: exact (1e-6 m)"},
       {"astar", "astar_yaw_bin", WOS_KEY(astar.yawBin), 3.15, "-",
-       "A* duplicate detection: yaw bin [rad]"},
+       "A* duplicate detection: yaw bin [rad]; 0: exact (1e-6 rad)"},
       {"astar", "astar_max_nodes", WOS_KEY(astar.maxNodes), 1e9, "-", "A* node cap"},
+      {"astar", "astar_heuristic", WOS_KEY(astar.heuristic), 1, "-",
+       "A* heuristic: 0 distance / longest primitive, 1 the step lower bound (admissible, "
+       "consistent; see \"A lower bound on the steps\")"},
   };
   return k;
 }
@@ -198,8 +201,10 @@ void PlannerParameters::validate(const std::string& source) const {
   positive(singleSupportDuration, "t_ss");
   nonNegative(doubleSupportDuration, "t_ds");
   need(astar.weight >= 1, "astar_weight", "must be >= 1", astar.weight);
-  positive(astar.positionBin, "astar_position_bin");
-  positive(astar.yawBin, "astar_yaw_bin");
+  nonNegative(astar.positionBin, "astar_position_bin");
+  nonNegative(astar.yawBin, "astar_yaw_bin");
+  need(astar.heuristic == 0 || astar.heuristic == 1, "astar_heuristic", "must be 0 or 1",
+       astar.heuristic);
   need(astar.maxNodes >= 1, "astar_max_nodes", "must be >= 1", astar.maxNodes);
   if (catalogue.forSupport(Foot::Right).empty())
     throw InputError(source, "catalogue", "must hold at least one primitive");

@@ -1,4 +1,4 @@
-wos_add_test(test_planning SOURCES test_planning.cpp plan_checker.cpp DEPS wos::planning
+wos_add_test(test_planning SOURCES test_planning.cpp test_step_lower_bound.cpp plan_checker.cpp DEPS wos::planning
              wos_test_support)
 # PlannerParameters.DocsTableIsTheGeneratedOne reads docs/planner.md of this source tree.
 target_compile_definitions(test_planning PRIVATE WOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -109,10 +109,17 @@ struct RrtOptions {
 
 /// Options of the weighted A* baseline (Sec. 5).
 struct AStarOptions {
-  double weight = 5.0;        ///< w of the heuristic (Table 4: 5)
-  double positionBin = 0.02;  ///< state discretisation for duplicate detection [m]
-  double yawBin = 0.05;       ///< state discretisation for duplicate detection [rad]
-  double maxNodes = 2e7;      ///< memory cap: the search stops after generating this many nodes
+  double weight = 5.0;  ///< w of the heuristic (Table 4: 5)
+  /// State discretisation for duplicate detection [m]; 0: exact (stances merged only when every
+  /// coordinate rounds to the same multiple of 1e-6 m), so w = 1 returns the optimum over U.
+  double positionBin = 0.02;
+  /// State discretisation for duplicate detection [rad]; 0: exact (1e-6 rad), see positionBin.
+  double yawBin = 0.05;
+  double maxNodes = 2e7;  ///< memory cap: the search stops after generating this many nodes
+  /// 0: h = (distance from the support foot to G) / (longest primitive) (Table 4's baseline);
+  /// 1: h = the steps of StepLowerBound over U (step_lower_bound.hpp), admissible and consistent.
+  /// Either is times the cheapest possible step's cost.
+  double heuristic = 0.0;
 };
 
 /// All planner parameters, in typed groups; SI units. Defaults: the paper's values (Sec. 3.2.4)
