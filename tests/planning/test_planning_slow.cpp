@@ -2,6 +2,7 @@
 // outcome does not depend on the machine. CTest label "slow".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -130,5 +131,49 @@ TEST(Scenarios, WeightedAStarPlansPassTheChecker) {
     ASSERT_EQ(a.solve(iterationBudget(200000)), PlannerStatus::ExactSolution) << name;
     const auto bad = ptest::checkPlan(*prob.map, p, prob.foot, *a.bestPlan());
     EXPECT_TRUE(bad.empty()) << name << ": " << bad.front();
+  }
+}
+
+// The bounds of the exact A* on a bundled scenario: the least f on its open list (a lower bound
+// on the fewest steps over U) never exceeds a plan over U (Table 4's binned A* at w = 5, and the
+// exact A* at w = 1.5), and the step bound with R2's reach never exceeds an RRT* plan (whose
+// steps need not be primitives).
+TEST(Scenarios, ExactAStarLowerBoundsNeverExceedAPlan) {
+  const Scenario sc = loadScenario(ptest::scenarioPath("rod"));
+  const PlanningProblem prob = PlanningProblem::fromScenario(sc);
+  PlannerParameters p;
+  AStarFootstepPlanner binned(p);
+  ASSERT_EQ(binned.setup(prob), PlannerStatus::Ready);
+  ASSERT_EQ(binned.solve(iterationBudget(200000)), PlannerStatus::ExactSolution);
+  double overU = binned.statistics().bestCost;
+  EXPECT_TRUE(ptest::checkPlan(*prob.map, p, prob.foot, *binned.bestPlan()).empty());
+  p.astar.heuristic = 1.0;
+  p.astar.positionBin = 0.0;
+  p.astar.yawBin = 0.0;
+  p.astar.weight = 1.5;
+  AStarFootstepPlanner weighted(p);
+  ASSERT_EQ(weighted.setup(prob), PlannerStatus::Ready);
+  if (weighted.solve(iterationBudget(100000)) == PlannerStatus::ExactSolution) {
+    EXPECT_TRUE(ptest::checkPlan(*prob.map, p, prob.foot, *weighted.bestPlan()).empty());
+    overU = std::min(overU, weighted.statistics().bestCost);
+  }
+  p.astar.weight = 1.0;
+  AStarFootstepPlanner exact(p);
+  ASSERT_EQ(exact.setup(prob), PlannerStatus::Ready);
+  const double root = exact.costLowerBound();
+  exact.solve(iterationBudget(30000));
+  const double lb = exact.costLowerBound();
+  EXPECT_GE(lb, root);
+  EXPECT_GT(lb, root) << "the open list's bound should rise above h of the start";
+  EXPECT_LE(lb, overU);
+  const double any = exact.kinematicLowerBound();
+  EXPECT_LE(any, root);  // R2 reaches at least as far as U
+  EXPECT_GT(any, 0.0);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    FootstepPlanner rrt(p, seed);
+    rrt.setup(prob);
+    if (rrt.solve(iterationBudget(20000)) == PlannerStatus::ExactSolution) {
+      EXPECT_LE(any, rrt.statistics().bestCost) << seed;
+    }
   }
 }
