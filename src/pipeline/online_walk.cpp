@@ -179,6 +179,10 @@ OnlineWalk::~OnlineWalk() {
   if (job_ && job_->result.valid()) job_->result.wait();
 }
 
+// With an iteration budget, the simulated time after a planner launch at which its result is
+// used (OnlineWalk::step) [s]: one control step, about what the start check takes in wall time.
+constexpr double kDeterministicResultDelay = 0.01;
+
 planning::PlannerTerminationCondition OnlineWalk::budget() const {
   if (options_.iterationsPerStep > 0) return planning::iterationBudget(options_.iterationsPerStep);
   // Delta T^j = T_ss + T_ds (Sec. 4.5), wall time.
@@ -446,11 +450,19 @@ bool OnlineWalk::step() {
     }
   }
   // A landing the newest map shows off its ground is moved while the step is in progress (the
-  // start check's result comes back within milliseconds), not walked onto and stopped at.
-  if (job_ && !job_->outcome && !job_->row.atStop &&
-      job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
-      waitForJob() == planning::PlannerStatus::InvalidStart)
-    repairLanding();
+  // start check's result comes back within milliseconds), not walked onto and stopped at. With a
+  // wall-time budget the result is taken as soon as the job is done (real time); with an
+  // iteration budget (a deterministic run) at the first control step kDeterministicResultDelay of
+  // simulated time after the launch, waiting for the planner if it is not done: when the result
+  // is used must not depend on the machine's load, or the same run takes another route on a
+  // loaded machine (measured: the on-line Corridor test ended in invalid_start under a parallel
+  // test suite and passed alone).
+  const bool resultDue =
+      job_ && !job_->outcome && !job_->row.atStop &&
+      (options_.iterationsPerStep > 0
+           ? loop.time() >= job_->row.simTime + kDeterministicResultDelay - 1e-9
+           : job_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready);
+  if (resultDue && waitForJob() == planning::PlannerStatus::InvalidStart) repairLanding();
   // A step after which the robot must come to rest (no plan, or a landing not repaired): the
   // rest is applied as soon as that is known, during the step's single support, so that IS-MPC
   // plans the stop from then on (the box rests on the landing, then slides to the stance
