@@ -170,44 +170,32 @@ FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double
   // count a corner cell the sole misses, never the reverse). The cells are visited over the
   // grown footprint's bounding box with a centre test, not with forEachCellIn's exact strips:
   // this is a heuristic's objective, and the verdict is always the exact R1.
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const double reach = 0.5 * res_ * (std::abs(c) + std::abs(s));
-  const double hx = 0.5 * footLength_ + reach, hy = 0.5 * footWidth_ + reach;
+  const Vec2 h = soleReach(yaw);
+  const double hx = h.x(), hy = h.y();
   const double m = params_.adjustment.targetMargin;
-  const double gx = hx + m, gy = hy + m;
-  const double ex = std::abs(c) * gx + std::abs(s) * gy, ey = std::abs(s) * gx + std::abs(c) * gy;
   const double tol = params_.heightTolerance;
   // Cells under the sole that no shift along one axis within the window can clear must be
   // cleared along the other: the shifts they need, by direction (ahead, behind, left, right).
   const double window = params_.adjustment.maxShift;
   double needBack = 0, needAhead = 0, needRight = 0, needLeft = 0;
-  const int ix0 = static_cast<int>(std::floor((xy.x() - ex - origin_.x()) / res_));
-  const int ix1 = static_cast<int>(std::floor((xy.x() + ex - origin_.x()) / res_));
-  const int iy0 = static_cast<int>(std::floor((xy.y() - ey - origin_.y()) / res_));
-  const int iy1 = static_cast<int>(std::floor((xy.y() + ey - origin_.y()) / res_));
   OffLevel o;
-  for (int ix = ix0; ix <= ix1; ++ix) {
-    const double dx = origin_.x() + (ix + 0.5) * res_ - xy.x();
-    for (int iy = iy0; iy <= iy1; ++iy) {
-      const double dy = origin_.y() + (iy + 0.5) * res_ - xy.y();
-      const double u = c * dx + s * dy, v = -s * dx + c * dy;
-      if (std::abs(u) >= gx || std::abs(v) >= gy) continue;
-      const float z = cellZ(ix, iy);
-      if (ElevationMap::isGround(z) && std::abs(z - z0) <= tol) continue;
-      const bool under = std::abs(u) < hx && std::abs(v) < hy;
-      const int w = under ? 1024 : 1;
-      if (under) {
-        if (hy - std::abs(v) > window)  // only a shift along u clears it
-          (u > 0 ? needBack : needAhead) = std::max(u > 0 ? needBack : needAhead, hx - std::abs(u));
-        if (hx - std::abs(u) > window)  // only a shift along v clears it
-          (v > 0 ? needRight : needLeft) = std::max(v > 0 ? needRight : needLeft, hy - std::abs(v));
-      }
-      o.score += w;
-      o.pushU -= u > 0 ? w : -w;  // away from the cell, along the sole's axes
-      o.pushV -= v > 0 ? w : -w;
-      if (o.score >= stopAt) return o;
+  forEachCellCentreIn(xy, yaw, Vec2(hx + m, hy + m), [&](int ix, int iy, double u, double v) {
+    const float z = cellZ(ix, iy);
+    if (ElevationMap::isGround(z) && std::abs(z - z0) <= tol) return true;
+    const bool under = std::abs(u) < hx && std::abs(v) < hy;
+    const int w = under ? 1024 : 1;
+    if (under) {
+      if (hy - std::abs(v) > window)  // only a shift along u clears it
+        (u > 0 ? needBack : needAhead) = std::max(u > 0 ? needBack : needAhead, hx - std::abs(u));
+      if (hx - std::abs(u) > window)  // only a shift along v clears it
+        (v > 0 ? needRight : needLeft) = std::max(v > 0 ? needRight : needLeft, hy - std::abs(v));
     }
-  }
+    o.score += w;
+    o.pushU -= u > 0 ? w : -w;  // away from the cell, along the sole's axes
+    o.pushV -= v > 0 ? w : -w;
+    return o.score < stopAt;
+  });
+  if (o.score >= stopAt) return o;
   // No shift within the window clears them all: one needs more than the window, or cells on
   // both sides need shifts in opposite directions.
   o.fixed = needBack > window || needAhead > window || needRight > window || needLeft > window ||
@@ -226,35 +214,19 @@ std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nomin
   int levels = 0, cells = 0;
   const double tol = params_.heightTolerance;
   bool few = true;
-  {  // the cells under the sole, with offLevel's test
-    const double c = std::cos(nominal.theta), s = std::sin(nominal.theta);
-    const double reach = 0.5 * res_ * (std::abs(c) + std::abs(s));
-    const double hx = 0.5 * footLength_ + reach, hy = 0.5 * footWidth_ + reach;
-    const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
-    const Vec2 xy = nominal.xy();
-    const int ix0 = static_cast<int>(std::floor((xy.x() - ex - origin_.x()) / res_));
-    const int ix1 = static_cast<int>(std::floor((xy.x() + ex - origin_.x()) / res_));
-    const int iy0 = static_cast<int>(std::floor((xy.y() - ey - origin_.y()) / res_));
-    const int iy1 = static_cast<int>(std::floor((xy.y() + ey - origin_.y()) / res_));
-    for (int ix = ix0; ix <= ix1 && few; ++ix) {
-      const double dx = origin_.x() + (ix + 0.5) * res_ - xy.x();
-      for (int iy = iy0; iy <= iy1; ++iy) {
-        const double dy = origin_.y() + (iy + 0.5) * res_ - xy.y();
-        if (std::abs(c * dx + s * dy) >= hx || std::abs(-s * dx + c * dy) >= hy) continue;
-        ++cells;
-        const float z = cellZ(ix, iy);
-        if (!ElevationMap::isGround(z)) continue;
-        int k = 0;
-        while (k < levels && std::abs(z - level[static_cast<std::size_t>(k)]) > tol) ++k;
-        if (k == kLevels) {
-          few = false;
-          break;
-        }
-        if (k == levels) level[static_cast<std::size_t>(levels++)] = z;
-        ++count[static_cast<std::size_t>(k)];
-      }
-    }
-  }
+  forEachCellCentreIn(nominal.xy(), nominal.theta, soleReach(nominal.theta),
+                      [&](int ix, int iy, double, double) {  // offLevel's test of "under"
+                        ++cells;
+                        const float z = cellZ(ix, iy);
+                        if (!ElevationMap::isGround(z)) return true;
+                        int k = 0;
+                        while (k < levels && std::abs(z - level[static_cast<std::size_t>(k)]) > tol)
+                          ++k;
+                        if (k == kLevels) return few = false;
+                        if (k == levels) level[static_cast<std::size_t>(levels++)] = z;
+                        ++count[static_cast<std::size_t>(k)];
+                        return true;
+                      });
   if (!few || levels == 0) return std::nullopt;
   const auto top = static_cast<std::size_t>(
       std::max_element(count.begin(), count.begin() + levels) - count.begin());

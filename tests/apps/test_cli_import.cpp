@@ -24,10 +24,7 @@ fs::path dir() {
 
 // The path in single quotes, for the shell.
 std::string q(const fs::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
+  return test::shellQuoted(p.string());
 }
 
 const std::string kSpacious = std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml";

@@ -25,13 +25,9 @@ fs::path dir() {
   return test::tempDir("wos_test_cli_import_walk");
 }
 
-// The path in single quotes, for the shell (appended, not concatenated: GCC 12's -Wrestrict
-// false positive on "'" + std::string).
+// The path in single quotes, for the shell.
 std::string q(const fs::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
+  return test::shellQuoted(p.string());
 }
 
 const std::string kSpacious = std::string(WOS_SOURCE_DIR) + "/data/scenarios/spacious.yaml";

@@ -8,6 +8,7 @@
 /// map and square max-filters of the heights) decides most queries in O(1) with provable bounds;
 /// only the undecided ones iterate over cells. docs/planner.md gives the proofs.
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -164,6 +165,34 @@ class FeasibilityChecker {
     double pushV = 0;    ///< weighted cells to the right minus to the left
     bool fixed = false;  ///< a cell under the sole farther inside than any shift can clear
   };
+  /// Half-extents [m] of the (enlarged) sole at `yaw` grown by half a cell's extent on its axes:
+  /// a cell whose centre lies strictly inside them overlaps the sole on the sole's own axes.
+  Vec2 soleReach(double yaw) const {
+    const double reach = 0.5 * res_ * (std::abs(std::cos(yaw)) + std::abs(std::sin(yaw)));
+    return {0.5 * footLength_ + reach, 0.5 * footWidth_ + reach};
+  }
+  /// Calls f(ix, iy, u, v) for every cell whose centre (u, v) in the frame of the rectangle
+  /// centred at `xy` with `yaw` lies strictly inside its half-extents `half` [m] (visited over
+  /// the rectangle's bounding box); stops when f returns false.
+  template <class F>
+  void forEachCellCentreIn(const Vec2& xy, double yaw, const Vec2& half, F&& f) const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    const double ex = std::abs(c) * half.x() + std::abs(s) * half.y();
+    const double ey = std::abs(s) * half.x() + std::abs(c) * half.y();
+    const int ix0 = static_cast<int>(std::floor((xy.x() - ex - origin_.x()) / res_));
+    const int ix1 = static_cast<int>(std::floor((xy.x() + ex - origin_.x()) / res_));
+    const int iy0 = static_cast<int>(std::floor((xy.y() - ey - origin_.y()) / res_));
+    const int iy1 = static_cast<int>(std::floor((xy.y() + ey - origin_.y()) / res_));
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const double dx = origin_.x() + (ix + 0.5) * res_ - xy.x();
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        const double dy = origin_.y() + (iy + 0.5) * res_ - xy.y();
+        const double u = c * dx + s * dy, v = -s * dx + c * dy;
+        if (std::abs(u) >= half.x() || std::abs(v) >= half.y()) continue;
+        if (!f(ix, iy, u, v)) return;
+      }
+    }
+  }
   /// The adjustment's objective at (xy, yaw) on level z0 (cells under the footprint grown by
   /// foothold_target_margin); stops counting once the score reaches `stopAt`.
   OffLevel offLevel(const Vec2& xy, double yaw, float z0, int stopAt) const;
