@@ -91,6 +91,31 @@ std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit)
   return boxes;
 }
 
+TerrainBox overlappedTerrainBox(const ElevationMap& map, const TerrainBox& b, int cells) {
+  const Eigen::MatrixXf& z = map.elevationLayer();
+  const auto holds = [&](int ix, int iy) {
+    if (ix < 0 || iy < 0 || ix >= map.cellsX() || iy >= map.cellsY()) return false;
+    const float h = z(ix, iy);
+    return ElevationMap::isGround(h) && h >= b.height;
+  };
+  const auto column = [&](int ix) {  // the box's own extent in y at column ix
+    for (int iy = b.iy0; iy < b.iy1; ++iy)
+      if (!holds(ix, iy)) return false;
+    return true;
+  };
+  const auto row = [&](int iy) {  // the box's own extent in x at row iy
+    for (int ix = b.ix0; ix < b.ix1; ++ix)
+      if (!holds(ix, iy)) return false;
+    return true;
+  };
+  TerrainBox g = b;
+  for (int k = 0; k < cells && column(g.ix0 - 1); ++k) --g.ix0;
+  for (int k = 0; k < cells && column(g.ix1); ++k) ++g.ix1;
+  for (int k = 0; k < cells && row(g.iy0 - 1); ++k) --g.iy0;
+  for (int k = 0; k < cells && row(g.iy1); ++k) ++g.iy1;
+  return g;
+}
+
 double sceneBottom(const Scenario& s, const SceneOptions& options) {
   return lowestLevel(s) - options.depthBelowLowest;
 }
@@ -181,7 +206,9 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
   }
   // The terrain map's ground: a box per rectangle of cells of one height, from its top down to the
   // bottom, with the patches' colours and contact parameters; holes and unknown cells stay empty
-  // (the robot falls there, as into a scenario's holes).
+  // (the robot falls there, as into a scenario's holes). Each box reaches under its neighbours of
+  // at least its height (overlappedTerrainBox), so that no seam between two boxes of one height
+  // is an edge a sole can catch.
   if (s.terrain) {
     const ElevationMap& map = *s.terrain->map;
     const std::vector<TerrainBox> boxes = terrainBoxes(map, options.maxTerrainBoxes);
@@ -192,7 +219,7 @@ std::string sceneXml(const Scenario& s, const std::string& robotXml, const Scene
                                    options.maxTerrainBoxes));
     const double r = map.resolution();
     for (std::size_t i = 0; i < boxes.size(); ++i) {
-      const TerrainBox& b = boxes[i];
+      const TerrainBox b = overlappedTerrainBox(map, boxes[i], options.terrainBoxOverlapCells);
       const double top = b.height;
       const double halfHeight = std::max(0.5 * (top - bottom), 1e-3);
       const Vec2 lo = map.origin() + r * Vec2(b.ix0, b.iy0);

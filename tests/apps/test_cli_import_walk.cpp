@@ -1,9 +1,10 @@
 // The imported worlds walked end to end (issue 15's target, docs/terrain.md "Walking an imported
 // world"): a stairs height map (16-bit PNG), a noisy depth-camera PLY cloud of the same stairs
 // and an STL of Spacious, each imported by `wos import ... --scenario-out`, then planned and
-// walked in MuJoCo by `wos walk` with its defaults (the simulated ground is the imported map's
-// boxes) at friction 0.5; the walk must be a good walk (summary.json's `success`: the goal
-// reached and every strict criterion of docs/simulation.md "A good walk" met). Label "slow".
+// walked in MuJoCo by `wos walk` with its defaults and a fixed iteration budget (the simulated
+// ground is the imported map's boxes) at friction 0.5; the walk must be a good walk (summary.json's
+// `success`: the goal reached and every strict criterion of docs/simulation.md "A good walk" met).
+// Label "slow".
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -34,9 +35,16 @@ const std::string kSpacious = std::string(WOS_SOURCE_DIR) + "/data/scenarios/spa
 // The stairs world's start stance and goal (itest::stairsWorld()).
 const std::string kStairsStart = " --start 0.5 1.6 0 0.5 1.4 0 --goal 3.4 1.5";
 
+// `wos walk` with its defaults but an iteration budget of about its 1 s (30,000 iterations of the
+// recommended planner), so that the plan, and so the walk, is the same on every machine and
+// load: with the wall-time budget the plan varies, and 1 in 10 of the noisy cloud's plans
+// (measured over seeds 1..10 with this budget) has a landing catch the cloud's jagged riser
+// (docs/terrain.md, "Walking an imported world").
 nlohmann::json walk(const fs::path& scenario, const fs::path& run) {
   fs::remove_all(run);
-  EXPECT_EQ(test::runWos("walk " + q(scenario) + " --friction 0.5 --no-video -o " + q(run)), 0)
+  EXPECT_EQ(test::runWos("walk " + q(scenario) +
+                         " --friction 0.5 --iterations 30000 --no-video -o " + q(run)),
+            0)
       << scenario;
   std::ifstream in(run / "summary.json");
   EXPECT_TRUE(in.good()) << run;

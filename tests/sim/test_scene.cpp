@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -6,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "sim_test_util.hpp"
@@ -209,6 +211,123 @@ TEST(TerrainBoxes, CoverEveryGroundCellOnceAtItsHeightAndNothingElse) {
     // The limit: one box more than allowed says "too many".
     EXPECT_EQ(terrainBoxes(map, 3).size(), 4u);
   }
+}
+
+TEST(TerrainBoxes, OverlapsReachOnlyUnderGroundAtLeastAsHigh) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> level(0, 5);
+  for (int trial = 0; trial < 20; ++trial) {
+    ElevationMap map(Bounds{Vec2(-0.3, -0.2), Vec2(0.5, 0.4)}, 0.02);
+    for (int ix = 0; ix < map.cellsX(); ++ix)
+      for (int iy = 0; iy < map.cellsY(); ++iy) {
+        std::seed_seq seed{trial, ix / 3, iy / 2};
+        std::mt19937 cell(seed);
+        const int l = level(cell);
+        map.set({ix, iy}, l == 0   ? ElevationMap::kUnknown
+                          : l == 1 ? ElevationMap::kHole
+                                   : 0.04f * static_cast<float>(l));
+      }
+    int grown = 0;
+    for (const TerrainBox& b : terrainBoxes(map, 1000000)) {
+      const TerrainBox g = overlappedTerrainBox(map, b, 2);
+      // It holds the box, reaches at most 2 cells beyond it on each side, and only over ground
+      // of at least its height (so the world's surface, the highest top over each cell, is the
+      // map's); never over a hole, an unknown or a lower cell, nor out of the map.
+      ASSERT_LE(g.ix0, b.ix0);
+      ASSERT_GE(g.ix1, b.ix1);
+      ASSERT_LE(g.iy0, b.iy0);
+      ASSERT_GE(g.iy1, b.iy1);
+      ASSERT_LE(b.ix0 - g.ix0, 2);
+      ASSERT_LE(g.ix1 - b.ix1, 2);
+      ASSERT_LE(b.iy0 - g.iy0, 2);
+      ASSERT_LE(g.iy1 - b.iy1, 2);
+      ASSERT_GE(g.ix0, 0);
+      ASSERT_GE(g.iy0, 0);
+      ASSERT_LE(g.ix1, map.cellsX());
+      ASSERT_LE(g.iy1, map.cellsY());
+      EXPECT_EQ(g.height, b.height);
+      for (int ix = g.ix0; ix < g.ix1; ++ix)
+        for (int iy = g.iy0; iy < g.iy1; ++iy) {
+          const bool own = ix >= b.ix0 && ix < b.ix1 && iy >= b.iy0 && iy < b.iy1;
+          const bool corner = (ix < b.ix0 || ix >= b.ix1) && (iy < b.iy0 || iy >= b.iy1);
+          if (own || corner) continue;  // the grown sides only (corners are not grown into)
+          const float z = map.at({ix, iy});
+          ASSERT_TRUE(ElevationMap::isGround(z)) << ix << " " << iy;
+          ASSERT_GE(z, b.height) << ix << " " << iy;
+        }
+      // And it reaches as far as that allows: one cell more on a side that did not reach 2
+      // would take in a cell that is not ground of at least its height (or leave the map).
+      const auto blocked = [&](int ix, int iy) {
+        if (ix < 0 || iy < 0 || ix >= map.cellsX() || iy >= map.cellsY()) return true;
+        const float z = map.at({ix, iy});
+        return !ElevationMap::isGround(z) || z < b.height;
+      };
+      const auto anyBlockedColumn = [&](int ix) {
+        for (int iy = b.iy0; iy < b.iy1; ++iy)
+          if (blocked(ix, iy)) return true;
+        return false;
+      };
+      const auto anyBlockedRow = [&](int iy) {
+        for (int ix = b.ix0; ix < b.ix1; ++ix)
+          if (blocked(ix, iy)) return true;
+        return false;
+      };
+      if (b.ix0 - g.ix0 < 2) {
+        EXPECT_TRUE(anyBlockedColumn(g.ix0 - 1));
+      }
+      if (g.ix1 - b.ix1 < 2) {
+        EXPECT_TRUE(anyBlockedColumn(g.ix1));
+      }
+      if (b.iy0 - g.iy0 < 2) {
+        EXPECT_TRUE(anyBlockedRow(g.iy0 - 1));
+      }
+      if (g.iy1 - b.iy1 < 2) {
+        EXPECT_TRUE(anyBlockedRow(g.iy1));
+      }
+      grown += g.ix0 != b.ix0 || g.ix1 != b.ix1 || g.iy0 != b.iy0 || g.iy1 != b.iy1;
+    }
+    EXPECT_GT(grown, 0);
+    // Zero cells: the box itself.
+    const TerrainBox b = terrainBoxes(map, 1000000).front();
+    const TerrainBox g = overlappedTerrainBox(map, b, 0);
+    EXPECT_EQ(std::tie(g.ix0, g.iy0, g.ix1, g.iy1), std::tie(b.ix0, b.iy0, b.ix1, b.iy1));
+  }
+}
+
+// Why the boxes overlap: a sole landing (from 5 mm) 1 mm across the seam between two boxes of one
+// height meets the edge of the box it barely touches, and MuJoCo's box-box collision gives that
+// contact a horizontal normal (a sideways force, a "riser contact" of the walk's quality); with the
+// box reaching 4 cm under its neighbour (overlappedTerrainBox's 2 cells) the contacts are vertical.
+// With the walk's impratio of 10 (measured: 2.4 kN, against none with the overlap; with MuJoCo's
+// default impratio 1 this case shows none either way).
+TEST(Scene, ASeamBetweenBoxesOfOneHeightIsAnEdgeUnlessTheyOverlap) {
+  const auto sideways = [](double overlap) {
+    // Box A: x in [-1, overlap], box B: x in [-overlap, 1], tops at z = 0; the sole (HRP-4's,
+    // 19 kg) lands on B with 1 mm of its heel over A.
+    const std::string xml = fmt::format(
+        R"(<mujoco><option timestep="0.002" impratio="10"/><worldbody>
+           <geom type="box" size="{0} 0.5 0.25" pos="{1} 0 -0.25"/>
+           <geom type="box" size="{0} 0.5 0.25" pos="{2} 0 -0.25"/>
+           <body pos="0.124 0 0.03"><freejoint/>
+           <geom type="box" size="0.125 0.065 0.025" mass="19"/></body>
+           </worldbody></mujoco>)",
+        0.5 * (1 + overlap), 0.5 * (-1 + overlap), 0.5 * (1 - overlap));
+    const ModelPtr m = loadModelFromXml(xml);
+    DataPtr d = makeData(m.get());
+    double worst = 0.0;  // the largest force of a contact whose normal is not within 25 deg of z
+    for (int k = 0; k < 1000; ++k) {
+      mj_step(m.get(), d.get());
+      for (int i = 0; i < d->ncon; ++i) {
+        if (std::abs(d->contact[i].frame[2]) > std::cos(25.0 * M_PI / 180.0)) continue;
+        mjtNum f[6];
+        mj_contactForce(m.get(), d.get(), i, f);
+        worst = std::max(worst, std::abs(f[0]));
+      }
+    }
+    return worst;
+  };
+  EXPECT_GT(sideways(0.0), 20.0);  // a riser contact by the walk's threshold
+  EXPECT_EQ(sideways(0.04), 0.0);
 }
 
 TEST(Scene, ATerrainMapIsBoxesWhoseTopsAreItsCells) {

@@ -17,6 +17,9 @@ struct SceneOptions {
   double depthBelowLowest = 0.5;  ///< how far boxes reach below the lowest top [m]
   double groundMargin = 1.0;      ///< the ground box extends this far beyond the map bounds [m]
   std::size_t maxTerrainBoxes = 10000;  ///< the most boxes a terrain map may become
+  /// How far [cells] a terrain box reaches under its neighbours of at least its height
+  /// (overlappedTerrainBox): 0 leaves the seams between boxes of one height bare.
+  int terrainBoxOverlapCells = 2;
 };
 
 /// A box of the world built from a terrain map: the cells [ix0, ix1) x [iy0, iy1), all of ground
@@ -32,6 +35,15 @@ struct TerrainBox {
 /// unassigned cell, as far along y as the height stays, then as far along x as that whole run
 /// does). Stops after `limit` boxes (the result then has limit + 1 entries: too many).
 std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit);
+
+/// Box `b` of `map` grown on each side by up to `cells` cells, as long as the whole strip it
+/// covers there is ground at least as high as its top (so it stays hidden under the neighbours
+/// and the world's surface is unchanged). Without it, a sole resting across the seam between two
+/// boxes of one height meets the edge of one of them: MuJoCo's box-box collision reports a
+/// contact with a horizontal normal there (a sideways force, and a riser contact in the walk's
+/// quality; measured on an imported cloud's floor of 2-4 cm strips: riser forces of 44-198 N in
+/// 3 of 10 walks, none with the overlap).
+TerrainBox overlappedTerrainBox(const ElevationMap& map, const TerrainBox& b, int cells);
 
 /// The lowest z of the generated world's boxes [m] (below it there is nothing but holes): the
 /// lowest top (patch, ground or terrain map cell) minus depthBelowLowest.
