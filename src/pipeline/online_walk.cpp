@@ -303,6 +303,9 @@ planning::PlannerStatus OnlineWalk::waitForJob() {
                  static_cast<unsigned long long>(r.stats.iterations), r.stats.treeSize,
                  r.stats.reusedVertices, r.stats.removedVertices, r.stats.planSteps, r.knownCells,
                  r.stats.planningSeconds);
+    if (!r.stats.invalidStart.empty())
+      std::fprintf(stderr, "wos walk --online: step %d: %s\n", r.step,
+                   r.stats.invalidStart.c_str());
   }
   job_->outcome = o;
   return o;
@@ -531,6 +534,7 @@ void writeReplansJson(const std::string& path, const ElevationMap& map,
                           {"step", r.step},
                           {"outcome", planning::toString(r.stats.outcome)},
                           {"at_stop", r.atStop}};
+    if (!r.stats.invalidStart.empty()) inv["invalid_start"] = r.stats.invalidStart;
     nlohmann::json plan = nlohmann::json::array();
     for (const Footstep& f : r.plan)
       plan.push_back(

@@ -144,8 +144,11 @@ PlannerStatus SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
                                                       settings_.heightTolerance);
   stats_.precomputeSeconds = checker->precomputeSeconds();
   landingRepair_.reset();
-  if (!checkStart(next, *checker).empty()) {
+  if (std::string why = checkStart(next, *checker); !why.empty()) {
     landingRepair_ = repairLanding(next, *checker);
+    stats_.invalidStart = std::move(why);
+    stats_.invalidStart += landingRepair_ ? "; a landing repair moves the support foot"
+                                          : "; no landing repair within reach";
     stats_.outcome = PlannerStatus::InvalidStart;
     stats_.planningSeconds = seconds(t0);
     return stats_.outcome;  // T^j and its v* are kept for the next invocation

@@ -492,9 +492,13 @@ TEST(SensorBasedPlanner, InvalidStartAndDeepVerticesKeptBelowKappa) {
                       iterationBudget(100)),
             PlannerStatus::InvalidStart);
   EXPECT_EQ(toString(PlannerStatus::InvalidStart), "invalid_start");
+  // The statistics say why (the on-line walk prints it and writes it to replans.json).
+  EXPECT_EQ(sp.statistics().invalidStart.rfind("the support foot violates R1", 0), 0u)
+      << sp.statistics().invalidStart;
   ASSERT_EQ(sp.replan(start, s.goal, std::make_shared<const ElevationMap>(m), s.foot,
                       iterationBudget(3000)),
             PlannerStatus::ExactSolution);
+  EXPECT_EQ(sp.statistics().invalidStart, "");
   const FootstepPlan before = *sp.plan();
   ASSERT_GE(before.footsteps.size(), 8u);
   // An obstacle on the plan 5 steps ahead of the next root: deeper than kappa-bar = 2, so

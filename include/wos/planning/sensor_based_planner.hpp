@@ -61,6 +61,9 @@ struct ReplanStatistics {
   std::uint64_t added = 0;          ///< vertices added by ExpandTree
   /// What was returned: ExactSolution, Frontier, KeptValidPart, NoPlan or InvalidStart.
   PlannerStatus outcome = PlannerStatus::NoPlan;
+  /// With InvalidStart: why the stance fails on the map (checkStart's reason), and whether a
+  /// landing repair was found for it; empty otherwise.
+  std::string invalidStart;
 };
 
 /// Algorithm 2: the anytime sensor-based footstep planner. Not thread-safe; the on-line loop runs
