@@ -93,7 +93,7 @@ void AStarFootstepPlanner::push(std::int32_t n) {
 
 PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
                                           std::shared_ptr<const FeasibilityChecker> checker) {
-  beginSetup(problem, std::move(checker), params_);
+  beginSetup(problem, std::move(checker), params_);  // problem_: the start heights filled in
   nodes_.clear();
   index_.clear();
   open_.clear();
@@ -102,26 +102,26 @@ PlannerStatus AStarFootstepPlanner::setup(const PlanningProblem& problem,
   rootBound_ = 0.0;
   deadEnds_ = 0;
   exhausted_ = false;
-  const PlannerStatus st = checkProblem(problem, *checker_);
+  const PlannerStatus st = checkProblem(problem_, *checker_);
   if (st != PlannerStatus::Ready) return st;
   // The cheapest possible step: l_1 always, l_3 at least 1 / (largest clearance) (Eq. 7).
   double maxClearance = params_.minClearance;
-  const ElevationMap& m = *problem.map;
+  const ElevationMap& m = *problem_.map;
   for (int iy = 0; iy < m.cellsY(); ++iy)
     for (int ix = 0; ix < m.cellsX(); ++ix)
       maxClearance = std::max(maxClearance, checker_->clearance(m.center({ix, iy})));
   stepCostLowerBound_ = params_.weights.steps + params_.weights.clearance / maxClearance +
                         params_.weights.margin / std::max(params_.maxMargin, params_.minMargin);
   if (params_.astar.heuristic == 1) {
-    const ReachableRegion region(*checker_, problem.start);
+    const ReachableRegion region(*checker_, problem_.start);
     bound_ =
-        StepLowerBound(*checker_, region, problem.goal, StepReach::ofCatalogue(params_.catalogue));
+        StepLowerBound(*checker_, region, problem_.goal, StepReach::ofCatalogue(params_.catalogue));
     stats_.precomputeSeconds += region.seconds() + bound_.seconds();
   }
-  rootSwing_ = problem.start.swing;
-  rootBound_ = heuristic(problem.start.swing, problem.start.support, false);
-  nodes_.push_back({problem.start.support, 0.0, 0.0f, -1, false, false});
-  index_.emplace(keyOf(problem.start.swing, problem.start.support), 0);
+  rootSwing_ = problem_.start.swing;
+  rootBound_ = heuristic(problem_.start.swing, problem_.start.support, false);
+  nodes_.push_back({problem_.start.support, 0.0, 0.0f, -1, false, false});
+  index_.emplace(keyOf(problem_.start.swing, problem_.start.support), 0);
   push(0);
   ready_ = true;
   return PlannerStatus::Ready;

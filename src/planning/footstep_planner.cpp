@@ -62,6 +62,12 @@ void PlannerBase::beginSetup(const PlanningProblem& problem,
                                                             unknown, supportTolerance);
   stats_ = {};
   stats_.precomputeSeconds = checker_->precomputeSeconds();
+  // A start footstep whose height the problem leaves unknown (NaN: PlanningProblem::fromScenario
+  // found no single height under it to 0.1 mm, as on a fused, noisy map) takes the height R1 finds
+  // with this planner's height_tolerance; if R1 finds none, checkProblem refuses it.
+  for (Footstep* f : {&problem_.start.swing, &problem_.start.support})
+    if (!std::isfinite(f->position.z()))
+      if (const auto z = checker_->footstepHeight(f->xy(), f->theta)) f->position.z() = *z;
 }
 
 PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
@@ -73,7 +79,8 @@ PlannerStatus PlannerBase::checkProblem(const PlanningProblem& problem,
   }
   for (const Footstep* f : {&s.swing, &s.support}) {
     const auto z = checker.footstepHeight(f->xy(), f->theta);
-    if (!z || std::abs(*z - f->position.z()) > checker.parameters().heightTolerance) {
+    // Written so that a NaN height fails too.
+    if (!z || !(std::abs(*z - f->position.z()) <= checker.parameters().heightTolerance)) {
       message_ = std::string("the initial ") + (f == &s.swing ? "swing" : "support") +
                  " foot violates R1 (footprint not on one patch at its height, margin " +
                  std::to_string(checker.parameters().footprintMargin) + " m)";
@@ -102,22 +109,26 @@ FootstepPlanner::FootstepPlanner(PlannerParameters params, std::uint64_t seed)
 
 PlannerStatus FootstepPlanner::setup(const PlanningProblem& problem,
                                      std::shared_ptr<const FeasibilityChecker> checker) {
+  // The swing's vertical phases may pass the cells under its own lift-off and landing soles up
+  // to the tolerance R1 accepted them with (on-line z-bar, off-line height_tolerance: on a
+  // fused, noisy map the cells under a sole differ by millimetres).
   beginSetup(problem, std::move(checker), params_,
              sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking,
-             sensed_ ? sensed_->heightTolerance : 0.0);
+             sensed_ ? sensed_->heightTolerance : params_.heightTolerance);
   goalVertices_.clear();
   bestDirty_ = true;
-  const PlannerStatus st = checkProblem(problem, *checker_);
+  const PlanningProblem& p = problem_;  // the problem with the start's heights filled in
+  const PlannerStatus st = checkProblem(p, *checker_);
   if (st != PlannerStatus::Ready) return st;
   tree_ = FootstepTree(params_.rrt.kMu, params_.rrt.kGamma);
-  tree_.reset(problem.start);  // Algorithm 1, lines 1-2
-  if (problem.goal.contains(problem.start.support.xy())) goalVertices_.push_back(tree_.root());
-  region_ = sensed_ ? ReachableRegion() : ReachableRegion(*checker_, problem.start);
+  tree_.reset(p.start);  // Algorithm 1, lines 1-2
+  if (p.goal.contains(p.start.support.xy())) goalVertices_.push_back(tree_.root());
+  region_ = sensed_ ? ReachableRegion() : ReachableRegion(*checker_, p.start);
   stats_.precomputeSeconds += region_.seconds();
   sampleCells_.clear();
   if (params_.rrt.sampleReachable != 0 && region_.valid())
-    sampleCells_ = region_.cellsIn(problem.sampling());
-  goalUnreachable_ = goalVertices_.empty() && !region_.mayReach(problem.goal);
+    sampleCells_ = region_.cellsIn(p.sampling());
+  goalUnreachable_ = goalVertices_.empty() && !region_.mayReach(p.goal);
   ready_ = true;
   return goalVertices_.empty() ? PlannerStatus::Ready : PlannerStatus::ExactSolution;
 }

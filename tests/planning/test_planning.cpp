@@ -847,6 +847,41 @@ TEST(FootstepPlanner, InvalidStartAndGoal) {
   EXPECT_EQ(p.setup(prob), PlannerStatus::InvalidGoal);
 }
 
+// A fused, noisy map (as `wos walk --online` saves and `wos import cloud` makes): the floor's cells
+// differ by up to 3 mm. PlanningProblem::fromScenario finds no single height under a start foot
+// to 0.1 mm and leaves it NaN; the planner takes it from R1 with its own height_tolerance, or
+// refuses the start. Before, the NaN passed the start checks and every candidate then failed the
+// body volume (a NaN top) or the swing (the noise above the lift-off sole): a silent "no plan".
+TEST(FootstepPlanner, ANoisyMapsStartTakesItsHeightFromR1OrIsRefused) {
+  const Scenario s = ptest::flatScenario(3.0, 2.0, 2.4);
+  auto map = std::make_shared<ElevationMap>(buildElevationMap(s));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> noise(-0.0015f, 0.0015f);
+  for (int ix = 0; ix < map->cellsX(); ++ix)
+    for (int iy = 0; iy < map->cellsY(); ++iy) map->set({ix, iy}, noise(rng));
+  const PlanningProblem prob = PlanningProblem::fromScenario(s, map);
+  ASSERT_TRUE(std::isnan(prob.start.swing.position.z()));
+  ASSERT_TRUE(std::isnan(prob.start.support.position.z()));
+  {
+    FootstepPlanner exact;  // height_tolerance 1e-4: no footprint of one height anywhere
+    EXPECT_EQ(exact.setup(prob), PlannerStatus::InvalidStart);
+    EXPECT_NE(exact.message().find("violates R1"), std::string::npos) << exact.message();
+  }
+  PlannerParameters params;
+  params.heightTolerance = 0.005;
+  FootstepPlanner p(params, 2);
+  ASSERT_EQ(p.setup(prob), PlannerStatus::Ready) << p.message();
+  ASSERT_EQ(p.solve(solutionFound() || iterationBudget(50000)), PlannerStatus::ExactSolution);
+  const FootstepPlan plan = *p.bestPlan();
+  ASSERT_GE(plan.footsteps.size(), 4u);
+  for (const Footstep& f : plan.footsteps) {
+    ASSERT_TRUE(std::isfinite(f.position.z()));
+    EXPECT_LE(std::abs(f.position.z()), 0.0015 + 1e-6);
+  }
+  AStarFootstepPlanner a(params);
+  EXPECT_EQ(a.setup(prob), PlannerStatus::Ready) << a.message();
+}
+
 // ---------------------------------------------------------------- weighted A*
 
 // Fewest steps on an open flat map by exhaustive breadth-first search over exact primitive
