@@ -106,6 +106,11 @@ std::string footprintProblem(const ElevationMap& map, const OrientedRect& fp) {
   if (outside) return "the foot's footprint leaves the map";
   if (unknown) return "the foot's footprint covers unknown cells of the terrain map";
   if (hole) return "the foot's footprint covers a hole (no ground)";
+  if (heights.size() > 6)  // a noisy map: the range, not every value
+    return "the foot is not fully on one patch: its footprint covers " +
+           std::to_string(heights.size()) + " heights from " + fmtNum(*heights.begin()) + " to " +
+           fmtNum(*heights.rbegin()) +
+           " m (a fused, noisy map: snap it to levels, e.g. `wos import cloud --snap-levels`)";
   std::string hs;
   for (float z : heights) hs += (hs.empty() ? "" : ", ") + fmtNum(z);
   return "the foot is not fully on one patch: its footprint covers heights " + hs + " m";

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -384,6 +385,28 @@ TEST(ScenarioTerrainMap, ErrorsNameFileFieldAndValue) {
             "heights 0, 0.1 m (got [1, 0.1, 0])");
   EXPECT_EQ(mapErrorOf(replace(base, "center: [1.2, 0.0]", "center: [2.2, 0.0]")),
             "DIR/s.yaml: goal.center: the goal lies outside the map bounds (got [2.2, 0])");
+}
+
+TEST(ScenarioTerrainMap, ANoisyMapsStartIsRefusedWithItsRangeNotEveryHeight) {
+  // A fused, unsnapped map: every cell at its own height within +-2 mm. The error names the
+  // range (not a hundred values) and the way out.
+  const auto dir = mapScenarioDir();
+  ElevationMap noisy(Bounds{Vec2(-0.5, -0.5), Vec2(1.5, 0.5)}, 0.02);
+  for (int ix = 0; ix < noisy.cellsX(); ++ix)
+    for (int iy = 0; iy < noisy.cellsY(); ++iy)
+      noisy.set({ix, iy}, 0.002f * std::sin(0.7f * static_cast<float>(ix * noisy.cellsY() + iy)));
+  saveElevationMap(noisy, (dir / "world" / "noisy.json").string());
+  std::string yaml = kMapScenario;
+  yaml.replace(yaml.find("world/map.json"), std::strlen("world/map.json"), "world/noisy.json");
+  const std::string e = mapErrorOf(yaml);
+  EXPECT_EQ(e.rfind("DIR/s.yaml: start.left: the foot is not fully on one patch: its footprint "
+                    "covers ",
+                    0),
+            0u)
+      << e;
+  EXPECT_NE(e.find(" heights from -0.00"), std::string::npos) << e;
+  EXPECT_NE(e.find("snap it to levels"), std::string::npos) << e;
+  EXPECT_LT(e.size(), 300u) << e;
 }
 
 TEST(ScenarioTerrainMap, AMalformedMapIsAnInputErrorNamingTheMapFile) {
