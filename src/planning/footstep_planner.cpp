@@ -137,7 +137,7 @@ void FootstepPlanner::adopt(const PlanningProblem& problem, FootstepTree tree,
                             std::shared_ptr<const FeasibilityChecker> checker) {
   beginSetup(problem, std::move(checker), params_,
              sensed_ ? UnknownCells::Ignored : UnknownCells::Blocking,
-             sensed_ ? sensed_->heightTolerance : 0.0);
+             sensed_ ? sensed_->heightTolerance : params_.heightTolerance);
   message_.clear();
   tree_ = std::move(tree);
   region_ = ReachableRegion();
