@@ -41,8 +41,8 @@ std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit)
 /// and the world's surface is unchanged). Without it, a sole resting across the seam between two
 /// boxes of one height meets the edge of one of them: MuJoCo's box-box collision reports a
 /// contact with a horizontal normal there (a sideways force, and a riser contact in the walk's
-/// quality; measured on an imported cloud's floor of 2-4 cm strips: riser forces of 44-198 N in
-/// 3 of 10 walks, none with the overlap).
+/// quality; measured on an imported cloud's floor of 2-4 cm strips: riser forces of 27 and 198 N
+/// in 2 of 10 walks, none with the overlap on the same ten plans).
 TerrainBox overlappedTerrainBox(const ElevationMap& map, const TerrainBox& b, int cells);
 
 /// The lowest z of the generated world's boxes [m] (below it there is nothing but holes): the
