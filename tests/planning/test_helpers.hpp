@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "wos/planning/planner_parameters.hpp"
 #include "wos/planning/planning_problem.hpp"
 #include "wos/terrain/scenario.hpp"
 
@@ -34,6 +35,16 @@ inline Scenario stairsScenario() {
   s.patches.push_back({Vec2(1.0, 0.6), Vec2(0.04, 1.2), 0.0, 0.05, "rod"});
   s.patches.push_back({Vec2(1.0, 2.55), Vec2(0.3, 0.9), 0.0, 1.2, "wall"});
   return s;
+}
+
+/// `p` with the A* searching exact states (no position or yaw bins) with heuristic weight
+/// `weight` and the admissible step bound as its heuristic (astar_heuristic = 1).
+inline PlannerParameters exactStateAStar(PlannerParameters p, double weight = 1.0) {
+  p.astar.weight = weight;
+  p.astar.positionBin = 0.0;
+  p.astar.yawBin = 0.0;
+  p.astar.heuristic = 1.0;
+  return p;
 }
 
 /// The path of a scenario file of data/scenarios.

@@ -147,10 +147,7 @@ TEST(Scenarios, ExactAStarLowerBoundsNeverExceedAPlan) {
   ASSERT_EQ(binned.solve(iterationBudget(200000)), PlannerStatus::ExactSolution);
   double overU = binned.statistics().bestCost;
   EXPECT_TRUE(ptest::checkPlan(*prob.map, p, prob.foot, *binned.bestPlan()).empty());
-  p.astar.heuristic = 1.0;
-  p.astar.positionBin = 0.0;
-  p.astar.yawBin = 0.0;
-  p.astar.weight = 1.5;
+  p = ptest::exactStateAStar(p, 1.5);
   AStarFootstepPlanner weighted(p);
   ASSERT_EQ(weighted.setup(prob), PlannerStatus::Ready);
   if (weighted.solve(iterationBudget(100000)) == PlannerStatus::ExactSolution) {

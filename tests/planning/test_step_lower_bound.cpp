@@ -205,10 +205,7 @@ TEST(AStar, ExactStatesWithTheStepBoundReturnTheExhaustiveOptimum) {
   const SmallWorld& w = smallWorld();
   const PlanningProblem& prob = w.prob;
   const auto& ck = w.checker;
-  PlannerParameters p = w.params;
-  p.astar.weight = 1.0;
-  p.astar.positionBin = 0.0;
-  p.astar.yawBin = 0.0;
+  PlannerParameters p = ptest::exactStateAStar(w.params);
   const int optimum = w.search.states.front().remaining;
   ASSERT_GT(optimum, 0);
   for (double heuristic : {0.0, 1.0}) {
@@ -231,11 +228,7 @@ TEST(AStar, CostLowerBoundIsProvenWhenStoppedEarly) {
   const SmallWorld& w = smallWorld();
   const PlanningProblem& prob = w.prob;
   const auto& ck = w.checker;
-  PlannerParameters p = w.params;
-  p.astar.weight = 1.0;
-  p.astar.positionBin = 0.0;
-  p.astar.yawBin = 0.0;
-  p.astar.heuristic = 1.0;
+  PlannerParameters p = ptest::exactStateAStar(w.params);
   const int optimum = w.search.states.front().remaining;
   ASSERT_GT(optimum, 0);
   double last = 0.0;
@@ -263,11 +256,7 @@ TEST(AStar, ExhaustedExactSearchProvesThereIsNoPlan) {
   // A wall across the floor, 0.5 m thick (longer than any step) and 1.2 m tall, in front of G.
   s.patches.push_back({Vec2(0.95, 0.8), Vec2(0.5, 1.6), 0.0, 1.2, "wall across"});
   const PlanningProblem prob = PlanningProblem::fromScenario(s);
-  PlannerParameters p;
-  p.astar.weight = 1.0;
-  p.astar.positionBin = 0.0;
-  p.astar.yawBin = 0.0;
-  p.astar.heuristic = 1.0;
+  const PlannerParameters p = ptest::exactStateAStar(PlannerParameters{});
   AStarFootstepPlanner a(p);
   ASSERT_EQ(a.setup(prob), PlannerStatus::Ready);
   // The step bound sees no way to G: h of the start is +inf and nothing is expanded.

@@ -173,21 +173,26 @@ Scenario asTerrainMap(const Scenario& s, const OrientedRect& unknown, const Orie
   return t;
 }
 
-TEST(TerrainBoxes, CoverEveryGroundCellOnceAtItsHeightAndNothingElse) {
-  std::mt19937 rng(7);
+// Trial `trial`'s map for the terrain box tests: blocks of 3 x 2 cells of one random level (so
+// that boxes merge), some unknown or holes.
+ElevationMap blockMap(int trial) {
   std::uniform_int_distribution<int> level(0, 5);
+  ElevationMap map(Bounds{Vec2(-0.3, -0.2), Vec2(0.5, 0.4)}, 0.02);
+  for (int ix = 0; ix < map.cellsX(); ++ix)
+    for (int iy = 0; iy < map.cellsY(); ++iy) {
+      std::seed_seq seed{trial, ix / 3, iy / 2};
+      std::mt19937 cell(seed);
+      const int l = level(cell);
+      map.set({ix, iy}, l == 0   ? ElevationMap::kUnknown
+                        : l == 1 ? ElevationMap::kHole
+                                 : 0.04f * static_cast<float>(l));
+    }
+  return map;
+}
+
+TEST(TerrainBoxes, CoverEveryGroundCellOnceAtItsHeightAndNothingElse) {
   for (int trial = 0; trial < 20; ++trial) {
-    ElevationMap map(Bounds{Vec2(-0.3, -0.2), Vec2(0.5, 0.4)}, 0.02);
-    for (int ix = 0; ix < map.cellsX(); ++ix)
-      for (int iy = 0; iy < map.cellsY(); ++iy) {
-        // Blocks of 3 x 2 cells of one random level (so that boxes merge), some unknown or holes.
-        std::seed_seq seed{trial, ix / 3, iy / 2};
-        std::mt19937 cell(seed);
-        const int l = level(cell);
-        map.set({ix, iy}, l == 0   ? ElevationMap::kUnknown
-                          : l == 1 ? ElevationMap::kHole
-                                   : 0.04f * static_cast<float>(l));
-      }
+    const ElevationMap map = blockMap(trial);
     const std::vector<TerrainBox> boxes = terrainBoxes(map, 1000000);
     Eigen::MatrixXi cover = Eigen::MatrixXi::Zero(map.cellsX(), map.cellsY());
     for (const TerrainBox& b : boxes) {
@@ -214,19 +219,8 @@ TEST(TerrainBoxes, CoverEveryGroundCellOnceAtItsHeightAndNothingElse) {
 }
 
 TEST(TerrainBoxes, OverlapsReachOnlyUnderGroundAtLeastAsHigh) {
-  std::mt19937 rng(11);
-  std::uniform_int_distribution<int> level(0, 5);
   for (int trial = 0; trial < 20; ++trial) {
-    ElevationMap map(Bounds{Vec2(-0.3, -0.2), Vec2(0.5, 0.4)}, 0.02);
-    for (int ix = 0; ix < map.cellsX(); ++ix)
-      for (int iy = 0; iy < map.cellsY(); ++iy) {
-        std::seed_seq seed{trial, ix / 3, iy / 2};
-        std::mt19937 cell(seed);
-        const int l = level(cell);
-        map.set({ix, iy}, l == 0   ? ElevationMap::kUnknown
-                          : l == 1 ? ElevationMap::kHole
-                                   : 0.04f * static_cast<float>(l));
-      }
+    const ElevationMap map = blockMap(trial);
     int grown = 0;
     for (const TerrainBox& b : terrainBoxes(map, 1000000)) {
       const TerrainBox g = overlappedTerrainBox(map, b, 2);
