@@ -38,7 +38,7 @@ std::vector<TerrainBox> terrainBoxes(const ElevationMap& map, std::size_t limit)
 
 /// Box `b` of `map` grown on each side by up to `cells` cells, as long as the whole strip it
 /// covers there is ground at least as high as its top (so it stays hidden under the neighbours
-/// and the world's surface is unchanged). Without it, a sole resting across the seam between two
+/// and the world's surface is unchanged). Without it, a sole landing across the seam between two
 /// boxes of one height meets the edge of one of them: MuJoCo's box-box collision reports a
 /// contact with a horizontal normal there (a sideways force, and a riser contact in the walk's
 /// quality; measured on an imported cloud's floor of 2-4 cm strips: riser forces of 27 and 198 N
