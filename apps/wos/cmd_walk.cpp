@@ -89,10 +89,13 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::Range(1e-3, 3600.0))
       ->capture_default_str();
-  app.add_option("--params", req->plannerParams,
-                 "Planner parameters: 'recommended' (our measured extensions), 'paper' (Sec. "
-                 "3.2.4) or a YAML file")
-      ->capture_default_str();
+  CLI::Option* paramsOption =
+      app.add_option(
+             "--params", req->plannerParams,
+             "Planner parameters: 'recommended' (our measured extensions), 'paper' (Sec. "
+             "3.2.4) or a YAML file (off-line; on-line: the paper's with foothold_adjust=1, "
+             "changed by --set)")
+          ->capture_default_str();
   app.add_option("--iterations", req->iterations,
                  "Planner iteration budget instead of time (deterministic plans)");
   app.add_option("--seed", req->seed, "Planner random seed")->capture_default_str();
@@ -306,7 +309,7 @@ std::function<int()> setupWalk(CLI::App& app) {
       ->check(finite())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  return [req, online, onlineFlag, localization, sets, pushes, stepAdjustment]() {
+  return [req, online, onlineFlag, localization, sets, pushes, stepAdjustment, paramsOption]() {
     try {
       req->scenarioPath = planning::resolveScenario(req->scenarioPath);  // a path or a name
       for (const std::string& text : *pushes) req->loop.pushes.push_back(parsePush(text));
@@ -324,6 +327,10 @@ std::function<int()> setupWalk(CLI::App& app) {
             "--step-adjustment and --support-tilt-compensation are ignored on-line: the on-line "
             "walk has no map of footholds for step adjustment (docs/simulation.md, \"Step "
             "adjustment\")");
+      if (paramsOption->count() > 0)
+        spdlog::warn(
+            "--params is ignored on-line: the on-line planner has the paper's parameters with "
+            "foothold_adjust=1 (docs/online.md); change them with --set KEY=VALUE");
       try {
         for (const std::string& kv : *sets) {
           const auto eq = kv.find('=');

@@ -518,7 +518,8 @@ void OnlineWalk::run(const std::function<void(const OnlineWalk&)>& perMpcStep) {
 std::string plannerCsvHeader() {
   return "j,t,outcome,iterations,tree_size,reused_vertices,removed_vertices,plan_steps,"
          "goal_or_frontier,planning_s,goal_vertices,frontier_vertices,best_cost,known_cells,"
-         "at_stop,wait_s,update_s,added,rejected_r1,rejected_r2,rejected_swing,rejected_body";
+         "at_stop,wait_s,update_s,added,rejected_r1,rejected_r2,rejected_swing,rejected_body,"
+         "adjusted";
 }
 
 void writeReplansJson(const std::string& path, const ElevationMap& map,
@@ -572,11 +573,13 @@ void writePlannerCsv(const std::string& path, const std::vector<PlannerInvocatio
                      : s.outcome == planning::PlannerStatus::Frontier    ? "frontier"
                                                                          : "none";
     out << fmt::format(
-        "{},{:.3f},{},{},{},{},{},{},{},{:.4f},{},{},{:.3f},{},{},{:.4f},{:.4f},{},{},{},{},{}\n",
+        "{},{:.3f},{},{},{},{},{},{},{},{:.4f},{},{},{:.3f},{},{},{:.4f},{:.4f},{},{},{},{},{},{}"
+        "\n",
         r.step, r.simTime, planning::toString(s.outcome), s.iterations, s.treeSize,
         s.reusedVertices, s.removedVertices, s.planSteps, gf, s.planningSeconds, s.goalVertices,
         s.frontierVertices, s.bestCost, r.knownCells, r.atStop ? 1 : 0, r.waitSeconds,
-        s.updateSeconds, s.added, s.rejectedR1, s.rejectedR2, s.rejectedSwing, s.rejectedBody);
+        s.updateSeconds, s.added, s.rejectedR1, s.rejectedR2, s.rejectedSwing, s.rejectedBody,
+        s.adjusted);
   }
   file.commit();
 }
@@ -604,6 +607,8 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
   const OnlineOptions& o = r.online;
   const OnlineReport& rep = w.report();
   j["online"] = true;
+  // The on-line planner's parameters are onlinePlannerDefaults() with --set, never --params.
+  j["planner_params"] = o.planner.adjustment.enabled != 0 ? "paper, foothold_adjust=1" : "paper";
   j["localization"] = o.driftingLocalization ? "drift" : "truth";
   j["relocalize"] = o.relocalize;
   j["iterations_per_step"] = o.iterationsPerStep;
@@ -656,6 +661,14 @@ std::string onlineSummaryJson(const WalkSummary& s, const OnlineRequest& r, cons
 }
 
 }  // namespace
+
+planning::PlannerParameters onlinePlannerDefaults() {
+  planning::PlannerParameters p;
+  // Without it the on-line Corridor's seed 2 stopped on its 0.08 m tread for good (step 127,
+  // no catalogue step from that stance passes R1 and B; docs/benchmarks.md, "On-line again").
+  p.adjustment.enabled = 1;
+  return p;
+}
 
 WalkSummary runOnlineWalk(const OnlineRequest& request, OnlineReport* report) {
   Scenario scenario = loadScenario(request.walk.scenarioPath);

@@ -162,7 +162,7 @@ std::optional<double> FeasibilityChecker::footstepHeight(const Vec2& xy, double 
 }
 
 FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double yaw, float z0,
-                                                          int stopAt) const {
+                                                          int stopAt, const LevelRule& rule) const {
   // The cells whose centres lie in the footprint grown by the target margin and by half a cell's
   // extent on the footprint's axes (so that every cell the grown footprint overlaps with
   // positive area is seen). A cell counts as under the sole if its square and the footprint
@@ -173,7 +173,6 @@ FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double
   const Vec2 h = soleReach(yaw);
   const double hx = h.x(), hy = h.y();
   const double m = params_.adjustment.targetMargin;
-  const double tol = params_.heightTolerance;
   // Cells under the sole that no shift along one axis within the window can clear must be
   // cleared along the other: the shifts they need, by direction (ahead, behind, left, right).
   const double window = params_.adjustment.maxShift;
@@ -181,8 +180,10 @@ FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double
   OffLevel o;
   forEachCellCentreIn(xy, yaw, Vec2(hx + m, hy + m), [&](int ix, int iy, double u, double v) {
     const float z = cellZ(ix, iy);
-    if (ElevationMap::isGround(z) && std::abs(z - z0) <= tol) return true;
-    const bool under = std::abs(u) < hx && std::abs(v) < hy;
+    if (rule.onLevel(z, z0)) return true;
+    // On a sensed map an unknown cell is no edge (R1 leaves it out) but a known height needs
+    // n-bar of the sole known: it pushes like a cell of the margin ring.
+    const bool under = std::abs(u) < hx && std::abs(v) < hy && !(rule.sensed && std::isnan(z));
     const int w = under ? 1024 : 1;
     if (under) {
       if (hy - std::abs(v) > window)  // only a shift along u clears it
@@ -205,33 +206,59 @@ FeasibilityChecker::OffLevel FeasibilityChecker::offLevel(const Vec2& xy, double
 
 std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nominal,
                                                            const Footstep& previous) const {
+  LevelRule rule;
+  rule.tolerance = rule.clusterTolerance = params_.heightTolerance;
+  return adjustOnLevel(nominal, previous, rule);
+}
+
+std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nominal,
+                                                           const Footstep& previous,
+                                                           const SensedHeightRule& sensed,
+                                                           double conjecturedZ) const {
+  LevelRule rule;
+  rule.tolerance = 0.5 * sensed.heightTolerance;
+  rule.clusterTolerance = sensed.heightTolerance;
+  rule.sensed = &sensed;
+  rule.conjecturedZ = conjecturedZ;
+  return adjustOnLevel(nominal, previous, rule);
+}
+
+std::optional<Footstep> FeasibilityChecker::adjustOnLevel(const Footstep& nominal,
+                                                          const Footstep& previous,
+                                                          const LevelRule& rule) const {
   const FootholdAdjustment& a = params_.adjustment;
   // z0: the level most of the footprint's cells are on (at most kLevels levels are told apart;
-  // a footprint over more is not "near a standable area").
+  // a footprint over more is not "near a standable area"). On a sensed map a level is the mean
+  // of its cluster's heights.
   constexpr int kLevels = 6;
   std::array<float, kLevels> level{};
+  std::array<double, kLevels> sum{};
   std::array<int, kLevels> count{};
   int levels = 0, cells = 0;
-  const double tol = params_.heightTolerance;
+  const double tol = rule.tolerance;
   bool few = true;
   forEachCellCentreIn(nominal.xy(), nominal.theta, soleReach(nominal.theta),
                       [&](int ix, int iy, double, double) {  // offLevel's test of "under"
-                        ++cells;
                         const float z = cellZ(ix, iy);
+                        if (rule.sensed && std::isnan(z)) return true;  // R1 leaves them out
+                        ++cells;
                         if (!ElevationMap::isGround(z)) return true;
                         int k = 0;
-                        while (k < levels && std::abs(z - level[static_cast<std::size_t>(k)]) > tol)
+                        while (k < levels && std::abs(z - level[static_cast<std::size_t>(k)]) >
+                                                 rule.clusterTolerance)
                           ++k;
                         if (k == kLevels) return few = false;
                         if (k == levels) level[static_cast<std::size_t>(levels++)] = z;
                         ++count[static_cast<std::size_t>(k)];
+                        sum[static_cast<std::size_t>(k)] += z;
                         return true;
                       });
   if (!few || levels == 0) return std::nullopt;
   const auto top = static_cast<std::size_t>(
       std::max_element(count.begin(), count.begin() + levels) - count.begin());
-  if (5 * count[top] < 3 * cells) return std::nullopt;  // under 60 % of the sole on z0
-  const float z0 = level[top];
+  // Under 60 % of the sole (on a sensed map: of its cells not unknown) on z0.
+  if (5 * count[top] < 3 * cells) return std::nullopt;
+  const float z0 = rule.sensed ? static_cast<float>(sum[top] / count[top]) : level[top];
   // A cell under the sole above B's base (z_b over z0, a wall): a sole moved beside it by a few
   // centimetres leaves it within r_b of the stance almost always, so the search is not worth it.
   for (int k = 0; k < levels; ++k)
@@ -254,7 +281,7 @@ std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nomin
     f.position.z() = z0;
     f.theta = wrapAngle(nominal.theta + dtheta);
     if (dtheta != 0 && (!inWindow(f) || !kinematicallyAdmissible(f, previous))) return std::nullopt;
-    OffLevel o = offLevel(f.xy(), f.theta, z0, std::numeric_limits<int>::max());
+    OffLevel o = offLevel(f.xy(), f.theta, z0, std::numeric_limits<int>::max(), rule);
     if (o.fixed) {  // a wall or a rod under the middle of the sole: no shift clears it
       residual = std::numeric_limits<int>::max();
       return std::nullopt;
@@ -269,7 +296,7 @@ std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nomin
       g.position.x() += c * du - s * dv;
       g.position.y() += s * du + c * dv;
       const OffLevel og = (inWindow(g) && kinematicallyAdmissible(g, previous))
-                              ? offLevel(g.xy(), g.theta, z0, o.score)
+                              ? offLevel(g.xy(), g.theta, z0, o.score, rule)
                               : OffLevel{std::numeric_limits<int>::max(), 0, 0, false};
       if (og.score < o.score) {
         f = g;
@@ -280,7 +307,13 @@ std::optional<Footstep> FeasibilityChecker::adjustFoothold(const Footstep& nomin
         break;
       }
     }
-    if (o.score >= 1024) return std::nullopt;        // cells under the sole still off z0
+    if (o.score >= 1024) return std::nullopt;  // cells under the sole still off z0
+    if (rule.sensed) {                         // the on-line R1, at a known height on z0
+      const SensedHeight h = sensedHeight(f.xy(), f.theta, rule.conjecturedZ, *rule.sensed);
+      if (!h.feasible || !h.known || std::abs(h.z - z0) > tol) return std::nullopt;
+      f.position.z() = h.z;
+      return f;
+    }
     const auto z = footstepHeight(f.xy(), f.theta);  // the exact R1
     if (!z || std::abs(*z - z0) > tol) return std::nullopt;
     f.position.z() = *z;

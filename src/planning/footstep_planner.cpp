@@ -337,7 +337,7 @@ std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Ve
                      [&](std::size_t a, std::size_t b) { return scores_[a] < scores_[b]; });
   }
   candKnown = true;
-  const bool adjust = params_.adjustment.enabled != 0 && !sensed_;  // off-line maps only
+  const bool adjust = params_.adjustment.enabled != 0;
   std::optional<double> hNear;
   for (std::size_t j = 0; j < attempts && !hNear; ++j) {
     if (!greedy) {  // partial Fisher-Yates: order_[j] uniform among the untried ones
@@ -348,14 +348,18 @@ std::optional<double> FootstepPlanner::generateCandidate(VertexId near, const Ve
     }
     cand = PrimitiveCatalogue::apply(supNear, prims[order_[j]]);
     if (!landingHeight(cand, supNear, candKnown)) {  // R1 (on-line: DetermineFootstepHeight)
-      // Off-line, with foothold_adjust: the footstep moved onto the level under most of its sole.
-      const std::optional<Footstep> moved =
-          adjust ? ck.adjustFoothold(cand, supNear) : std::nullopt;
+      // With foothold_adjust: the footstep moved onto the level under most of its sole (on a
+      // sensed map, at a known height: a vertex of unspecified height is never adjusted).
+      std::optional<Footstep> moved;
+      if (adjust)
+        moved = sensed_ ? ck.adjustFoothold(cand, supNear, *sensed_, supNear.position.z())
+                        : ck.adjustFoothold(cand, supNear);
       if (!moved) {
         ++stats_.rejectedR1;
         continue;
       }
       cand = *moved;
+      candKnown = true;
       ++stats_.adjusted;
       // B first for an adjusted footstep (R2 holds by construction; many are beside a wall's
       // foot, where B fails): the verdict of the checks below, without Procedure 2's sweep.

@@ -78,7 +78,7 @@ const std::vector<ParameterKey>& table() {
       {"footholds", "foothold_adjust", WOS_KEY(adjustment.enabled), 1, "- (0)",
        "1: a footstep failing R1 with most of its sole on one level is moved (within R2, "
        "`foothold_max_shift`, `foothold_max_rotation`) to the pose of largest margin on it "
-       "(recommended: 1; off-line maps)"},
+       "(recommended and on-line walk: 1)"},
       {"footholds", "foothold_max_shift", WOS_KEY(adjustment.maxShift), 0.5, "-",
        "largest displacement per axis of an adjusted footstep [m]"},
       {"footholds", "foothold_max_rotation", WOS_KEY(adjustment.maxRotation), 1, "-",

@@ -42,6 +42,9 @@ SensorBasedFootstepPlanner::SensorBasedFootstepPlanner(PlannerParameters params,
   if (!(settings_.landingRepairMargin >= 0 && settings_.landingRepairMargin <= 0.1))
     throw InputError("sensor planner", "landing_repair_margin", "must lie in [0, 0.1] m",
                      std::to_string(settings_.landingRepairMargin));
+  if (!(settings_.standingSoleFraction > 0 && settings_.standingSoleFraction <= 1))
+    throw InputError("sensor planner", "standing_sole_fraction", "must lie in (0, 1]",
+                     std::to_string(settings_.standingSoleFraction));
   planner_.setSensedHeightRule(
       SensedHeightRule{settings_.knownFraction, settings_.heightTolerance});
 }
@@ -72,16 +75,36 @@ bool standsOn(const FeasibilityChecker& checker, const Vec2& xy, double yaw, dou
   return c.holes == 0 && (c.known == 0 || (c.maxZ - z <= zBar && z - c.minZ <= zBar));
 }
 
+// The start check's rule for the foot the robot stands on and lifts next: no hole, and every
+// known cell within z-bar of its height z, under the middle of its sole (`fraction` of the
+// sole's length and width about its centre; the checker's sole, enlarged or not).
+bool standsOnMiddle(const FeasibilityChecker& checker, const Footstep& f, double fraction,
+                    double zBar) {
+  if (fraction >= 1.0) return standsOn(checker, f.xy(), f.theta, f.position.z(), zBar);
+  const FootGeometry& sole = checker.foot();
+  const double margin = checker.parameters().footprintMargin;
+  const FootGeometry middle{fraction * (sole.length + 2 * margin),
+                            fraction * (sole.width + 2 * margin)};
+  const double z = f.position.z();
+  return checker.map().forEachCellIn(footprintOf(f.xy(), f.theta, middle), [&](const CellIndex& c) {
+    const float h = checker.map().at(c);
+    if (std::isnan(h)) return true;
+    return !std::isinf(h) && h - z <= zBar && z - h <= zBar;
+  });
+}
+
 }  // namespace
 
 std::string SensorBasedFootstepPlanner::checkStart(const Stance& s,
                                                    const FeasibilityChecker& checker) const {
   if (s.swing.foot == s.support.foot) return "the stance has the same foot twice";
-  for (const Footstep* f : {&s.swing, &s.support}) {
-    if (!standsOn(checker, f->xy(), f->theta, f->position.z(), settings_.heightTolerance))
-      return std::string("the ") + (f == &s.swing ? "swing" : "support") +
-             " foot violates R1 on the map (hole or known cell farther than z-bar from its z)";
-  }
+  const double zBar = settings_.heightTolerance;
+  if (!standsOnMiddle(checker, s.swing, settings_.standingSoleFraction, zBar))
+    return "the swing foot (the one stood on) violates R1 on the map under the middle of its "
+           "sole (hole or known cell farther than z-bar from its z)";
+  if (!standsOn(checker, s.support.xy(), s.support.theta, s.support.position.z(), zBar))
+    return "the support foot violates R1 on the map (hole or known cell farther than z-bar from "
+           "its z)";
   return {};
 }
 
@@ -89,7 +112,7 @@ std::optional<Vec2> SensorBasedFootstepPlanner::repairLanding(
     const Stance& s, const FeasibilityChecker& checker) const {
   const double zBar = settings_.heightTolerance;
   if (s.swing.foot == s.support.foot || settings_.landingRepairReach <= 0.0 ||
-      !standsOn(checker, s.swing.xy(), s.swing.theta, s.swing.position.z(), zBar))
+      !standsOnMiddle(checker, s.swing, settings_.standingSoleFraction, zBar))
     return std::nullopt;
   const double res = checker.map().resolution();
   const int n = static_cast<int>(std::floor(settings_.landingRepairReach / res + 1e-9));
@@ -271,6 +294,7 @@ PlannerStatus SensorBasedFootstepPlanner::replan(const Stance& next, const GoalR
   stats_.rejectedSwing = ps.rejectedSwing;
   stats_.rejectedBody = ps.rejectedBody;
   stats_.added = ps.added;
+  stats_.adjusted = ps.adjusted;
   stats_.treeSize = tree.size();
   stats_.planningSeconds = seconds(t0);
   return stats_.outcome;

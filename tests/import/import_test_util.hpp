@@ -10,10 +10,22 @@
 #include <vector>
 
 #include "plan_checker.hpp"
+#include "wos/core/error.hpp"
 #include "wos/planning/footstep_planner.hpp"
 #include "wos/planning/termination.hpp"
 
 namespace wos::itest {
+
+/// The field of the InputError that `f()` throws, or "<no InputError>" if it throws none.
+template <class F>
+std::string inputErrorField(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "<no InputError>";
+}
 
 /// Plans with the off-line RRT* planner (seed 1) from the scenario's start to its goal on `map`,
 /// stopping at the first plan or after `iterations`; nullopt if none was found.

@@ -21,16 +21,6 @@ std::filesystem::path dir() {
   return wos::test::tempDir("import-cloud");
 }
 
-template <class F>
-std::string errorField(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "<no InputError>";
-}
-
 const std::vector<Eigen::Vector3f> kPoints = {
     {0.5f, -1.25f, 0.125f}, {1e3f, 2e-3f, -7.5f}, {-0.0f, 3.0f, 0.08f}};
 
@@ -95,23 +85,26 @@ TEST(PointCloudFiles, PcdAsciiAndBinary) {
     binary.append("\0\0\0\xff", 4);
   }
   EXPECT_TRUE(samePoints(parsePcd(binary, "b.pcd"), kPoints));
-  EXPECT_EQ(errorField([&] { parsePcd(header + "DATA binary_compressed\n", "c.pcd"); }), "DATA");
-  EXPECT_EQ(errorField([&] { parsePcd(binary.substr(0, binary.size() - 3), "t.pcd"); }), "POINTS");
+  EXPECT_EQ(itest::inputErrorField([&] { parsePcd(header + "DATA binary_compressed\n", "c.pcd"); }),
+            "DATA");
+  EXPECT_EQ(itest::inputErrorField([&] { parsePcd(binary.substr(0, binary.size() - 3), "t.pcd"); }),
+            "POINTS");
 }
 
 TEST(PointCloudFiles, HeaderCountsAreNeverTrustedBeyondTheData) {
   const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex ";
   const std::string props = "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   // 4 billion vertices claimed, 12 bytes present: refused before reserving anything.
+  EXPECT_EQ(itest::inputErrorField(
+                [&] { parsePly(head + "4000000000" + props + std::string(12, '\0'), "big.ply"); }),
+            "element vertex");
   EXPECT_EQ(
-      errorField([&] { parsePly(head + "4000000000" + props + std::string(12, '\0'), "big.ply"); }),
-      "element vertex");
-  EXPECT_EQ(errorField([&] { parsePly(head + "99999999999999999999" + props, "huge.ply"); }),
-            "header line 3");
+      itest::inputErrorField([&] { parsePly(head + "99999999999999999999" + props, "huge.ply"); }),
+      "header line 3");
   EXPECT_TRUE(
       samePoints(parsePly(head + "1" + props + std::string(12, '\0'), "one.ply"), {{0, 0, 0}}));
   // A list whose length runs past the end of the data.
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               parsePly(
                   "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty list uchar "
                   "double w\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
@@ -120,22 +113,23 @@ TEST(PointCloudFiles, HeaderCountsAreNeverTrustedBeyondTheData) {
                   "list.ply");
             }),
             "element vertex[0].w");
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               parsePly("ply\nformat ascii 1.0\nelement vertex 2" + props.substr(0, props.size()) +
                            "1 2 3\n4 five 6\n",
                        "nan.ply");
             }),
             "element vertex[1].y");
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               parsePly("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
                        "noz.ply");
             }),
             "vertex");
-  EXPECT_EQ(
-      errorField([&] { parsePly("ply\nformat ascii 1.0\nelement vertex 1\n", "nohead.ply"); }),
-      "header");
-  EXPECT_EQ(errorField([&] { parsePly("solid x\n", "stl.ply"); }), "magic");
-  EXPECT_EQ(errorField([&] { readPointCloud((dir() / "x.xyz").string()); }), "extension");
+  EXPECT_EQ(itest::inputErrorField(
+                [&] { parsePly("ply\nformat ascii 1.0\nelement vertex 1\n", "nohead.ply"); }),
+            "header");
+  EXPECT_EQ(itest::inputErrorField([&] { parsePly("solid x\n", "stl.ply"); }), "magic");
+  EXPECT_EQ(itest::inputErrorField([&] { readPointCloud((dir() / "x.xyz").string()); }),
+            "extension");
 }
 
 TEST(CloudFusion, EveryPointOfACellIsFusedAndEmptyCellsStayUnknown) {
@@ -154,9 +148,9 @@ TEST(CloudFusion, EveryPointOfACellIsFusedAndEmptyCellsStayUnknown) {
   // A wall point 0.5 m above the floor wins (the mapper's higher-point rule), whatever the order.
   pts = {{0.01f, 0.01f, 0.0f}, {0.01f, 0.01f, 0.5f}, {0.01f, 0.01f, 0.0f}};
   EXPECT_NEAR(fuseCloud(pts, o, "test").at({0, 0}), 0.5, 1e-6);
-  EXPECT_EQ(errorField([&] { fuseCloud({}, o, "empty"); }), "points");
+  EXPECT_EQ(itest::inputErrorField([&] { fuseCloud({}, o, "empty"); }), "points");
   o.sigma = 0;
-  EXPECT_EQ(errorField([&] { fuseCloud(pts, o, "s"); }), "sigma");
+  EXPECT_EQ(itest::inputErrorField([&] { fuseCloud(pts, o, "s"); }), "sigma");
 }
 
 TEST(CloudFusion, TilesCoverAMapLargerThanOneLocalMap) {

@@ -68,12 +68,7 @@ void writeStairsTiff(const std::filesystem::path& path, const double* gt = nullp
 }
 
 std::string errorField(const std::string& path) {
-  try {
-    importGeoTiff(path);
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "<no InputError>";
+  return itest::inputErrorField([&] { importGeoTiff(path); });
 }
 
 }  // namespace

@@ -19,17 +19,6 @@ std::filesystem::path dir() {
   return wos::test::tempDir("import-heightmap");
 }
 
-// The InputError's field, or "" if `f` does not throw one.
-template <class F>
-std::string errorField(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "";
-}
-
 void writeText(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
@@ -136,43 +125,46 @@ TEST(Heightmap, BadInputIsAnInputErrorNamingTheField) {
     writeText(dir() / "bad.yaml", "image: ok.png\n" + body);
     return (dir() / "bad.yaml").string();
   };
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               importHeightmap(spec("resolution: -1\norigin: [0, 0]\nheight_scale: 1\n"));
             }),
             "resolution");
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               importHeightmap(spec("resolution: .nan\norigin: [0, 0]\nheight_scale: 1\n"));
             }),
             "resolution");
-  EXPECT_EQ(errorField(
+  EXPECT_EQ(itest::inputErrorField(
                 [&] { importHeightmap(spec("resolution: 0.02\norigin: [0]\nheight_scale: 1\n")); }),
             "origin");
-  EXPECT_EQ(errorField([&] { importHeightmap(spec("resolution: 0.02\norigin: [0, 0]\n")); }),
-            "height_scale");
   EXPECT_EQ(
-      errorField([&] {
+      itest::inputErrorField([&] { importHeightmap(spec("resolution: 0.02\norigin: [0, 0]\n")); }),
+      "height_scale");
+  EXPECT_EQ(
+      itest::inputErrorField([&] {
         importHeightmap(spec("resolution: 0.02\norigin: [0, 0]\nheight_scale: 1\nnodta: 3\n"));
       }),
       "nodta");
   // A resolution outside the map range (the scenario's [0.005, 0.2] m).
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               importHeightmap(spec("resolution: 0.5\norigin: [0, 0]\nheight_scale: 1\n"));
             }),
             "resolution");
   const std::string good = spec("resolution: 0.02\norigin: [0, 0]\nheight_scale: 1\n");
   EXPECT_NO_THROW(importHeightmap(good));
-  EXPECT_EQ(errorField([&] { importHeightmap(good, {.resolution = std::nan(""), .bounds = {}}); }),
+  EXPECT_EQ(itest::inputErrorField(
+                [&] { importHeightmap(good, {.resolution = std::nan(""), .bounds = {}}); }),
             "resolution");
-  EXPECT_EQ(errorField([&] {
+  EXPECT_EQ(itest::inputErrorField([&] {
               importHeightmap(good, {.resolution = {}, .bounds = Bounds{Vec2(1, 1), Vec2(0, 2)}});
             }),
             "bounds");
 
   // The image itself: truncated, not a PNG, colour, another bit depth.
   const std::string bytes = readTextFile((dir() / "ok.png").string());
-  EXPECT_EQ(errorField([&] { decodeGrayPng(bytes.substr(0, bytes.size() / 2), "half.png"); }),
-            "data");
-  EXPECT_EQ(errorField([&] { decodeGrayPng("GIF89a........", "x.png"); }), "signature");
+  EXPECT_EQ(
+      itest::inputErrorField([&] { decodeGrayPng(bytes.substr(0, bytes.size() / 2), "half.png"); }),
+      "data");
+  EXPECT_EQ(itest::inputErrorField([&] { decodeGrayPng("GIF89a........", "x.png"); }), "signature");
   {
     FILE* f = std::fopen((dir() / "rgb.png").c_str(), "wb");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -211,12 +203,14 @@ TEST(Heightmap, BadInputIsAnInputErrorNamingTheField) {
     std::fclose(f);
     return (dir() / name).string();
   };
-  EXPECT_EQ(errorField([&] { readGrayPng(headerOnly("huge.png", 100000, 100000)); }), "dimensions");
-  EXPECT_EQ(errorField([&] { readGrayPng(headerOnly("big.png", 6000, 6000)); }), "png");
+  EXPECT_EQ(itest::inputErrorField([&] { readGrayPng(headerOnly("huge.png", 100000, 100000)); }),
+            "dimensions");
+  EXPECT_EQ(itest::inputErrorField([&] { readGrayPng(headerOnly("big.png", 6000, 6000)); }), "png");
   itest::writeGrayPng(dir() / "eight.png", 2, 2, 8, {1, 2, 3, 4});
   writeText(dir() / "eight.yaml",
             "resolution: 0.1\norigin: [0, 0]\nheight_scale: 1\nnodata: 300\n");
-  EXPECT_EQ(errorField([&] { importHeightmap((dir() / "eight.yaml").string()); }), "nodata");
+  EXPECT_EQ(itest::inputErrorField([&] { importHeightmap((dir() / "eight.yaml").string()); }),
+            "nodata");
   writeText(dir() / "missing.yaml",
             "image: nothere.png\nresolution: 0.1\norigin: [0, 0]\nheight_scale: 1\n");
   EXPECT_THROW(importHeightmap((dir() / "missing.yaml").string()), InputError);

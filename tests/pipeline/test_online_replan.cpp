@@ -139,6 +139,7 @@ TEST(OnlineReplan, PlannerCsvHasOneRowPerInvocation) {
   rows[1].stats.outcome = planning::PlannerStatus::ExactSolution;
   rows[1].step = 1;
   rows[1].stats.iterations = 1234;
+  rows[1].stats.adjusted = 77;  // the last column
   rows[2].stats.outcome = planning::PlannerStatus::KeptValidPart;
   const std::string path = test::tempFile("wos_test_online_replan", "planner.csv").string();
   writePlannerCsv(path, rows);
@@ -156,6 +157,7 @@ TEST(OnlineReplan, PlannerCsvHasOneRowPerInvocation) {
   EXPECT_NE(lines[0].find(",frontier,"), std::string::npos);
   EXPECT_EQ(lines[1].rfind("1,", 0), 0u);
   EXPECT_NE(lines[1].find(",exact_solution,1234,"), std::string::npos);
+  EXPECT_EQ(lines[1].substr(lines[1].size() - 3), ",77");
   EXPECT_NE(lines[2].find(",kept_valid_part,"), std::string::npos);
   EXPECT_NE(lines[2].find(",none,"), std::string::npos);
   std::filesystem::remove(path);

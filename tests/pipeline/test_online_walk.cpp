@@ -336,11 +336,13 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   // The route as it was recorded: MuJoCo's soft friction (impratio 1), the swing retiming up to
   // 1.5 s, the off-line swing rules and the initial look as a step of the neck's set point, the
   // defaults until 2026-12-25 (with today's the feet slip less, the swings differ, the first
-  // frames see other ground, and no landing of this route needs a repair).
+  // frames see other ground, the planner moves footsteps onto treads, and no landing of this
+  // route needs a repair).
   o.loop.contact.impratio = 1.0;
   o.loop.maxSingleSupport = 1.5;
   o.onlineSwingRules = false;
   o.initialLookRamp = 0.0;
+  o.planner.adjustment.enabled = 0;  // no foothold adjustment on-line (until 2026-12-25 evening)
   o.maxSimTime = 60.0;
   o.stopPlanningCap = 120.0;
   OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "test_helpers.hpp"
 #include "wos/planning/feasibility.hpp"
 #include "wos/planning/footstep_planner.hpp"
+#include "wos/planning/sensor_based_planner.hpp"
 #include "wos/planning/termination.hpp"
 
 namespace wos::planning {
@@ -96,6 +98,53 @@ TEST(FootholdAdjustment, NeedsMostOfTheSoleOnOneLevel) {
   EXPECT_FALSE(ck.adjustFoothold(at(Foot::Right, 0.75, 0.16, 0.0), support));
   // A third of the sole on the floor, the rest over the pit: not "near a standable area".
   EXPECT_FALSE(ck.adjustFoothold(at(Foot::Right, 0.62, 0.16, 0.0), support));
+}
+
+TEST(FootholdAdjustment, OnASensedMapMovesTheFootstepOntoAKnownLevelThroughTheNoise) {
+  // The one-stone map as an on-line mapper gives it: every height off by up to 4 mm, and the
+  // cells beyond x = 0.76 (the stone's far end and one column under the sole) unknown.
+  const Scenario s = oneStone();
+  ElevationMap noisy = buildElevationMap(s);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> noise(-0.004f, 0.004f);
+  for (int ix = 0; ix < noisy.cellsX(); ++ix)
+    for (int iy = 0; iy < noisy.cellsY(); ++iy) {
+      const CellIndex c{ix, iy};
+      const float z = noisy.at(c);
+      if (noisy.center(c).x() > 0.765)
+        noisy.set(c, ElevationMap::kUnknown);
+      else if (ElevationMap::isGround(z))
+        noisy.set(c, z + noise(rng));
+    }
+  const auto map = std::make_shared<const ElevationMap>(noisy);
+  const PlannerParameters p = adjusting();
+  const SensedHeightRule rule;  // n-bar 0.9, z-bar 0.02
+  const FeasibilityChecker ck(map, p, s.foot, UnknownCells::Ignored, rule.heightTolerance);
+  const Footstep support = at(Foot::Left, 0.45, 0.6, 0.0);
+  const Footstep nominal = at(Foot::Right, 0.65, 0.30, 0.0);
+  ASSERT_FALSE(ck.sensedHeight(nominal.xy(), nominal.theta, 0.0, rule).feasible);
+  // Off-line rules see noise as edges: no cell pair of the stone is at one height within 1e-4.
+  EXPECT_FALSE(ck.adjustFoothold(nominal, support));
+  const auto moved = ck.adjustFoothold(nominal, support, rule, 0.0);
+  ASSERT_TRUE(moved);
+  const SensedHeight h = ck.sensedHeight(moved->xy(), moved->theta, 0.0, rule);
+  EXPECT_TRUE(h.feasible);
+  EXPECT_TRUE(h.known);
+  EXPECT_NEAR(moved->position.z(), h.z, 1e-12);
+  EXPECT_NEAR(moved->position.z(), 0.05, 0.004);
+  EXPECT_TRUE(ck.kinematicallyAdmissible(*moved, support));
+  // Every known cell under the moved sole is the stone's (independent cell enumeration).
+  int known = 0;
+  for (const CellIndex& c :
+       ptest::cellsUnderRect(*map, footprintOf(moved->xy(), moved->theta, s.foot))) {
+    if (std::isnan(map->at(c))) continue;
+    ++known;
+    EXPECT_NEAR(map->at(c), 0.05f, 0.0041f);
+  }
+  EXPECT_GT(known, 0);
+  // A footstep whose sole is mostly unknown is not "near a standable area": no height to move
+  // it onto.
+  EXPECT_FALSE(ck.adjustFoothold(at(Foot::Right, 0.76, 0.30, 0.0), support, rule, 0.0));
 }
 
 TEST(FootholdAdjustment, OffByDefaultAndInThePlannerWhenOn) {
@@ -262,6 +311,40 @@ TEST(StonesScenario, FootholdAdjustmentSolvesIt) {
   for (const Footstep& f : plan->footsteps)
     if (f.position.x() > 0.0 && f.position.x() < 2.6) ++onStones;
   EXPECT_GE(onStones, 10);  // it crosses on the stones, 12 columns
+}
+
+TEST(StonesScenario, TheSensorBasedPlannerCrossesItOnANoisyMapWithFootholdAdjustment) {
+  // The stones as an on-line map shows them (every height off by up to 4 mm): with the paper's
+  // parameters the sensor-based planner reaches no goal vertex in 60,000 iterations, with
+  // foothold_adjust (the on-line walk's default) it does, and its tree passes validate() (R1 of
+  // Sec. 4.3, R2, R3 on the map).
+  const Scenario s = loadScenario(ptest::scenarioPath("stones"));
+  ElevationMap noisy = buildElevationMap(s);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> noise(-0.004f, 0.004f);
+  for (int ix = 0; ix < noisy.cellsX(); ++ix)
+    for (int iy = 0; iy < noisy.cellsY(); ++iy)
+      if (const float z = noisy.at({ix, iy}); ElevationMap::isGround(z))
+        noisy.set({ix, iy}, z + noise(rng));
+  const auto map = std::make_shared<const ElevationMap>(noisy);
+  const Stance start = initialStance(s, buildElevationMap(s));
+  for (double on : {0.0, 1.0}) {
+    PlannerParameters p;
+    p.adjustment.enabled = on;
+    SensorBasedFootstepPlanner sp(p, {}, 2);
+    const PlannerStatus st =
+        sp.replan(start, s.goal, map, s.foot, sp.subgoalFound() || iterationBudget(60000));
+    EXPECT_EQ(sp.validate(), "");
+    if (on == 0.0) {
+      EXPECT_NE(st, PlannerStatus::ExactSolution);
+      EXPECT_EQ(sp.expander().statistics().adjusted, 0u);
+      continue;
+    }
+    ASSERT_EQ(st, PlannerStatus::ExactSolution) << sp.statistics().iterations << " iterations";
+    EXPECT_GT(sp.expander().statistics().adjusted, 0u);
+    ASSERT_TRUE(sp.plan());
+    EXPECT_TRUE(s.goal.contains(sp.plan()->footsteps.back().xy()));
+  }
 }
 
 }  // namespace

@@ -618,9 +618,10 @@ TEST(SensorBasedPlanner, LandingRepairRefusesWhatItCannotMend) {
   EXPECT_FALSE(off.repairLanding(w.stance, checker).has_value());
   SensorBasedFootstepPlanner sp({}, {}, 3);
   EXPECT_TRUE(sp.repairLanding(w.stance, checker).has_value());
-  // The foot the robot stands on is itself over the riser: nothing to move.
+  // The foot the robot stands on is itself over the riser, the middle of its sole included:
+  // nothing to move.
   Stance standing = w.stance;
-  standing.swing.position.y() = 0.95;
+  standing.swing.position.y() = 0.92;
   EXPECT_FALSE(sp.repairLanding(standing, checker).has_value());
   // Farther than R2 allows: with the left foot 0.27 m beside the landing, 6 cm more is beyond
   // ell + Delta_y^+ = 0.32 m.
@@ -636,6 +637,46 @@ TEST(SensorBasedPlanner, LandingRepairRefusesWhatItCannotMend) {
                                         UnknownCells::Ignored, sp.settings().heightTolerance);
   EXPECT_NE(sp.checkStart(strip.stance, stripChecker), "");
   EXPECT_FALSE(sp.repairLanding(strip.stance, stripChecker).has_value());
+}
+
+TEST(SensorBasedPlanner, TheFootStoodOnNeedsOnlyTheMiddleOfItsSoleOnItsTread) {
+  // The newer map shows the foot the robot stands on (f_swg of the stance) with its toe 2 cm
+  // past its tread's edge: a landing there would fail R1, but the robot already stands on it and
+  // its moving box lies on the tread, so the start holds; with the toe 6.25 cm past (the middle
+  // half of the sole reaching the edge) it does not, and standing_sole_fraction 1 gives the
+  // landing's rule back.
+  Scenario s = ptest::flatScenario(4.0, 2.0, 3.4);
+  s.patches.push_back({Vec2(0.8, 1.0), Vec2(1.6, 2.0), 0.0, 0.08, "tread"});  // x <= 1.6
+  auto map = std::make_shared<const ElevationMap>(buildElevationMap(s));
+  const auto stance = [](double toeX) {
+    Stance st;
+    st.swing = Footstep{Foot::Left, Vec3(toeX - 0.125, 1.1, 0.08), 0.0};
+    st.support = Footstep{Foot::Right, Vec3(toeX - 0.2, 0.9, 0.08), 0.0};
+    return st;
+  };
+  SensorBasedFootstepPlanner sp({}, {}, 3);
+  const FeasibilityChecker checker(map, sp.parameters(), s.foot, UnknownCells::Ignored,
+                                   sp.settings().heightTolerance);
+  EXPECT_EQ(sp.checkStart(stance(1.59), checker), "");  // the whole sole on the tread
+  const Stance over = stance(1.62);
+  EXPECT_FALSE(
+      checker.sensedHeight(over.swing.xy(), over.swing.theta, 0.08, SensedHeightRule{0.9, 0.02})
+          .feasible);  // as a landing: R1 fails
+  EXPECT_EQ(sp.checkStart(over, checker), "");
+  EXPECT_NE(sp.checkStart(stance(1.6 + 0.0625 + 0.01), checker), "");
+  // The landing (f_sup) keeps the whole sole's rule.
+  Stance landing = over;
+  std::swap(landing.swing.position, landing.support.position);
+  EXPECT_NE(sp.checkStart(landing, checker).find("support"), std::string::npos);
+  SensorPlannerSettings whole;
+  whole.standingSoleFraction = 1.0;
+  SensorBasedFootstepPlanner strict({}, whole, 3);
+  EXPECT_NE(strict.checkStart(over, checker), "");
+  for (const double bad : {std::nan(""), 0.0, -0.5, 1.01}) {
+    SensorPlannerSettings b;
+    b.standingSoleFraction = bad;
+    EXPECT_THROW(SensorBasedFootstepPlanner({}, b, 1), wos::InputError) << bad;
+  }
 }
 
 TEST(SensorBasedPlanner, LandingRepairSettingsRefuseNaNHugeAndNegative) {

@@ -29,6 +29,10 @@
 
 namespace wos::pipeline {
 
+/// The on-line walk's planner parameters by default: the paper's (Sec. 3.2.4) with the
+/// continuous foothold adjustment on (foothold_adjust = 1, on the sensed map's R1; docs/online.md).
+planning::PlannerParameters onlinePlannerDefaults();
+
 /// Settings of the on-line loop (defaults: the paper's Sec. 4.5 where it gives values).
 struct OnlineOptions {
   int imageWidth = 160;                    ///< depth image width [px]
@@ -58,8 +62,9 @@ struct OnlineOptions {
   /// the cells within the sensor-based planner's z-bar of it, and the vertical phases have no
   /// obstacles. false: the off-line rules (the on-line walk's until 2026-12-25).
   bool onlineSwingRules = true;
-  std::uint64_t seed = 1;                  ///< planner RNG seed
-  planning::PlannerParameters planner;     ///< off-line parameters (criterion, catalogue, ...)
+  std::uint64_t seed = 1;  ///< planner RNG seed
+  /// The planner's parameters (criterion, catalogue, ...): onlinePlannerDefaults().
+  planning::PlannerParameters planner = onlinePlannerDefaults();
   planning::SensorPlannerSettings sensor;  ///< n-bar, z-bar, kappa-bar, k_gamma of Eq. (23)
   bool gaze = true;                        ///< visual task generation (Sec. 4.4)
   /// Every camera frame's localization fix corrects the state estimate's drift at the next

@@ -81,6 +81,13 @@ class FeasibilityChecker {
   /// foothold_target_margin of it). The adjusted footstep (z = z0), or nullopt if there is no such
   /// level (under 60 % of the sole's cells on it, or a wall under it) or the wiggle finds no pose.
   std::optional<Footstep> adjustFoothold(const Footstep& nominal, const Footstep& previous) const;
+  /// The same on a sensed map (Sec. 4.3's R1): a level is a cluster of known heights within
+  /// z-bar, unknown cells are no edge (they push the sole only as the margin ring does), a cell
+  /// is on z0 within z-bar / 2 of the level's mean, and the verdict is the on-line R1 (sensedHeight
+  /// with `conjecturedZ` [m]) at a known height within z-bar / 2 of z0; the adjusted footstep has
+  /// that height.
+  std::optional<Footstep> adjustFoothold(const Footstep& nominal, const Footstep& previous,
+                                         const SensedHeightRule& rule, double conjecturedZ) const;
   /// The cells under the (enlarged) footprint at (xy, yaw): n_k, n_u, holes, mean height.
   FootprintSurvey surveyFootprint(const Vec2& xy, double yaw) const;
   /// The on-line R1 (Sec. 4.3) of a footstep at (xy, yaw): surveyFootprint then
@@ -195,7 +202,23 @@ class FeasibilityChecker {
   }
   /// The adjustment's objective at (xy, yaw) on level z0 (cells under the footprint grown by
   /// foothold_target_margin); stops counting once the score reaches `stopAt`.
-  OffLevel offLevel(const Vec2& xy, double yaw, float z0, int stopAt) const;
+  /// How the adjustment tells a level: off-line, ground within height_tolerance (unknown cells
+  /// off it); on a sensed map, known cells within z-bar / 2 of it (an unknown cell is off it, but
+  /// pushes the sole only as a cell of the margin ring does).
+  struct LevelRule {
+    double tolerance = 0;         ///< a cell within this of z0 is on the level [m]
+    double clusterTolerance = 0;  ///< heights within this of a level's first are one level [m]
+    const SensedHeightRule* sensed = nullptr;  ///< the on-line R1 (nullptr: off-line R1)
+    double conjecturedZ = 0;                   ///< z of f_swg, the on-line R1's conjecture [m]
+    /// z (a cell's height) counts as on level z0.
+    bool onLevel(float z, float z0) const {
+      return ElevationMap::isGround(z) && std::abs(z - z0) <= tolerance;
+    }
+  };
+  OffLevel offLevel(const Vec2& xy, double yaw, float z0, int stopAt, const LevelRule& rule) const;
+  /// adjustFoothold under `rule`.
+  std::optional<Footstep> adjustOnLevel(const Footstep& nominal, const Footstep& previous,
+                                        const LevelRule& rule) const;
   /// Highest cell overlapping the rectangle (+inf if any is unknown), stopping as soon as it
   /// exceeds `stopAbove`.
   double maxHeightIn(const OrientedRect& r, double stopAbove) const;

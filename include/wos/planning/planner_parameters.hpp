@@ -131,7 +131,8 @@ struct AStarOptions {
 /// wiggle"): when a primitive's footstep fails R1 but most of its footprint lies on one level, a
 /// small neighbourhood of its pose (x, y, theta), inside the R2 limits, is searched for the pose
 /// whose footprint is all on that level with the largest margin to the level's edges, and that
-/// pose is the candidate (docs/planner.md, "Foothold adjustment"). Off-line maps only.
+/// pose is the candidate (docs/planner.md, "Foothold adjustment"); on a sensed map with the
+/// on-line R1 (FeasibilityChecker::adjustFoothold's second overload).
 struct FootholdAdjustment {
   double enabled = 0.0;        ///< 1: adjust footsteps that fail R1 (the paper: 0)
   double maxShift = 0.06;      ///< largest displacement of the footstep per axis [m]

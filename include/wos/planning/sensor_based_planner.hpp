@@ -36,6 +36,12 @@ struct SensorPlannerSettings {
   /// hold as well, so that cells the camera has not yet seen near an edge matter less [m]
   /// (at most 0.1).
   double landingRepairMargin = 0.02;
+  /// The start check's rule for the foot the robot stands on and lifts next (f_swg of the
+  /// stance; an extension, docs/online.md): only the middle of its sole, this fraction of its
+  /// length and width about its centre, must be on ground within z-bar of its height (no hole,
+  /// known cells only). 0.5 keeps the moving box (Eq. 19, 0.05 m) on the tread with 3.75 cm
+  /// to spare along the sole; 1: the landing's rule (the whole sole), as until 2026-12-25.
+  double standingSoleFraction = 0.5;
 };
 
 /// Counters of one invocation.
@@ -59,6 +65,7 @@ struct ReplanStatistics {
   std::uint64_t rejectedSwing = 0;  ///< ExpandTree candidates rejected by R3 (swing trajectory)
   std::uint64_t rejectedBody = 0;   ///< ExpandTree candidates rejected by R3 (body volume B)
   std::uint64_t added = 0;          ///< vertices added by ExpandTree
+  std::uint64_t adjusted = 0;       ///< candidates moved onto a level (foothold_adjust)
   /// What was returned: ExactSolution, Frontier, KeptValidPart, NoPlan or InvalidStart.
   PlannerStatus outcome = PlannerStatus::NoPlan;
   /// With InvalidStart: why the stance fails on the map (checkStart's reason), and whether a
@@ -112,7 +119,8 @@ class SensorBasedFootstepPlanner {
   /// g(v) of Eq. (24) for a support footstep: an admissible cost-to-go to G (Sec. 4.5 for the
   /// steps criterion; docs/planner.md for the others).
   double costToGo(const Footstep& support) const;
-  /// R1 of the given stance on `checker`'s map with the z-bar rule: "" if it holds, else why.
+  /// R1 of the given stance on `checker`'s map with the z-bar rule (for s.swing, the foot stood
+  /// on, under the middle of its sole: standingSoleFraction): "" if it holds, else why.
   std::string checkStart(const Stance& s, const FeasibilityChecker& checker) const;
   /// The landing repair of a stance `s` that fails checkStart through its support footstep (the
   /// landing of the step in progress) alone: the shortest horizontal shift [m] (cell by cell, at
