@@ -342,7 +342,7 @@ TEST(OnlineWalkSlow, LandingRepairMovesALandingTheNewMapShowsOffItsTread) {
   o.loop.maxSingleSupport = 1.5;
   o.onlineSwingRules = false;
   o.initialLookRamp = 0.0;
-  o.planner.adjustment.enabled = 0;  // no foothold adjustment on-line (until 2026-12-25 evening)
+  o.planner.adjustment.enabled = 0;  // no foothold adjustment on-line (until 2026-12-25 15:00)
   o.maxSimTime = 60.0;
   o.stopPlanningCap = 120.0;
   OnlineWalk walk(s, sim::readTextFile(sim::defaultRobotModelPath()), o);
