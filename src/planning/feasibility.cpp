@@ -340,10 +340,15 @@ FootprintSurvey FeasibilityChecker::surveyFootprint(const Vec2& xy, double yaw) 
     s.mean = s.minZ = s.maxZ = z0;
     return s;
   }
+  return surveyRect(footprint(xy, yaw));
+}
+
+FootprintSurvey FeasibilityChecker::surveyRect(const OrientedRect& rect) const {
+  FootprintSurvey s;
   double sum = 0.0;
   s.minZ = std::numeric_limits<double>::infinity();
   s.maxZ = -s.minZ;
-  map_->forEachCellIn(footprint(xy, yaw), [&](const CellIndex& c) {
+  map_->forEachCellIn(rect, [&](const CellIndex& c) {
     const float z = cellZ(c.ix, c.iy);
     if (std::isnan(z)) {
       ++s.unknown;

@@ -66,18 +66,21 @@ double SensorBasedFootstepPlanner::costToGo(const Footstep& support) const {
 
 namespace {
 
-// checkStart's R1 of one footstep at (xy, its yaw) and height z: the robot stands there, so the
+// checkStart's R1 on the cells `c` under a foot at height z: the robot stands there, so the
 // known fraction is not asked, only that no hole lies under the sole and every known cell is
 // within z-bar of the foot's height.
-bool standsOn(const FeasibilityChecker& checker, const Vec2& xy, double yaw, double z,
-              double zBar) {
-  const FootprintSurvey c = checker.surveyFootprint(xy, yaw);
+bool standsOn(const FootprintSurvey& c, double z, double zBar) {
   return c.holes == 0 && (c.known == 0 || (c.maxZ - z <= zBar && z - c.minZ <= zBar));
 }
+// ... of one footstep at (xy, its yaw) and height z, under its whole (enlarged) sole.
+bool standsOn(const FeasibilityChecker& checker, const Vec2& xy, double yaw, double z,
+              double zBar) {
+  return standsOn(checker.surveyFootprint(xy, yaw), z, zBar);
+}
 
-// The start check's rule for the foot the robot stands on and lifts next: no hole, and every
-// known cell within z-bar of its height z, under the middle of its sole (`fraction` of the
-// sole's length and width about its centre; the checker's sole, enlarged or not).
+// The start check's rule for the foot the robot stands on and lifts next: standsOn under the
+// middle of its sole (`fraction` of the checker's sole's length and width, enlarged or not,
+// about its centre).
 bool standsOnMiddle(const FeasibilityChecker& checker, const Footstep& f, double fraction,
                     double zBar) {
   if (fraction >= 1.0) return standsOn(checker, f.xy(), f.theta, f.position.z(), zBar);
@@ -85,12 +88,7 @@ bool standsOnMiddle(const FeasibilityChecker& checker, const Footstep& f, double
   const double margin = checker.parameters().footprintMargin;
   const FootGeometry middle{fraction * (sole.length + 2 * margin),
                             fraction * (sole.width + 2 * margin)};
-  const double z = f.position.z();
-  return checker.map().forEachCellIn(footprintOf(f.xy(), f.theta, middle), [&](const CellIndex& c) {
-    const float h = checker.map().at(c);
-    if (std::isnan(h)) return true;
-    return !std::isinf(h) && h - z <= zBar && z - h <= zBar;
-  });
+  return standsOn(checker.surveyRect(footprintOf(f.xy(), f.theta, middle)), f.position.z(), zBar);
 }
 
 }  // namespace

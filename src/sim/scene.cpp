@@ -98,21 +98,20 @@ TerrainBox overlappedTerrainBox(const ElevationMap& map, const TerrainBox& b, in
     const float h = z(ix, iy);
     return ElevationMap::isGround(h) && h >= b.height;
   };
-  const auto column = [&](int ix) {  // the box's own extent in y at column ix
-    for (int iy = b.iy0; iy < b.iy1; ++iy)
-      if (!holds(ix, iy)) return false;
+  // Every cell of [ix0, ix1) x [iy0, iy1) holds.
+  const auto strip = [&](int ix0, int ix1, int iy0, int iy1) {
+    for (int ix = ix0; ix < ix1; ++ix)
+      for (int iy = iy0; iy < iy1; ++iy)
+        if (!holds(ix, iy)) return false;
     return true;
   };
-  const auto row = [&](int iy) {  // the box's own extent in x at row iy
-    for (int ix = b.ix0; ix < b.ix1; ++ix)
-      if (!holds(ix, iy)) return false;
-    return true;
-  };
+  // Along x over the box's rows, then along y over the grown columns: the box is emitted as the
+  // whole rectangle, so the rows taken in must hold across the corners the x growth added.
   TerrainBox g = b;
-  for (int k = 0; k < cells && column(g.ix0 - 1); ++k) --g.ix0;
-  for (int k = 0; k < cells && column(g.ix1); ++k) ++g.ix1;
-  for (int k = 0; k < cells && row(g.iy0 - 1); ++k) --g.iy0;
-  for (int k = 0; k < cells && row(g.iy1); ++k) ++g.iy1;
+  for (int k = 0; k < cells && strip(g.ix0 - 1, g.ix0, g.iy0, g.iy1); ++k) --g.ix0;
+  for (int k = 0; k < cells && strip(g.ix1, g.ix1 + 1, g.iy0, g.iy1); ++k) ++g.ix1;
+  for (int k = 0; k < cells && strip(g.ix0, g.ix1, g.iy0 - 1, g.iy0); ++k) --g.iy0;
+  for (int k = 0; k < cells && strip(g.ix0, g.ix1, g.iy1, g.iy1 + 1); ++k) ++g.iy1;
   return g;
 }
 

@@ -240,11 +240,10 @@ TEST(TerrainBoxes, OverlapsReachOnlyUnderGroundAtLeastAsHigh) {
       ASSERT_LE(g.ix1, map.cellsX());
       ASSERT_LE(g.iy1, map.cellsY());
       EXPECT_EQ(g.height, b.height);
+      // The box is the whole rectangle g: its sides and its corners.
       for (int ix = g.ix0; ix < g.ix1; ++ix)
         for (int iy = g.iy0; iy < g.iy1; ++iy) {
-          const bool own = ix >= b.ix0 && ix < b.ix1 && iy >= b.iy0 && iy < b.iy1;
-          const bool corner = (ix < b.ix0 || ix >= b.ix1) && (iy < b.iy0 || iy >= b.iy1);
-          if (own || corner) continue;  // the grown sides only (corners are not grown into)
+          if (ix >= b.ix0 && ix < b.ix1 && iy >= b.iy0 && iy < b.iy1) continue;  // its own cells
           const float z = map.at({ix, iy});
           ASSERT_TRUE(ElevationMap::isGround(z)) << ix << " " << iy;
           ASSERT_GE(z, b.height) << ix << " " << iy;
@@ -261,8 +260,8 @@ TEST(TerrainBoxes, OverlapsReachOnlyUnderGroundAtLeastAsHigh) {
           if (blocked(ix, iy)) return true;
         return false;
       };
-      const auto anyBlockedRow = [&](int iy) {
-        for (int ix = b.ix0; ix < b.ix1; ++ix)
+      const auto anyBlockedRow = [&](int iy) {  // across the grown columns
+        for (int ix = g.ix0; ix < g.ix1; ++ix)
           if (blocked(ix, iy)) return true;
         return false;
       };

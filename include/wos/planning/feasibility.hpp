@@ -90,6 +90,8 @@ class FeasibilityChecker {
                                          const SensedHeightRule& rule, double conjecturedZ) const;
   /// The cells under the (enlarged) footprint at (xy, yaw): n_k, n_u, holes, mean height.
   FootprintSurvey surveyFootprint(const Vec2& xy, double yaw) const;
+  /// The cells under any rectangle `rect` (surveyFootprint without its fast path).
+  FootprintSurvey surveyRect(const OrientedRect& rect) const;
   /// The on-line R1 (Sec. 4.3) of a footstep at (xy, yaw): surveyFootprint then
   /// determineFootstepHeight with the conjecture `conjecturedZ` [m].
   SensedHeight sensedHeight(const Vec2& xy, double yaw, double conjecturedZ,
